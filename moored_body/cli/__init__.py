@@ -1,0 +1,5 @@
+"""The ``moored-body`` command line."""
+
+from .main import main
+
+__all__ = ["main"]
