@@ -1,0 +1,182 @@
+"""Shared pieces of the command line: case options, unit handling, JSON output.
+
+Every subcommand module exposes ``register(subparsers)``; each parser it adds sets
+``func`` to a handler ``handler(args) -> int``.  Handlers raise
+:class:`~moored_body.errors.MooredBodyError` (or :class:`CliError`) for bad input; ``main``
+turns those into one line on stderr and exit status 2, never a traceback.
+
+JSON output is always SI, one object, with a ``units`` object naming the unit of every
+numeric field and the case echoed under ``case``.  Non-finite numbers are written as the
+strings ``"inf"``, ``"-inf"`` (JSON has no infinity) and NaN as ``null``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from typing import Any
+
+import numpy as np
+
+from ..body import Case, scheme_a
+from ..errors import MooredBodyError, ParameterError
+from ..units import ANGLE, FORCE, LENGTH, MASS
+
+#: units of the echoed case fields (SI)
+CASE_UNITS = {
+    "depth": "m", "cable_length": "m", "submergence": "m", "static_tension": "N", "snap_tension": "N",
+    "heading": "rad", "zg": "m", "attachment_offset": "m", "drag_coefficient": "1", "surge_drag": "kg/m",
+    "inertia_cg": "kg m2", "mass": "kg", "length": "m", "radius": "m",
+}
+
+
+class CliError(MooredBodyError):
+    """A command-line usage error (bad value, bad combination of options)."""
+
+
+def parse_float(text: str) -> float:
+    """Parse a number; 'inf' is accepted (the caller decides whether it is allowed)."""
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+
+
+def add_units_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--units", choices=("si", "us"), default="si",
+                   help="units of the inputs and of the human-readable output: si (m, N, rad, m/s) "
+                        "or us, the report's (ft, lbf, deg, knot). JSON output is always SI.")
+    p.add_argument("--json", action="store_true", help="write one JSON object (SI units) to stdout")
+
+
+def add_case_options(p: argparse.ArgumentParser) -> None:
+    """The case options every analysis takes (defaults: the report's nominal case)."""
+    g = p.add_argument_group("case (defaults: Scheme A, 120 ft depth, 20 ft cable, 60 lbf, head seas)")
+    g.add_argument("--depth", type=parse_float, help="water depth h [m | ft]; inf for deep water")
+    g.add_argument("--cable-length", type=parse_float,
+                   help="cable length h_B, bottom to baseline [m | ft]; inf allowed (implies deep water)")
+    g.add_argument("--submergence", type=parse_float,
+                   help="baseline depth below the surface [m | ft]; only with infinite depth (default 100 ft)")
+    g.add_argument("--tension", type=parse_float, help="static cable tension T_s = B - W [N | lbf]")
+    g.add_argument("--snap-tension", type=parse_float, help="cable breaking tension [N | lbf] (default inf)")
+    g.add_argument("--heading", type=parse_float, help="wave heading beta [rad | deg]; 180 deg = head seas")
+    g.add_argument("--zg", type=parse_float, help="vertical CG relative to the axis [m | ft] (Table 1: -0.1917 ft)")
+    g.add_argument("--attachment-offset", type=parse_float,
+                   help="cable attachment ahead of the CG [m | ft] (report: 2 ft)")
+    g.add_argument("--cd", type=parse_float, help="cross-flow drag coefficient C_D (default 1.0)")
+    add_units_option(p)
+
+
+_CASE_OPTS = {  # option dest -> (case field, quantity, option name)
+    "depth": ("depth", LENGTH, "--depth"),
+    "cable_length": ("cable_length", LENGTH, "--cable-length"),
+    "submergence": ("submergence", LENGTH, "--submergence"),
+    "tension": ("static_tension", FORCE, "--tension"),
+    "snap_tension": ("snap_tension", FORCE, "--snap-tension"),
+    "heading": ("heading", ANGLE, "--heading"),
+    "zg": ("zg", LENGTH, "--zg"),
+    "attachment_offset": ("attachment_offset", LENGTH, "--attachment-offset"),
+}
+_FIELD_TO_OPT = {v[0]: (v[2], v[1]) for v in _CASE_OPTS.values()} | {"drag_coefficient": ("--cd", None)}
+
+
+def to_si(value: float, quantity, system: str) -> float:
+    return quantity.to_si(value, system)
+
+
+def reraise_for_cli(exc: ParameterError, system: str) -> CliError:
+    """Restate a core ParameterError with the option name and the user's units."""
+    opt, q = _FIELD_TO_OPT.get(exc.name, (exc.name, None))
+    if q is not None and system == "us" and isinstance(exc.value, (int, float)):
+        return CliError(f"{opt}: allowed {exc.allowed} {exc.unit} (SI). Got: {q.from_si(exc.value, system):g} "
+                        f"{q.unit(system)} = {exc.value:g} {exc.unit}")
+    return CliError(f"{opt}: allowed {exc.allowed} {exc.unit}. Got: {exc.value!r} {exc.unit}".replace("  ", " "))
+
+
+def case_from_args(args: argparse.Namespace) -> Case:
+    """Build the :class:`Case` from the case options, converting from ``--units``."""
+    system = args.units
+    changes: dict[str, Any] = {}
+    for dest, (fld, q, opt) in _CASE_OPTS.items():
+        v = getattr(args, dest, None)
+        if v is None:
+            continue
+        if math.isnan(v):
+            raise CliError(f"{opt}: allowed a number. Got: nan")
+        changes[fld] = q.to_si(v, system)
+    cd = getattr(args, "cd", None)
+    if cd is not None:
+        changes["drag_coefficient"] = cd
+    hb = changes.get("cable_length")
+    if hb is not None and math.isinf(hb):
+        if "depth" in changes and not math.isinf(changes["depth"]):
+            raise CliError(f"--depth: allowed inf with --cable-length inf. Got: {args.depth:g} {LENGTH.unit(system)}")
+        changes["depth"] = math.inf
+    if "submergence" in changes and not math.isinf(changes.get("depth", 0.0)):
+        raise CliError("--submergence: allowed only with --depth inf (otherwise it is depth - cable length). "
+                       f"Got: {args.submergence:g} {LENGTH.unit(system)}")
+    try:
+        return scheme_a(**changes)
+    except ParameterError as exc:
+        raise reraise_for_cli(exc, system) from None
+
+
+def case_dict(case: Case) -> dict[str, Any]:
+    """The case echoed in JSON output (SI)."""
+    b, m = case.body, case.mooring
+    return {
+        "depth": m.depth, "cable_length": m.cable_length, "submergence": m.submergence,
+        "static_tension": b.static_tension, "snap_tension": m.snap_tension, "heading": case.heading,
+        "zg": b.zg, "attachment_offset": b.attachment_offset, "drag_coefficient": b.drag_coefficient,
+        "surge_drag": b.surge_drag, "inertia_cg": b.i_cg, "mass": b.mass,
+        "length": b.hull.length, "radius": b.hull.radius,
+    }
+
+
+def jsonable(obj: Any) -> Any:
+    """numpy and non-finite floats to JSON-safe values ("inf", "-inf", null)."""
+    if isinstance(obj, dict):
+        return {str(k): jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return jsonable(obj.tolist())
+    if isinstance(obj, (np.bool_, bool)):
+        return bool(obj)
+    if isinstance(obj, (np.integer,)):
+        return int(obj)
+    if isinstance(obj, (float, np.floating)):
+        f = float(obj)
+        if math.isnan(f):
+            return None
+        if math.isinf(f):
+            return "inf" if f > 0 else "-inf"
+        return f
+    return obj
+
+
+def emit_json(payload: dict[str, Any], units: dict[str, str], case: Case | None = None,
+              stream=None) -> None:
+    """Write one JSON object: the payload, its ``units`` and the echoed ``case``."""
+    out = dict(payload)
+    u = dict(units)
+    if case is not None:
+        out["case"] = case_dict(case)
+        u["case"] = CASE_UNITS
+    out["units"] = u
+    json.dump(jsonable(out), stream or sys.stdout, indent=1, allow_nan=False)
+    (stream or sys.stdout).write("\n")
+
+
+def describe_case(case: Case, system: str) -> str:
+    """One line describing the case in the user's units."""
+    b, m = case.body, case.mooring
+    L, F, A = LENGTH, FORCE, ANGLE
+    def f(q, v):
+        return "inf" if math.isinf(v) else f"{q.from_si(v, system):.4g}"
+    return (f"depth {f(L, m.depth)} {L.unit(system)}, cable {f(L, m.cable_length)} {L.unit(system)}, "
+            f"submergence {f(L, m.submergence)} {L.unit(system)}, T_s {f(F, b.static_tension)} {F.unit(system)}, "
+            f"heading {f(A, case.heading)} {A.unit(system)}, z_G {f(L, b.zg)} {L.unit(system)}, "
+            f"mass {f(MASS, b.mass)} {MASS.unit(system)}, C_D {b.drag_coefficient:g}")
