@@ -1,0 +1,246 @@
+"""Irregular seas: significant amplitudes, extremes and slack-cable rates (Eqs. 12-13).
+
+The report's method (St. Denis and Pierson): with stationary Gaussian waves and linear
+responses, a response's variance is ``m0 = integral R^2 S d omega`` and its significant
+amplitude ``A_1/3 = 2 sqrt(m0)`` (Eq. 12), with ``S`` the Pierson-Moskowitz spectrum
+(Eq. 13).  The RAOs depend on the damping factor ``C_D A``, so the report gives an
+envelope over ``0.2 <= C_D A <= 2.0`` ft, RAOs between 0.25 and 1.4 rad/s.
+
+Beyond the report:
+
+* ``damping="stochastic"``: Gaussian equivalent linearisation.  For a Gaussian velocity
+  ``v`` of standard deviation ``sigma``, ``E[|v| v v] / E[v^2] = sqrt(8/pi) sigma``, so the
+  damping ``B_ij = sqrt(8/pi) rho C_D sigma_j G_ij`` (in place of App. B's
+  ``8/(3 pi) rho C_D omega |xi_0j| G_ij``) with ``sigma_j^2 = integral omega^2 |xi_j|^2 S``.
+  The sigmas are iterated to a fixed point for each case and sea state: one
+  self-consistent answer, using the body's ``C_D``.
+* Extremes: the most probable largest of ``N = duration / T_z`` Rayleigh peaks,
+  ``sqrt(2 m0 ln N)``, ``T_z = 2 pi sqrt(m0/m2)`` (narrow-band; Ochi, "Ocean Waves", 1998).
+* Slack-cable events: the rate of down-crossings of ``T_3 = -T_s`` by a zero-mean Gaussian
+  process equals its up-crossing rate of ``+T_s`` (Rice, 1944),
+  ``nu = 1/(2 pi) sqrt(m2/m0) exp(-T_s^2 / (2 m0))``, reported per hour.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import ParameterError
+from .frequency_domain import ANGLE_LIMIT, CDA_A, EXCURSION_LIMIT, MODES, _surge_pitch, _sway_yaw, rao
+from .hydrodynamics import _excitation, as_cases, coefficients
+from .units import FT, RHO_SEA
+from .waves import pm_spectrum
+
+log = logging.getLogger(__name__)
+
+#: Report: "Response amplitude operators were computed between frequencies of 0.25 and 1.4 radians/sec".
+OMEGA_BAND = (0.25, 1.4)
+#: Report's damping envelope, 0.2 <= C_D A <= 2.0 ft.
+CDA_ENVELOPE = (0.2 * FT, 2.0 * FT)
+#: Gaussian equivalent-linearisation factor, E|v| v -> sqrt(8/pi) sigma v.
+GAUSS_LIN = math.sqrt(8.0 / math.pi)
+
+
+def default_omega(n: int = 116) -> np.ndarray:
+    """The report's frequency band, 0.25 to 1.4 rad/s (rad/s)."""
+    return np.linspace(*OMEGA_BAND, n)
+
+
+@dataclass(frozen=True)
+class Seaway:
+    """Statistics of the responses in Pierson-Moskowitz seas.
+
+    Arrays indexed ``(n_cases, n_cda, n_hs)`` unless stated.
+
+    Attributes
+    ----------
+    hs : (n_hs,), m
+    cda : (n_cda,), m; NaN for ``damping="stochastic"``
+    omega : (n_omega,), rad/s
+    significant : dict mode -> array, m (surge, sway), rad (pitch, yaw), N (tension)
+        ``A_1/3 = 2 sqrt(m0)``, Eq. (12).
+    most_probable_max : dict mode -> array, same units, in ``duration``
+    zero_crossing_period : dict mode -> array, s
+    slack_rate : array, 1/h
+    flags : dict of bool arrays: tension_limit (significant T_3 >= min(T_s, T_snap - T_s),
+        Eq. 11), angle_limit (significant pitch, yaw above 30 deg), excursion_limit
+        (significant surge or sway above half the cable length)
+    converged : bool array
+    duration : s
+    """
+
+    hs: np.ndarray
+    cda: np.ndarray
+    omega: np.ndarray
+    significant: dict
+    most_probable_max: dict
+    zero_crossing_period: dict
+    slack_rate: np.ndarray
+    flags: dict
+    converged: np.ndarray
+    duration: float
+
+    def envelope(self, mode: str) -> tuple[np.ndarray, np.ndarray]:
+        """Minimum and maximum significant amplitude over the damping factors, ``(n_cases, n_hs)``."""
+        a = self.significant[mode]
+        return a.min(axis=1), a.max(axis=1)
+
+
+def _moments(amp2: np.ndarray, omega: np.ndarray, spec: np.ndarray):
+    """m0, m2 of response spectra: amp2 (..., n_omega), spec (n_omega, n_hs) -> (..., n_hs)."""
+    m0 = np.trapezoid(amp2[..., :, None] * spec, omega, axis=-2)
+    m2 = np.trapezoid(amp2[..., :, None] * (omega**2)[:, None] * spec, omega, axis=-2)
+    return m0, m2
+
+
+def _statistics(cases, amp2: dict, omega, hs, duration, cda, converged) -> Seaway:
+    spec = pm_spectrum(omega[:, None], hs[None, :])  # (n_omega, n_hs), Eq. (13)
+    sig, mpm, tz = {}, {}, {}
+    for mode in MODES:
+        m0, m2 = _moments(amp2[mode], omega, spec)
+        sig[mode] = 2.0 * np.sqrt(m0)  # Eq. (12)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            tz[mode] = 2 * np.pi * np.sqrt(m0 / m2)
+            n_peaks = np.maximum(duration / tz[mode], 1.0)
+        mpm[mode] = np.sqrt(2.0 * m0 * np.log(n_peaks))
+        if mode == "tension":
+            ts = np.array([c.body.static_tension for c in cases])[:, None, None]
+            with np.errstate(divide="ignore", invalid="ignore", under="ignore"):
+                rate = np.sqrt(m2 / m0) / (2 * np.pi) * np.exp(-(ts**2) / (2 * m0))  # Rice
+            slack = np.nan_to_num(rate, nan=0.0) * 3600.0
+    margin = np.array([min(c.body.static_tension, c.mooring.snap_tension - c.body.static_tension)
+                       for c in cases])[:, None, None]
+    hb = np.array([c.mooring.cable_length for c in cases])[:, None, None]
+    flags = {
+        "tension_limit": sig["tension"] >= margin,  # Eq. (11) on the significant amplitude
+        "angle_limit": (sig["pitch"] > ANGLE_LIMIT) | (sig["yaw"] > ANGLE_LIMIT),
+        "excursion_limit": np.maximum(sig["surge"], sig["sway"]) > EXCURSION_LIMIT * hb,
+    }
+    return Seaway(hs=hs, cda=cda, omega=omega, significant=sig, most_probable_max=mpm, zero_crossing_period=tz,
+                  slack_rate=slack, flags=flags, converged=converged, duration=float(duration))
+
+
+def _check(hs, omega, duration):
+    hs = np.atleast_1d(np.asarray(hs, dtype=float))
+    if hs.ndim != 1 or hs.size == 0 or np.any(~(hs > 0)) or np.any(~np.isfinite(hs)):
+        raise ParameterError("hs", hs.tolist(), "one or more finite values in (0, inf)", "m")
+    omega = default_omega() if omega is None else np.asarray(omega, dtype=float)
+    if omega.ndim != 1 or omega.size < 2 or np.any(~(omega > 0)) or np.any(np.diff(omega) <= 0):
+        raise ParameterError("omega", omega.tolist(), "an increasing grid of 2 or more values in (0, inf)", "rad/s")
+    if not (duration > 0 and math.isfinite(duration)):
+        raise ParameterError("duration", duration, "(0, inf)", "s")
+    return hs, omega
+
+
+def significant(cases, hs, *, cda=CDA_A, damping: str = "equivalent", omega=None,
+                duration: float = 3 * 3600.0) -> Seaway:
+    """Significant amplitudes of every mode and of the tension in P-M seas (Eq. 12).
+
+    Parameters
+    ----------
+    cases : Case or sequence of Case
+    hs : float or 1-D array, m
+        Significant wave heights ``h_1/3``.
+    cda : float or 1-D array, m
+        Damping factors ``C_D A`` (``damping="equivalent"``); the report's envelope is
+        ``CDA_ENVELOPE``.
+    damping : "equivalent" | "stochastic"
+        The report's regular-wave RAOs at fixed ``C_D A``, or the Gaussian equivalent
+        linearisation iterated on the response spectrum (uses each body's ``C_D``).
+    omega : 1-D array, rad/s, optional
+        Frequency grid (default the report's 0.25 to 1.4 rad/s).
+    duration : float, s
+        Exposure for the most probable maxima (default 3 h).
+    """
+    cases = as_cases(cases)
+    hs, omega = _check(hs, omega, duration)
+    if damping == "equivalent":
+        cda = np.atleast_1d(np.asarray(cda, dtype=float))
+        n, k = len(cases), cda.size
+        r = rao([c for c in cases for _ in range(k)], omega=omega, cda=np.tile(cda, n))
+        amp2 = {m: (np.abs(getattr(r, m)) ** 2).reshape(n, k, -1) for m in MODES}
+        conv = np.broadcast_to(r.converged.all(axis=-1).reshape(n, k, 1), (n, k, hs.size))
+        return _statistics(cases, amp2, omega, hs, duration, cda, conv)
+    if damping == "stochastic":
+        return _stochastic(cases, hs, omega, duration)
+    raise ParameterError("damping", damping, "'equivalent' or 'stochastic'")
+
+
+def _stochastic(cases, hs, omega, duration, tol: float = 1e-9, max_iter: int = 300) -> Seaway:
+    coef = coefficients(cases)
+    n, nh, nw = len(cases), hs.size, omega.size
+    w = np.broadcast_to(omega, (n, nw))
+    f = _excitation(cases, coef, w)
+    spec = pm_spectrum(omega[:, None], hs[None, :]).T  # (n_hs, n_omega)
+    # flatten (case, hs) into rows
+    rows = np.repeat(np.arange(n), nh)
+    cf = type(coef)(**{k: getattr(coef, k)[rows] for k in type(coef).__dataclass_fields__})
+    wr = np.broadcast_to(omega, (n * nh, nw))
+    fr = f[rows]
+    sr = np.tile(spec, (n, 1))
+    cd = cf.cd[:, None]
+    xuu = cf.x_uu[:, None]
+
+    def responses(sig):
+        c1, c2, c5, c6 = (GAUSS_LIN * s[:, None] for s in sig)
+        kd = RHO_SEA * cd
+        x1, x5 = _surge_pitch(cf, wr, fr[..., 0], fr[..., 3], xuu * c1, kd * c5 * cf.g55[:, None])
+        x2, x6 = _sway_yaw(cf, wr, fr[..., 1], fr[..., 4], kd * c2 * cf.g22[:, None], kd * c6 * cf.g26[:, None],
+                           kd * c2 * cf.g62[:, None], kd * c6 * cf.g55[:, None])
+        return x1, x2, x5, x6
+
+    def sigmas(xs):
+        return [np.sqrt(np.trapezoid(wr**2 * np.abs(x) ** 2 * sr, omega, axis=-1)) for x in xs]
+
+    # start from the undamped-in-surge, C_D A = 1 ft regular-wave damping level
+    sig = [np.full(n * nh, 0.1) for _ in range(4)]
+    conv = np.zeros(n * nh, bool)
+    for it in range(max_iter):
+        xs = responses(sig)
+        new = sigmas(xs)
+        err = np.zeros(n * nh)
+        for j in range(4):
+            ok = np.isfinite(new[j]) & (new[j] > 0)
+            nj = np.where(ok, new[j], sig[j])
+            err = np.maximum(err, np.abs(np.log(np.maximum(nj, 1e-300) / np.maximum(sig[j], 1e-300))))
+            sig[j] = np.sqrt(sig[j] * nj) if it else nj
+        conv = err <= tol
+        if conv.all():
+            break
+    xs = responses(sig)
+    x1, x2, x5, x6 = xs
+    b35 = RHO_SEA * cd * GAUSS_LIN * sig[2][:, None] * cf.g35[:, None]
+    t3 = fr[..., 2] + (wr**2 * (-cf.m * cf.x_g + cf.a35)[:, None] + 1j * wr * b35) * x5  # Eq. (10)
+    if not conv.all():
+        log.warning("stochastic linearisation: %d of %d sea states not converged", (~conv).sum(), conv.size)
+    # statistics per (case, hs) row with that row's own sea state
+    out = {m: np.abs(x) ** 2 for m, x in zip(MODES, (x1, x2, x5, x6, t3))}
+    sig_d, mpm, tz = {}, {}, {}
+    for m, a2 in out.items():
+        m0 = np.trapezoid(a2 * sr, omega, axis=-1)
+        m2 = np.trapezoid(a2 * wr**2 * sr, omega, axis=-1)
+        sig_d[m] = (2 * np.sqrt(m0)).reshape(n, 1, nh)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = 2 * np.pi * np.sqrt(m0 / m2)
+        tz[m] = t.reshape(n, 1, nh)
+        mpm[m] = np.sqrt(2 * m0 * np.log(np.maximum(duration / t, 1.0))).reshape(n, 1, nh)
+        if m == "tension":
+            ts = cf.t_s
+            with np.errstate(divide="ignore", invalid="ignore", under="ignore"):
+                rate = np.sqrt(m2 / m0) / (2 * np.pi) * np.exp(-(ts**2) / (2 * m0))
+            slack = (np.nan_to_num(rate, nan=0.0) * 3600.0).reshape(n, 1, nh)
+    margin = np.array([min(c.body.static_tension, c.mooring.snap_tension - c.body.static_tension)
+                       for c in cases])[:, None, None]
+    hb = np.array([c.mooring.cable_length for c in cases])[:, None, None]
+    flags = {
+        "tension_limit": sig_d["tension"] >= margin,
+        "angle_limit": (sig_d["pitch"] > ANGLE_LIMIT) | (sig_d["yaw"] > ANGLE_LIMIT),
+        "excursion_limit": np.maximum(sig_d["surge"], sig_d["sway"]) > EXCURSION_LIMIT * hb,
+    }
+    return Seaway(hs=hs, cda=np.array([np.nan]), omega=omega, significant=sig_d, most_probable_max=mpm,
+                  zero_crossing_period=tz, slack_rate=slack, flags=flags,
+                  converged=conv.reshape(n, 1, nh), duration=float(duration))
