@@ -233,7 +233,8 @@ def _excitation(cases: Sequence[Case], coef: Coefficients, omega: np.ndarray) ->
     e_c, e_h = np.exp(-2 * k * hc), np.exp(-2 * k * hh)
     gam = np.where(deep, att, att * (1 + e_c) / (1 + e_h))  # (A6), gamma = cosh K h_c / cosh K h
     dlt = np.where(deep, att, att * (1 - e_c) / (1 + e_h))  # (A6), delta = sinh K h_c / cosh K h
-    cb, sb = np.cos(coef.heading)[:, None], np.sin(coef.heading)[:, None]
+    # cos/sin of the heading, with the round-off of sin(pi), cos(pi/2) set to exactly 0
+    cb, sb = (np.where(np.abs(v) < 1e-15, 0.0, v)[:, None] for v in (np.cos(coef.heading), np.sin(coef.heading)))
     q = k * cb  # longitudinal wave number, rad/m
     # e^{i q x} = e^{i q x_nose} e^{-i q s}: the lengthwise integrals over s depend on the hull
     # and q only, computed once per distinct q; the wall term enters as 1/(2 h_c^2).

@@ -1,0 +1,295 @@
+"""Frequency-domain subcommands: natural-frequencies, rao, seaway, spectrum, coefficients."""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+import numpy as np
+
+from ..frequency_domain import CDA_A, MODES, natural_frequencies, rao
+from ..hydrodynamics import DOF, coefficients, excitation
+from ..seaway import CDA_ENVELOPE, OMEGA_BAND, significant
+from ..units import ANGLE, ANGLE_PER_LENGTH, FORCE, FORCE_PER_LENGTH, FT, LENGTH
+from ..waves import omega_from_wavelength, pm_characteristics
+from .common import CliError, add_case_options, add_units_option, case_from_args, emit_json, parse_float
+
+#: per-unit-amplitude quantities of each mode: (quantity for display, SI unit of |xi|/A)
+_RAO_Q = {"surge": (LENGTH, "m/m", None), "sway": (LENGTH, "m/m", None), "pitch": (ANGLE_PER_LENGTH, "rad/m", None),
+          "yaw": (ANGLE_PER_LENGTH, "rad/m", None), "tension": (FORCE_PER_LENGTH, "N/m", None)}
+_SIG_Q = {"surge": (LENGTH, "m"), "sway": (LENGTH, "m"), "pitch": (ANGLE, "rad"), "yaw": (ANGLE, "rad"),
+          "tension": (FORCE, "N")}
+
+
+def _positive(args, name: str, value: float, unit_q, allow_inf: bool = False) -> float:
+    if not (value > 0) or (math.isinf(value) and not allow_inf):
+        raise CliError(f"--{name}: allowed (0, inf) {unit_q.unit(args.units)}. Got: {value:g} {unit_q.unit(args.units)}")
+    return unit_q.to_si(value, args.units)
+
+
+def _cda(args) -> float:
+    if args.cda is None:
+        return CDA_A
+    if not (args.cda >= 0) or math.isinf(args.cda):
+        raise CliError(f"--cda: allowed [0, inf) {LENGTH.unit(args.units)}. Got: {args.cda:g} {LENGTH.unit(args.units)}")
+    return LENGTH.to_si(args.cda, args.units)
+
+
+def _table(headers: list[str], rows: list[list]) -> str:
+    cells = [[h for h in headers]] + [[(f"{v:.5g}" if isinstance(v, float) else str(v)) for v in r] for r in rows]
+    widths = [max(len(r[i]) for r in cells) for i in range(len(headers))]
+    return "\n".join("  ".join(c.rjust(w) for c, w in zip(r, widths)) for r in cells)
+
+
+# -- natural-frequencies ----------------------------------------------------------------
+def _natural(args) -> int:
+    case = case_from_args(args)
+    nf = natural_frequencies(case)
+    payload = {"pitch": nf.pitch[0], "surge": nf.surge[0], "sway_yaw": nf.sway_yaw[0], "coupled": nf.coupled[0]}
+    if args.json:
+        emit_json(payload, {k: "rad/s" for k in payload}, case)
+        return 0
+    print("Natural frequencies (rad/s): the report's uncoupled formulas (Table 2) and the coupled eigenfrequencies")
+    print(_table(["mode", "report formula", "coupled"],
+                 [["pitch", float(nf.pitch[0]), float(nf.coupled[0, 1])],
+                  ["surge", float(nf.surge[0]), float(nf.coupled[0, 0])],
+                  ["sway-yaw", float(nf.sway_yaw[0]), float(nf.coupled[0, 3])]]))
+    return 0
+
+
+# -- rao ---------------------------------------------------------------------------------
+def _rao(args) -> int:
+    case = case_from_args(args)
+    cda = _cda(args)
+    if args.omega:
+        omega = np.array([_positive(args, "omega", w, _RAD_S) for w in args.omega])
+        r = rao(case, omega=omega, cda=cda)
+    else:
+        lo = _positive(args, "wavelength-min", args.wavelength_min, LENGTH)
+        hi = _positive(args, "wavelength-max", args.wavelength_max, LENGTH)
+        if hi <= lo:
+            raise CliError(f"--wavelength-max: allowed > --wavelength-min ({args.wavelength_min:g}). "
+                           f"Got: {args.wavelength_max:g} {LENGTH.unit(args.units)}")
+        if not (2 <= args.points <= 100_000):
+            raise CliError(f"--points: allowed [2, 100000]. Got: {args.points}")
+        r = rao(case, wavelength=np.linspace(lo, hi, args.points), cda=cda)
+    amps = r.amplitudes()
+    if args.json:
+        payload = {"wavelength": r.wavelength[0], "omega": r.omega[0]}
+        payload |= {m: amps[m][0] for m in MODES}
+        payload["phase"] = {m: np.angle(getattr(r, m)[0]) for m in MODES}
+        payload["converged"] = r.converged[0]
+        payload["flags"] = {k: v[0] for k, v in r.flags.items()}
+        payload["cda"] = float(r.cda[0])
+        payload["wave_amplitude"] = float(r.amplitude[0])
+        payload["tension_limit_amplitude"] = r.tension_limit_amplitude[0]
+        units = {"wavelength": "m", "omega": "rad/s", **{m: _RAO_Q[m][1] for m in MODES},
+                 "phase": {m: "rad" for m in MODES}, "converged": "1", "flags": {k: "1" for k in r.flags},
+                 "cda": "m", "wave_amplitude": "m", "tension_limit_amplitude": "m"}
+        emit_json(payload, units, case)
+        return 0
+    s = args.units
+    heads = [f"wavelength [{LENGTH.unit(s)}]", "omega [rad/s]"] + [
+        f"{m} [{_RAO_Q[m][0].unit(s)}]" for m in MODES] + ["flags"]
+    rows = []
+    for j in range(r.omega.shape[1]):
+        fl = "".join(c for c, k in zip("TAX", ("tension_limit", "angle_limit", "excursion_limit")) if r.flags[k][0, j])
+        fl += "" if r.converged[0, j] else "!"
+        rows.append([float(LENGTH.from_si(r.wavelength[0, j], s)), float(r.omega[0, j])]
+                    + [float(_RAO_Q[m][0].from_si(amps[m][0, j], s)) for m in MODES] + [fl or "-"])
+    print(f"Response amplitude operators per unit wave amplitude, C_D A = {LENGTH.from_si(cda, s):g} {LENGTH.unit(s)}")
+    print(_table(heads, rows))
+    print("flags at A = C_D A / C_D: T tension limit (Eq. 11), A angle > 30 deg, X excursion > cable/2, "
+          "! not converged")
+    return 0
+
+
+class _RadS:
+    @staticmethod
+    def unit(system):
+        return "rad/s"
+
+    @staticmethod
+    def to_si(v, system):
+        return v
+
+
+_RAD_S = _RadS()
+
+
+# -- seaway --------------------------------------------------------------------------------
+def _seaway(args) -> int:
+    case = case_from_args(args)
+    hs = np.array([_positive(args, "hs", h, LENGTH) for h in args.hs])
+    if not (args.duration > 0 and math.isfinite(args.duration)):
+        raise CliError(f"--duration: allowed (0, inf) h. Got: {args.duration:g} h")
+    if args.omega_max <= args.omega_min or args.omega_min <= 0:
+        raise CliError(f"--omega-min/--omega-max: allowed 0 < min < max rad/s. Got: {args.omega_min:g}, {args.omega_max:g}")
+    omega = np.linspace(args.omega_min, args.omega_max, args.points)
+    kw = dict(omega=omega, duration=args.duration * 3600.0)
+    if args.damping == "stochastic":
+        sw = significant(case, hs, damping="stochastic", **kw)
+    else:
+        sw = significant(case, hs, cda=_cda(args), **kw)
+    payload = {"hs": hs, "damping": args.damping,
+               "cda": None if args.damping == "stochastic" else float(sw.cda[0])}
+    payload |= {m: sw.significant[m][0, 0] for m in MODES}
+    payload["most_probable_max"] = {m: sw.most_probable_max[m][0, 0] for m in MODES}
+    payload["zero_crossing_period"] = {m: sw.zero_crossing_period[m][0, 0] for m in MODES}
+    payload["slack_events_per_hour"] = sw.slack_rate[0, 0]
+    payload["flags"] = {k: v[0, 0] for k, v in sw.flags.items()}
+    payload["converged"] = sw.converged[0, 0]
+    payload["duration"] = sw.duration
+    if args.envelope:
+        env = significant(case, hs, cda=np.array(CDA_ENVELOPE), **kw)
+        payload["envelope"] = {"cda": np.array(CDA_ENVELOPE)} | {
+            m: {"min": env.envelope(m)[0][0], "max": env.envelope(m)[1][0]} for m in MODES}
+    if args.json:
+        units = {"hs": "m", "damping": "1", "cda": "m", **{m: _SIG_Q[m][1] for m in MODES},
+                 "most_probable_max": {m: _SIG_Q[m][1] for m in MODES},
+                 "zero_crossing_period": {m: "s" for m in MODES}, "slack_events_per_hour": "1/h",
+                 "flags": {k: "1" for k in sw.flags}, "converged": "1", "duration": "s"}
+        if args.envelope:
+            units["envelope"] = {"cda": "m"} | {m: {"min": _SIG_Q[m][1], "max": _SIG_Q[m][1]} for m in MODES}
+        emit_json(payload, units, case)
+        return 0
+    s = args.units
+    damp = "stochastic linearisation" if args.damping == "stochastic" else \
+        f"C_D A = {LENGTH.from_si(sw.cda[0], s):g} {LENGTH.unit(s)}"
+    print(f"Significant amplitudes (Eq. 12) in Pierson-Moskowitz seas, {damp}; "
+          f"maxima in {args.duration:g} h")
+    heads = [f"h1/3 [{LENGTH.unit(s)}]"] + [f"{m} [{_SIG_Q[m][0].unit(s)}]" for m in MODES] + \
+        [f"T3 max [{FORCE.unit(s)}]", "slack/h", "flags"]
+    rows = []
+    for j, h in enumerate(hs):
+        fl = "".join(c for c, k in zip("TAX", ("tension_limit", "angle_limit", "excursion_limit"))
+                     if sw.flags[k][0, 0, j])
+        rows.append([float(LENGTH.from_si(h, s))] + [float(_SIG_Q[m][0].from_si(sw.significant[m][0, 0, j], s))
+                                                      for m in MODES]
+                    + [float(FORCE.from_si(sw.most_probable_max["tension"][0, 0, j], s)),
+                       float(sw.slack_rate[0, 0, j]), fl or "-"])
+    print(_table(heads, rows))
+    if args.envelope:
+        print(f"C_D A envelope {CDA_ENVELOPE[0] / FT:g}..{CDA_ENVELOPE[1] / FT:g} ft:")
+        print(_table(heads[:6], [[float(LENGTH.from_si(h, s))] + [
+            f"{_SIG_Q[m][0].from_si(payload['envelope'][m]['min'][j], s):.4g}-"
+            f"{_SIG_Q[m][0].from_si(payload['envelope'][m]['max'][j], s):.4g}" for m in MODES]
+            for j, h in enumerate(hs)]))
+    print("flags: T significant tension >= static (Eq. 11), A angle > 30 deg, X excursion > cable/2")
+    return 0
+
+
+# -- spectrum ------------------------------------------------------------------------------
+def _spectrum(args) -> int:
+    hs = _positive(args, "hs", args.hs, LENGTH)
+    c = pm_characteristics(hs)
+    payload = {"hs": hs, "peak_period": float(c["peak_period"]), "average_period": float(c["average_period"]),
+               "significant_period_range": c["significant_period_range"],
+               "average_wavelength": float(c["average_wavelength"])}
+    if args.json:
+        emit_json(payload, {"hs": "m", "peak_period": "s", "average_period": "s",
+                            "significant_period_range": "s", "average_wavelength": "m"})
+        return 0
+    s = args.units
+    lo, hi = c["significant_period_range"]
+    print(f"Pierson-Moskowitz spectrum (Eq. 13), h1/3 = {args.hs:g} {LENGTH.unit(s)} (Table 3 characteristics)")
+    print(f"  period of maximum energy   {payload['peak_period']:.3f} s")
+    print(f"  average period             {payload['average_period']:.3f} s")
+    print(f"  significant range          {lo:.3f} - {hi:.3f} s")
+    print(f"  average wavelength         {LENGTH.from_si(payload['average_wavelength'], s):.4g} {LENGTH.unit(s)}")
+    return 0
+
+
+# -- coefficients ----------------------------------------------------------------------------
+def _units_matrix(base: str) -> list[list[str]]:
+    """Units of a 5x5 matrix in DOF order: translation rows/cols carry m, rotation carry rad."""
+    rot = {3, 4}
+    out = []
+    for i in range(5):
+        row = []
+        for j in range(5):
+            n = (i in rot) + (j in rot)
+            row.append({0: base, 1: f"{base} m", 2: f"{base} m2"}[n])
+        out.append(row)
+    return out
+
+
+def _coefficients(args) -> int:
+    case = case_from_args(args)
+    lam = _positive(args, "wavelength", args.wavelength, LENGTH)
+    omega = float(omega_from_wavelength(lam, case.mooring.depth))
+    c = coefficients(case)
+    f = excitation(case, np.array([omega]))[0, 0]
+    payload = {
+        "dof": list(DOF), "wavelength": lam, "omega": omega,
+        "mass": c.mass_matrix()[0], "added_mass": c.added_mass_matrix()[0], "restoring": c.restoring_matrix()[0],
+        "excitation": {"re": f.real, "im": f.imag},
+        "drag_integrals": {"g22": float(c.g22[0]), "g62": float(c.g62[0]), "g26": float(c.g26[0]),
+                           "g35": float(c.g35[0]), "g55": float(c.g55[0])},
+    }
+    exc_units = ["N/m", "N/m", "N/m", "N m/m", "N m/m"]
+    units = {"dof": "1", "wavelength": "m", "omega": "rad/s", "mass": _units_matrix("kg"),
+             "added_mass": _units_matrix("kg"), "restoring": _units_matrix("N/m"),
+             "excitation": {"re": exc_units, "im": exc_units},
+             "drag_integrals": {"g22": "m2", "g62": "m3", "g26": "m3", "g35": "m3", "g55": "m4"}}
+    # restoring: translation-translation N/m, translation-rotation N/rad, rotation-rotation N m/rad
+    units["restoring"] = [[{0: "N/m", 1: "N/rad", 2: "N m/rad"}[(i in (3, 4)) + (j in (3, 4))] for j in range(5)]
+                          for i in range(5)]
+    if args.json:
+        emit_json(payload, units, case)
+        return 0
+    np.set_printoptions(precision=5, suppress=False, linewidth=140)
+    print(f"Strip-theory coefficients (SI) at wavelength {args.wavelength:g} {LENGTH.unit(args.units)}, "
+          f"omega {omega:.5f} rad/s; DOF order {', '.join(DOF)}")
+    print("added mass A_ij (kg, kg m, kg m2):\n", payload["added_mass"])
+    print("restoring C_ij (N/m, N/rad, N m/rad):\n", payload["restoring"])
+    print("excitation F_0i per unit amplitude (N/m, N m/m):\n", f)
+    return 0
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("natural-frequencies", help="natural frequencies (Table 2 formulas and coupled)")
+    add_case_options(p)
+    p.set_defaults(func=_natural)
+
+    p = sub.add_parser("rao", help="response amplitude operators in regular waves")
+    add_case_options(p)
+    p.add_argument("--cda", type=parse_float, help="damping factor C_D A [m | ft] (default 1 ft)")
+    p.add_argument("--wavelength-min", type=parse_float, default=None, help="[m | ft] (default 200 ft)")
+    p.add_argument("--wavelength-max", type=parse_float, default=None, help="[m | ft] (default 2000 ft)")
+    p.add_argument("--points", type=int, default=91, help="wavelength grid points (default 91)")
+    p.add_argument("--omega", type=parse_float, nargs="+", help="frequencies [rad/s] instead of wavelengths")
+    p.set_defaults(func=_with_lambda_defaults(_rao))
+
+    p = sub.add_parser("seaway", help="significant amplitudes, maxima and slack events in P-M seas")
+    add_case_options(p)
+    p.add_argument("--hs", type=parse_float, nargs="+", required=True, help="significant wave heights [m | ft]")
+    p.add_argument("--cda", type=parse_float, help="damping factor C_D A [m | ft] (default 1 ft)")
+    p.add_argument("--damping", choices=("equivalent", "stochastic"), default="equivalent",
+                   help="fixed C_D A (report) or Gaussian linearisation iterated on the spectrum")
+    p.add_argument("--envelope", action="store_true", help="also the report's 0.2..2.0 ft C_D A envelope")
+    p.add_argument("--duration", type=parse_float, default=3.0, help="exposure for maxima [h] (default 3)")
+    p.add_argument("--omega-min", type=parse_float, default=OMEGA_BAND[0], help="[rad/s] (default 0.25)")
+    p.add_argument("--omega-max", type=parse_float, default=OMEGA_BAND[1], help="[rad/s] (default 1.4)")
+    p.add_argument("--points", type=int, default=116, help="frequency grid points (default 116)")
+    p.set_defaults(func=_seaway)
+
+    p = sub.add_parser("spectrum", help="Pierson-Moskowitz characteristics (Table 3)")
+    p.add_argument("--hs", type=parse_float, required=True, help="significant wave height [m | ft]")
+    add_units_option(p)
+    p.set_defaults(func=_spectrum)
+
+    p = sub.add_parser("coefficients", help="added inertia, restoring terms and exciting forces")
+    add_case_options(p)
+    p.add_argument("--wavelength", type=parse_float, required=True, help="[m | ft]")
+    p.set_defaults(func=_coefficients)
+
+
+def _with_lambda_defaults(fn):
+    def run(args):
+        default = {"wavelength_min": 200.0, "wavelength_max": 2000.0}
+        for k, v in default.items():
+            if getattr(args, k) is None:
+                setattr(args, k, v if args.units == "us" else v * FT)
+        return fn(args)
+    return run
