@@ -1,0 +1,334 @@
+"""Subcommands ``study run``, ``archive list|show|export|compare`` and ``reproduce``."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+import sys
+import time
+
+import numpy as np
+
+from .. import archive as arc
+from .common import CliError, jsonable
+
+
+# -- progress bar -----------------------------------------------------------------------------
+class ProgressBar:
+    """``progress(done, total, message)`` drawing a bar with ETA on a terminal (stderr)."""
+
+    def __init__(self, stream=None, enabled: bool = True, width: int = 30) -> None:
+        self.stream = stream or sys.stderr
+        self.enabled = enabled
+        self.width = width
+        self.t0 = time.perf_counter()
+        self.first: tuple[float, int] | None = None
+        self.tty = hasattr(self.stream, "isatty") and self.stream.isatty()
+        self.last = 0.0
+
+    def __call__(self, done: int, total: int, message: str = "") -> None:
+        if not self.enabled:
+            return
+        now = time.perf_counter()
+        if self.first is None:
+            self.first = (now, done)  # resumed work does not count toward the rate
+            self.t0 = now
+        t1, d1 = self.first
+        rate = (done - d1) / (now - t1) if now > t1 and done > d1 else 0.0
+        eta = (total - done) / rate if rate > 0 else math.nan
+        frac = done / total if total else 1.0
+        if not self.tty and done < total and now - self.last < 2.0:
+            return  # logs: at most one line every 2 s
+        self.last = now
+        bar = "#" * int(round(frac * self.width))
+        eta_s = "--:--" if math.isnan(eta) else time.strftime("%M:%S", time.gmtime(eta)) if eta < 3600 \
+            else f"{eta / 3600:.1f} h"
+        line = f"[{bar:<{self.width}}] {100 * frac:5.1f}%  {done}/{total}  ETA {eta_s}  {message[:40]}"
+        if self.tty:
+            self.stream.write("\r" + line.ljust(110))
+            if done >= total:
+                self.stream.write("\n")
+        else:
+            self.stream.write(line + "\n")
+        self.stream.flush()
+
+
+def _workers(args) -> int:
+    w = args.workers
+    if w is None:
+        return 1
+    if w < 1 or w > 1024:
+        raise CliError(f"--workers: allowed an integer in [1, 1024]. Got: {w}")
+    return w
+
+
+def _fmt_s(s: float) -> str:
+    if not math.isfinite(s):
+        return "unknown"
+    return f"{s:.1f} s" if s < 120 else f"{s / 60:.1f} min"
+
+
+# -- study run --------------------------------------------------------------------------------
+def _study_run(args) -> int:
+    from ..executors import estimate, run_to_archive
+    from ..study import load_many
+
+    if args.scheduler is not None and args.workers is not None and args.scheduler != "local":
+        raise CliError(f"--workers: allowed only without --scheduler ADDRESS (or with --scheduler local). "
+                       f"Got: --workers {args.workers} --scheduler {args.scheduler}")
+    workers = _workers(args)
+    studies, text = load_many(args.spec)
+    n = sum(s.n_cases for s in studies)
+    est = sum(estimate(s) for s in studies) / max(1, workers if args.scheduler is None else workers)
+    for s in studies:
+        kinds = ", ".join(a.kind for a in s.analyses)
+        print(f"study {s.name}: {s.n_cases} cases ({' x '.join(map(str, s.shape))} {s.mode}), {kinds}",
+              file=sys.stderr)
+    print(f"{n} cases in {len(studies)} studies; estimated {_fmt_s(est)}", file=sys.stderr)
+    if args.dry_run:
+        return 0
+    bar = ProgressBar(enabled=not args.quiet)
+    results = run_to_archive(studies, args.output, title=args.title or studies[0].title, definition=text,
+                             workers=workers, scheduler=args.scheduler, progress=bar, resume=not args.no_resume)
+    for r in results:
+        a = r.attrs
+        print(f"{r.name}: {a['n_cases']} cases, {a['computed']} units computed, {a['resumed']} resumed, "
+              f"{a['elapsed']:.2f} s", file=sys.stderr)
+    print(f"wrote {args.output}", file=sys.stderr)
+    return 0
+
+
+# -- archive ----------------------------------------------------------------------------------
+def _archive_list(args) -> int:
+    studies = arc.list_studies(args.archive)
+    if args.json:
+        json.dump(jsonable({"archive": os.fspath(args.archive), **_root(args.archive),
+                            "studies": [s.__dict__ for s in studies]}), sys.stdout, indent=1)
+        sys.stdout.write("\n")
+        return 0
+    root = arc.info(args.archive)
+    print(f"{args.archive}: {root.get('format')} {root.get('format_version')}, {root.get('title', '')!s}")
+    for s in studies:
+        shape = " x ".join(map(str, s.shape))
+        print(f"  {s.name:<28} {s.n_cases:>7} cases  [{', '.join(s.dims)}] ({shape})  {', '.join(s.analyses)}")
+    return 0
+
+
+def _root(path) -> dict:
+    r = arc.info(path)
+    return {k: r[k] for k in ("format", "format_version", "title", "software_version", "created", "modified",
+                              "history") if k in r}
+
+
+def _summary(v: arc.Variable) -> dict:
+    d = v.data
+    out = {"dims": list(v.dims), "shape": list(d.shape), "units": v.units, "dtype": str(d.dtype)}
+    if d.size and d.dtype != np.bool_ and d.dtype.kind in "fciu":
+        x = np.abs(d) if np.iscomplexobj(d) else d.astype(float)
+        fin = x[np.isfinite(x)]
+        out["min"] = float(fin.min()) if fin.size else math.nan
+        out["max"] = float(fin.max()) if fin.size else math.nan
+        if np.iscomplexobj(d):
+            out["note"] = "min/max of the modulus"
+    elif d.dtype == np.bool_:
+        out["true"] = int(np.count_nonzero(d))
+    return out
+
+
+def _archive_show(args) -> int:
+    r = arc.load(args.archive, args.study)
+    if args.json:
+        payload = {"study": r.name, "attrs": r.attrs, "definition": r.definition,
+                   "analyses": {k: {"coords": {n: {"values": c.data, "units": c.units} for n, c in ds.coords.items()},
+                                    "variables": {n: _summary(v) for n, v in ds.data_vars.items()}}
+                                for k, ds in r.analyses.items()}}
+        json.dump(jsonable(payload), sys.stdout, indent=1, allow_nan=False)
+        sys.stdout.write("\n")
+        return 0
+    a = r.attrs
+    print(f"study {r.name}: {a.get('title', '')}")
+    print(f"  {a.get('n_cases')} cases, dims {a.get('dims')}, shape {a.get('shape')}, mode {a.get('mode')}, "
+          f"computed in {a.get('elapsed', math.nan):.2f} s")
+    for kind, ds in r.analyses.items():
+        print(f"  [{kind}]")
+        for n, c in ds.coords.items():
+            vals = c.data
+            rng = f"{vals.min():.6g} .. {vals.max():.6g}" if vals.size and vals.dtype.kind in "fiu" else ""
+            print(f"    coord {n:<22} ({vals.size}) {c.units:<6} {rng}")
+        for n, v in ds.data_vars.items():
+            s = _summary(v)
+            extra = (f"{s['min']:.6g} .. {s['max']:.6g}" if "min" in s else
+                     f"{s.get('true', 0)} true of {v.data.size}" if "true" in s else "")
+            print(f"    {n:<28} {tuple(v.dims)!s:<48} {v.units:<6} {extra}")
+    return 0
+
+
+def _export_rows(ds: arc.Dataset):
+    """Tidy rows: one per element of the largest variables, coordinates as columns."""
+    groups: dict[tuple[str, ...], list[str]] = {}
+    for n, v in ds.data_vars.items():
+        groups.setdefault(v.dims, []).append(n)
+    dims = max(groups, key=len)
+    coords = [ds.coords[d].data for d in dims]
+    grids = np.meshgrid(*coords, indexing="ij") if dims else []
+    cols: dict[str, np.ndarray] = {d: g.ravel() for d, g in zip(dims, grids)}
+    # lower-dimensional variables broadcast along the missing dims
+    for dd, nn in groups.items():
+        if set(dd) <= set(dims):
+            for n in nn:
+                v = ds.data_vars[n]
+                idx = [dims.index(d) for d in dd]
+                arr = np.moveaxis(v.data.reshape(v.data.shape + (1,) * (len(dims) - len(dd))),
+                                  list(range(len(dd))), idx)
+                arr = np.broadcast_to(arr, tuple(len(c) for c in coords))
+                if np.iscomplexobj(arr):
+                    cols[f"{n}_re"], cols[f"{n}_im"] = arr.real.ravel(), arr.imag.ravel()
+                    cols[f"{n}_abs"] = np.abs(arr).ravel()
+                else:
+                    cols[n] = arr.ravel()
+    units = {}
+    for c in cols:
+        base = c[:-3] if c.endswith(("_re", "_im")) else c[:-4] if c.endswith("_abs") and c[:-4] in ds else c
+        units[c] = ds[base].units if base in ds else "1"
+    return cols, units
+
+
+def _archive_export(args) -> int:
+    r = arc.load(args.archive, args.study)
+    kinds = [args.analysis] if args.analysis else list(r.analyses)
+    for k in kinds:
+        if k not in r.analyses:
+            raise CliError(f"--analysis: allowed one of {', '.join(r.analyses)}. Got: {k!r}")
+    out = open(args.output, "w", newline="", encoding="utf-8") if args.output else sys.stdout
+    try:
+        if args.format == "json":
+            payload = {"study": r.name, "definition": r.definition, "attrs": r.attrs, "analyses": {}}
+            for k in kinds:
+                ds = r.analyses[k]
+                entry: dict = {"coords": {}, "variables": {}}
+                for n, c in ds.coords.items():
+                    entry["coords"][n] = {"dims": list(c.dims), "units": c.units, "values": c.data}
+                for n, v in ds.data_vars.items():
+                    if np.iscomplexobj(v.data):
+                        entry["variables"][n] = {"dims": list(v.dims), "units": v.units, "real": v.data.real,
+                                                 "imag": v.data.imag}
+                    else:
+                        entry["variables"][n] = {"dims": list(v.dims), "units": v.units, "values": v.data}
+                payload["analyses"][k] = entry
+            json.dump(jsonable(payload), out, allow_nan=False)
+            out.write("\n")
+        else:
+            w = csv.writer(out)
+            for i, k in enumerate(kinds):
+                cols, units = _export_rows(r.analyses[k])
+                if i:
+                    w.writerow([])
+                w.writerow([f"# study {r.name}; analysis {k}; rows: names, units, values"])
+                w.writerow(list(cols))
+                w.writerow([units[c] for c in cols])
+                n = len(next(iter(cols.values()))) if cols else 0
+                data = [cols[c] for c in cols]
+                for j in range(n):
+                    w.writerow([_csv_num(col[j]) for col in data])
+    finally:
+        if out is not sys.stdout:
+            out.close()
+    return 0
+
+
+def _csv_num(x) -> str:
+    if isinstance(x, (bool, np.bool_)):
+        return "1" if x else "0"
+    if isinstance(x, (np.integer, int)):
+        return str(int(x))
+    return repr(float(x))
+
+
+def _archive_compare(args) -> int:
+    diffs = arc.compare(args.a, args.b, study=args.study, rtol=args.rtol, atol=args.atol)
+    if args.json:
+        json.dump(jsonable({"equal": not diffs, "differences": [d.__dict__ for d in diffs]}), sys.stdout, indent=1)
+        sys.stdout.write("\n")
+    else:
+        for d in diffs:
+            print(f"{d.study}/{d.analysis}/{d.variable}: {d.reason}"
+                  + (f" (max abs {d.max_abs:.3g}, max rel {d.max_rel:.3g})" if d.reason == "values" else ""))
+        print("equal" if not diffs else f"{len(diffs)} differences")
+    return 0 if not diffs else 1
+
+
+# -- reproduce --------------------------------------------------------------------------------
+def _reproduce(args) -> int:
+    from ..reproduce import reproduce
+
+    workers = _workers(args)
+    bar = ProgressBar(enabled=not args.quiet)
+    summary = reproduce(args.output, workers=workers, progress=bar, plots=args.plots, resume=not args.no_resume)
+    if args.json:
+        json.dump(jsonable(summary.as_dict()), sys.stdout, indent=1, allow_nan=False)
+        sys.stdout.write("\n")
+    else:
+        print(summary.table(args.units))
+        print(f"\nwrote {args.output}" + (f" and figures in {args.plots}" if args.plots else ""))
+    return 0
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("study", help="run parameter studies into HDF5 archives")
+    sp = p.add_subparsers(dest="study_command", metavar="ACTION", parser_class=type(p))
+    sp.required = True
+    r = sp.add_parser("run", help="run a study definition (TOML) into an archive")
+    r.add_argument("spec", help="study definition, TOML (see docs/archive.md, docs/examples/)")
+    r.add_argument("-o", "--output", required=True, help="archive to write (HDF5); other studies in it are kept")
+    r.add_argument("--scheduler", help="dask scheduler address (tcp://host:port), or 'local' for a LocalCluster")
+    r.add_argument("--workers", type=int, help="local worker processes (default 1: in this process)")
+    r.add_argument("--title", help="archive title (default: the first study's title)")
+    r.add_argument("--no-resume", action="store_true", help="discard finished work of an interrupted run")
+    r.add_argument("--dry-run", action="store_true", help="validate, print the case count and estimate, stop")
+    r.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    r.set_defaults(func=_study_run)
+
+    p = subparsers.add_parser("archive", help="inspect, export and compare result archives")
+    sp = p.add_subparsers(dest="archive_command", metavar="ACTION", parser_class=type(p))
+    sp.required = True
+    a = sp.add_parser("list", help="list the studies of an archive")
+    a.add_argument("archive")
+    a.add_argument("--json", action="store_true", help="one JSON object (SI)")
+    a.set_defaults(func=_archive_list)
+    a = sp.add_parser("show", help="describe one study: coordinates, variables, units, ranges")
+    a.add_argument("archive")
+    a.add_argument("study")
+    a.add_argument("--json", action="store_true", help="one JSON object (SI)")
+    a.set_defaults(func=_archive_show)
+    a = sp.add_parser("export", help="export one study as CSV (tidy rows) or JSON (arrays)")
+    a.add_argument("archive")
+    a.add_argument("study")
+    a.add_argument("--format", choices=("csv", "json"), required=True)
+    a.add_argument("--analysis", help="only this analysis (default all)")
+    a.add_argument("-o", "--output", help="file to write (default stdout)")
+    a.set_defaults(func=_archive_export)
+    a = sp.add_parser("compare", help="compare two archives (exit 1 when they differ)")
+    a.add_argument("a")
+    a.add_argument("b")
+    a.add_argument("--study", help="only this study")
+    a.add_argument("--rtol", type=float, default=0.0)
+    a.add_argument("--atol", type=float, default=0.0)
+    a.add_argument("--json", action="store_true")
+    a.set_defaults(func=_archive_compare)
+
+    p = subparsers.add_parser("reproduce", help="run the report's whole case set into one archive, with a "
+                                                "summary of the report's numbers beside ours")
+    p.add_argument("-o", "--output", required=True, help="archive to write (HDF5)")
+    p.add_argument("--plots", metavar="DIR", help="also redraw the report's figures as PNG (needs matplotlib)")
+    p.add_argument("--workers", type=int, help="local worker processes (default 1)")
+    p.add_argument("--units", choices=("si", "us"), default="us", help="units of the summary table (default us, "
+                                                                       "the report's)")
+    p.add_argument("--json", action="store_true", help="the summary as one JSON object (SI)")
+    p.add_argument("--no-resume", action="store_true", help="discard finished work of an interrupted run")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=_reproduce)
+
+
+__all__ = ["register", "ProgressBar"]

@@ -1,0 +1,632 @@
+"""Parameter studies: a base case, sweep axes, and the analyses to run on every case.
+
+A :class:`Study` is the one description shared by the TOML files, the Python API, the
+command line (``moored-body study run``) and the TUI.  It is validated completely when it
+is built (every case is constructed, every analysis setting range-checked), so a study
+that starts never fails on its input half-way.
+
+Everything inside a :class:`Study` is SI.  A TOML file may say ``units = "us"`` at the
+top; its numbers are then read in the report's units (ft, lbf, deg, knot, s) and
+converted once, here.  :func:`dumps` always writes SI.
+
+TOML layout (see ``docs/archive.md`` and ``docs/examples/*.toml``)::
+
+    name = "cable_length"            # group name in the archive
+    title = "Pitch against cable length"
+    units = "us"                     # optional, default "si"
+    mode = "grid"                    # "grid" (outer product) or "zip" (axes in lockstep)
+    batch_size = 256                 # cases per work unit (fixed: results do not depend on workers)
+
+    [base]                           # changes to Scheme A (Case.replace field names)
+    depth = 120.0
+
+    [[axes]]
+    name = "cable_length"
+    values = [10.0, 20.0, 50.0]      # or: start = 10.0, stop = 50.0, num = 5 [, spacing = "log"]
+
+    [analyses.rao]
+    wavelength = { start = 100.0, stop = 3000.0, num = 120 }   # or omega = ...
+    cda = [0.2, 1.0, 2.0]
+
+    [analyses.seaway]
+    hs = { start = 1.0, stop = 40.0, num = 40 }
+    cda = [0.2, 2.0]
+
+Several studies can share one file as ``[[study]]`` tables (``moored-body reproduce``
+writes its whole case set that way); :func:`load_many` reads both forms.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import logging
+import math
+import sys
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .body import Case, scheme_a
+from .errors import MooredBodyError, ParameterError, check_range
+from .frequency_domain import CDA_A
+from .units import (
+    ANGLE,
+    DIMENSIONLESS,
+    FORCE,
+    FREQUENCY,
+    INERTIA,
+    LENGTH,
+    SPEED,
+    TIME,
+    Quantity,
+)
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - Python 3.10
+    import tomli as tomllib
+
+log = logging.getLogger(__name__)
+
+#: Case parameters a study may set or sweep, with their quantity (for units) and UDUNITS unit.
+CASE_PARAMETERS: dict[str, Quantity] = {
+    "depth": LENGTH,
+    "cable_length": LENGTH,
+    "submergence": LENGTH,
+    "snap_tension": FORCE,
+    "static_tension": FORCE,
+    "zg": LENGTH,
+    "attachment_offset": LENGTH,
+    "inertia_cg": INERTIA,
+    "drag_coefficient": DIMENSIONLESS,
+    "surge_drag": Quantity("kg/m", "slug/ft", 14.593902937206364 / 0.3048),
+    "heading": ANGLE,
+}
+
+#: Report's band for the seaway RAOs, 0.25 to 1.4 rad/s ("Motion in a seaway").
+OMEGA_BAND_A = (0.25, 1.4)
+MODES = ("grid", "zip")
+MAX_CASES = 10_000_000
+
+
+class StudyError(MooredBodyError, ValueError):
+    """A study definition is invalid (message names the key, the value and what is allowed)."""
+
+
+# -- settings ---------------------------------------------------------------------------
+@dataclass(frozen=True, kw_only=True)
+class SweepAxis:
+    """One sweep axis over a case parameter.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`CASE_PARAMETERS` (a :meth:`Case.replace` field).
+    values : tuple of float
+        SI values (unit of the parameter, e.g. m, N, rad); ``inf`` allowed for depth and cable_length.
+    """
+
+    name: str
+    values: tuple[float, ...]
+
+    def __post_init__(self) -> None:
+        if self.name not in CASE_PARAMETERS:
+            raise StudyError(f"axes.name: allowed one of {', '.join(CASE_PARAMETERS)}. Got: {self.name!r}")
+        vals = tuple(float(v) for v in np.atleast_1d(np.asarray(self.values, dtype=float)))
+        if not vals:
+            raise StudyError(f"axes.{self.name}.values: allowed at least one value. Got: []")
+        if any(math.isnan(v) for v in vals):
+            raise StudyError(f"axes.{self.name}.values: allowed numbers. Got: nan")
+        object.__setattr__(self, "values", vals)
+
+    @property
+    def unit(self) -> str:
+        return CASE_PARAMETERS[self.name].si
+
+
+@dataclass(frozen=True, kw_only=True)
+class NaturalFrequencyAnalysis:
+    """Table 2's natural frequencies and the coupled eigenfrequencies (no settings)."""
+
+    kind: str = field(default="natural_frequencies", init=False)
+
+
+@dataclass(frozen=True, kw_only=True)
+class RAOAnalysis:
+    """Regular-wave RAOs, :func:`moored_body.frequency_domain.rao`.
+
+    Parameters
+    ----------
+    grid : "omega" | "wavelength"
+    values : tuple of float, rad/s or m
+        The frequency or wavelength grid (default 0.1 to 1.4 rad/s, 131 points).
+    cda : tuple of float, m
+        Damping factors ``C_D A`` (an archive dimension; default the report's 1.0 ft).
+    """
+
+    kind: str = field(default="rao", init=False)
+    grid: str = "omega"
+    values: tuple[float, ...] = tuple(np.linspace(0.1, 1.4, 131).tolist())
+    cda: tuple[float, ...] = (CDA_A,)
+
+    def __post_init__(self) -> None:
+        if self.grid not in ("omega", "wavelength"):
+            raise StudyError(f"analyses.rao.grid: allowed 'omega' or 'wavelength'. Got: {self.grid!r}")
+        unit = "rad/s" if self.grid == "omega" else "m"
+        object.__setattr__(self, "values", _positive_tuple(f"analyses.rao.{self.grid}", self.values, unit))
+        object.__setattr__(self, "cda", _positive_tuple("analyses.rao.cda", self.cda, "m", zero=True))
+
+
+@dataclass(frozen=True, kw_only=True)
+class SeawayAnalysis:
+    """Irregular-sea statistics, :func:`moored_body.seaway.significant` (Eqs. 12-13).
+
+    Parameters
+    ----------
+    hs : tuple of float, m
+        Significant wave heights.
+    cda : tuple of float, m
+        Damping factors (the report's envelope 0.2 and 2.0 ft); ignored for damping="stochastic".
+    damping : "equivalent" | "stochastic"
+    omega : tuple of float or None, rad/s
+        RAO grid; None uses the seaway module's default (the report's 0.25..1.4 rad/s).
+    duration : float, s
+        Exposure for the most probable maxima.
+    """
+
+    kind: str = field(default="seaway", init=False)
+    hs: tuple[float, ...] = tuple((np.arange(1, 41) * LENGTH.factor).tolist())
+    cda: tuple[float, ...] = (0.2 * LENGTH.factor, 2.0 * LENGTH.factor)
+    damping: str = "equivalent"
+    omega: tuple[float, ...] | None = None
+    duration: float = 3 * 3600.0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "hs", _positive_tuple("analyses.seaway.hs", self.hs, "m"))
+        object.__setattr__(self, "cda", _positive_tuple("analyses.seaway.cda", self.cda, "m", zero=True))
+        if self.damping not in ("equivalent", "stochastic"):
+            raise StudyError(f"analyses.seaway.damping: allowed 'equivalent' or 'stochastic'. Got: {self.damping!r}")
+        if self.omega is not None:
+            object.__setattr__(self, "omega", _positive_tuple("analyses.seaway.omega", self.omega, "rad/s"))
+        _range("analyses.seaway.duration", self.duration, 0.0, None, "s", lo_open=True)
+
+
+@dataclass(frozen=True, kw_only=True)
+class TimeDomainAnalysis:
+    """Time-domain runs, :func:`moored_body.time_domain.simulate` (one run per case).
+
+    Parameters
+    ----------
+    waves : dict
+        :class:`~moored_body.time_domain.WaveField` keywords (SI).
+    settings : dict
+        :class:`~moored_body.time_domain.TimeDomainSettings` keywords (SI).
+    duration, dt : float, s
+    record_every : int
+    current_speed : float, m/s
+    current_direction : float, rad
+    """
+
+    kind: str = field(default="time_domain", init=False)
+    waves: Mapping[str, Any] = field(default_factory=dict)
+    settings: Mapping[str, Any] = field(default_factory=dict)
+    duration: float = 600.0
+    dt: float = 0.05
+    record_every: int = 10
+    current_speed: float = 0.0
+    current_direction: float = 0.0
+
+    def __post_init__(self) -> None:
+        _range("analyses.time_domain.duration", self.duration, 0.0, 1e7, "s", lo_open=True)
+        _range("analyses.time_domain.dt", self.dt, 0.0, self.duration, "s", lo_open=True)
+        if not (isinstance(self.record_every, int) and self.record_every >= 1):
+            raise StudyError(f"analyses.time_domain.record_every: allowed an integer >= 1. Got: {self.record_every!r}")
+        _range("analyses.time_domain.current_speed", self.current_speed, 0.0, 50.0, "m/s")
+        _range("analyses.time_domain.current_direction", self.current_direction, -2 * math.pi, 2 * math.pi, "rad")
+        object.__setattr__(self, "waves", dict(self.waves))
+        object.__setattr__(self, "settings", dict(self.settings))
+
+    def build(self):
+        """The :class:`WaveField` and :class:`TimeDomainSettings` (validates them)."""
+        from . import time_domain as td  # optional until the time-domain module lands
+
+        try:
+            return td.WaveField(**self.waves), td.TimeDomainSettings(**self.settings)
+        except TypeError as exc:
+            raise StudyError(f"analyses.time_domain: {exc}") from None
+
+
+@dataclass(frozen=True, kw_only=True)
+class CurrentAnalysis:
+    """Steady-current results: static equilibria and cable deflection/tension against speed
+    (Figures 34-36, :mod:`moored_body.current`), and the critical speeds (:mod:`moored_body.stability`).
+
+    Parameters
+    ----------
+    speeds : tuple of float, m/s
+        Current speeds for the cable deflection and tension.
+    """
+
+    kind: str = field(default="current", init=False)
+    speeds: tuple[float, ...] = tuple((np.linspace(0.0, 3.0, 31) * SPEED.factor).tolist())
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "speeds", _positive_tuple("analyses.current.speeds", self.speeds, "m/s", zero=True))
+
+
+ANALYSES = {
+    "natural_frequencies": NaturalFrequencyAnalysis,
+    "rao": RAOAnalysis,
+    "seaway": SeawayAnalysis,
+    "time_domain": TimeDomainAnalysis,
+    "current": CurrentAnalysis,
+}
+Analysis = NaturalFrequencyAnalysis | RAOAnalysis | SeawayAnalysis | TimeDomainAnalysis | CurrentAnalysis
+
+# units of the analysis keys in a TOML file (for units = "us")
+_ANALYSIS_QUANTITIES = {
+    ("rao", "omega"): FREQUENCY, ("rao", "wavelength"): LENGTH, ("rao", "cda"): LENGTH,
+    ("seaway", "hs"): LENGTH, ("seaway", "cda"): LENGTH, ("seaway", "omega"): FREQUENCY,
+    ("seaway", "duration"): TIME,
+    ("time_domain", "duration"): TIME, ("time_domain", "dt"): TIME,
+    ("time_domain", "current_speed"): SPEED, ("time_domain", "current_direction"): ANGLE,
+    ("current", "speeds"): SPEED,
+}
+_WAVE_QUANTITIES = {"amplitude": LENGTH, "omega": FREQUENCY, "hs": LENGTH, "omega_min": FREQUENCY,
+                    "omega_max": FREQUENCY}
+_SETTINGS_QUANTITIES = {"cda": LENGTH, "axial_stiffness": FORCE, "ramp_time": TIME}
+
+
+@dataclass(frozen=True, kw_only=True)
+class Study:
+    """A parameter study.
+
+    Parameters
+    ----------
+    name : str
+        Identifier, the study's group name in an archive (letters, digits, ``_ - .``).
+    title : str
+    base : dict
+        Changes to the report's Scheme A (:func:`moored_body.body.scheme_a` keywords, SI).
+    axes : tuple of SweepAxis
+    mode : "grid" | "zip"
+        Outer product of the axes, or the axes in lockstep (equal lengths).
+    analyses : tuple of analysis settings
+        At most one of each kind.
+    batch_size : int
+        Cases per work unit.  Batches depend on the study only, never on the executor.
+    """
+
+    name: str = "study"
+    title: str = ""
+    base: Mapping[str, float] = field(default_factory=dict)
+    axes: tuple[SweepAxis, ...] = ()
+    mode: str = "grid"
+    analyses: tuple[Analysis, ...] = field(default_factory=lambda: (NaturalFrequencyAnalysis(), RAOAnalysis()))
+    batch_size: int = 256
+
+    def __post_init__(self) -> None:
+        if not (isinstance(self.name, str) and self.name and all(c.isalnum() or c in "_-." for c in self.name)
+                and not self.name.startswith(".")):
+            raise StudyError(f"name: allowed letters, digits, '_', '-', '.'. Got: {self.name!r}")
+        base = dict(self.base)
+        for k, v in base.items():
+            if k not in CASE_PARAMETERS:
+                raise StudyError(f"base.{k}: allowed keys {', '.join(CASE_PARAMETERS)}. Got: {k!r}")
+            base[k] = float(v)
+        object.__setattr__(self, "base", base)
+        object.__setattr__(self, "axes", tuple(self.axes))
+        object.__setattr__(self, "analyses", tuple(self.analyses))
+        if self.mode not in MODES:
+            raise StudyError(f"mode: allowed 'grid' or 'zip'. Got: {self.mode!r}")
+        names = [a.name for a in self.axes]
+        if len(set(names)) != len(names):
+            raise StudyError(f"axes: allowed each parameter once. Got: {names}")
+        if self.mode == "zip" and len({len(a.values) for a in self.axes}) > 1:
+            raise StudyError("axes: allowed equal lengths in mode 'zip'. Got: "
+                             + ", ".join(f"{a.name} ({len(a.values)})" for a in self.axes))
+        kinds = [a.kind for a in self.analyses]
+        if len(set(kinds)) != len(kinds):
+            raise StudyError(f"analyses: allowed each kind once. Got: {kinds}")
+        if not kinds:
+            raise StudyError(f"analyses: allowed at least one of {', '.join(ANALYSES)}. Got: none")
+        if not (isinstance(self.batch_size, int) and 1 <= self.batch_size <= 1_000_000):
+            raise StudyError(f"batch_size: allowed an integer in [1, 1000000]. Got: {self.batch_size!r}")
+        if self.n_cases > MAX_CASES:
+            raise StudyError(f"axes: allowed at most {MAX_CASES} cases. Got: {self.n_cases}")
+        self.cases()  # build (and so validate) every case now; cached
+
+    # -- shape ------------------------------------------------------------------------
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """Shape of the case array: one dimension per axis (grid), one ``case`` dimension (zip)."""
+        if not self.axes:
+            return (1,)
+        if self.mode == "zip":
+            return (len(self.axes[0].values),)
+        return tuple(len(a.values) for a in self.axes)
+
+    @property
+    def dims(self) -> tuple[str, ...]:
+        """Names of the case dimensions (axis names, or ``("case",)``)."""
+        if self.mode == "grid" and self.axes:
+            return tuple(a.name for a in self.axes)
+        return ("case",)
+
+    @property
+    def n_cases(self) -> int:
+        return int(np.prod(self.shape))
+
+    def analysis(self, kind: str):
+        """The settings of analysis ``kind`` or None."""
+        return next((a for a in self.analyses if a.kind == kind), None)
+
+    def case_parameters(self) -> dict[str, np.ndarray]:
+        """Value of each swept parameter for every case, flat arrays (n_cases,) in SI."""
+        if not self.axes:
+            return {}
+        if self.mode == "zip":
+            return {a.name: np.asarray(a.values) for a in self.axes}
+        grids = np.meshgrid(*[np.asarray(a.values) for a in self.axes], indexing="ij")
+        return {a.name: g.ravel() for a, g in zip(self.axes, grids)}
+
+    def __getstate__(self) -> dict:
+        # the case cache is rebuilt where needed (workers build only their batch)
+        return {k: v for k, v in self.__dict__.items() if k != "_cases"}
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+
+    def cases(self, start: int = 0, stop: int | None = None) -> list[Case]:
+        """The cases ``start:stop``, flat in C order of :attr:`shape` (all of them by default).
+
+        The full list is built (and so validated) when the study is created and cached.
+        """
+        cached = self.__dict__.get("_cases")
+        stop = self.n_cases if stop is None else stop
+        if cached is not None:
+            return cached[start:stop]
+        pars = self.case_parameters()
+        try:
+            base = _build_case(self.base, scheme_a())
+        except ParameterError as exc:
+            raise StudyError(f"base.{exc.name}: {_tail(exc)}") from None
+        out = []
+        for i in range(start, stop):
+            point = {k: float(v[i]) for k, v in pars.items()}
+            try:
+                out.append(_build_case({**self.base, **point}, scheme_a()) if point else base)
+            except ParameterError as exc:
+                where = ", ".join(f"{k}={_fmt(v)}" for k, v in point.items())
+                raise StudyError(f"case {i} ({where}): {exc.name}: {_tail(exc)}") from None
+        if start == 0 and stop == self.n_cases:
+            object.__setattr__(self, "_cases", out)
+        return out
+
+    def batches(self) -> list[tuple[int, int]]:
+        """Deterministic ``(start, stop)`` case ranges of the work units."""
+        n, b = self.n_cases, self.batch_size
+        return [(i, min(n, i + b)) for i in range(0, n, b)]
+
+    def replace(self, **changes) -> Study:
+        return dataclasses.replace(self, **changes)
+
+
+def _tail(exc: ParameterError) -> str:
+    u = f" {exc.unit}" if exc.unit and exc.unit != "1" else ""
+    return f"allowed {exc.allowed}{u}. Got: {exc.value!r}{u}"
+
+
+def _fmt(v: float) -> str:
+    return "inf" if math.isinf(v) else f"{v:.6g}"
+
+
+def _build_case(changes: Mapping[str, float], start: Case) -> Case:
+    ch = dict(changes)
+    if math.isinf(ch.get("cable_length", 0.0)) and "depth" not in ch:
+        ch["depth"] = math.inf
+    if "submergence" in ch and not math.isinf(ch.get("depth", start.mooring.depth)):
+        ch.pop("submergence")  # derived from depth - cable_length for finite depth
+    return scheme_a(**ch)
+
+
+def _range(name, value, lo, hi, unit, **kw) -> float:
+    try:
+        return check_range(name, value, lo, hi, unit, **kw)
+    except ParameterError as exc:
+        raise StudyError(str(exc)) from None
+
+
+def _positive_tuple(name: str, values, unit: str, *, zero: bool = False) -> tuple[float, ...]:
+    try:
+        arr = np.atleast_1d(np.asarray(values, dtype=float))
+    except (TypeError, ValueError):
+        raise StudyError(f"{name}: allowed a list of numbers. Got: {values!r}") from None
+    if arr.ndim != 1 or arr.size == 0:
+        raise StudyError(f"{name}: allowed a non-empty list of numbers. Got: {values!r}")
+    bad = ~np.isfinite(arr) | ((arr < 0) if zero else (arr <= 0))
+    if bad.any():
+        lo = "[0" if zero else "(0"
+        raise StudyError(f"{name}: allowed {lo}, inf) {unit}. Got: {float(arr[bad][0])!r} {unit}")
+    return tuple(arr.tolist())
+
+
+# -- TOML ---------------------------------------------------------------------------------
+def _values(name: str, spec, q: Quantity, system: str) -> list[float]:
+    """A list, a number, or ``{start, stop, num[, spacing]}`` in the file's units -> SI list."""
+    if isinstance(spec, Mapping):
+        unknown = set(spec) - {"start", "stop", "num", "spacing", "values"}
+        if unknown:
+            raise StudyError(f"{name}: allowed keys start, stop, num, spacing or values. Got: {sorted(unknown)}")
+        if "values" in spec:
+            return _values(name, spec["values"], q, system)
+        try:
+            start, stop, num = float(spec["start"]), float(spec["stop"]), spec["num"]
+        except KeyError as exc:
+            raise StudyError(f"{name}: allowed a list or {{start, stop, num}}. Got: missing {exc.args[0]}") from None
+        if not (isinstance(num, int) and 1 <= num <= MAX_CASES):
+            raise StudyError(f"{name}.num: allowed an integer in [1, {MAX_CASES}]. Got: {num!r}")
+        spacing = spec.get("spacing", "linear")
+        if spacing == "linear":
+            arr = np.linspace(start, stop, num)
+        elif spacing == "log":
+            if not (start > 0 and stop > 0):
+                raise StudyError(f"{name}: allowed start, stop > 0 with spacing 'log'. Got: {start}, {stop}")
+            arr = np.geomspace(start, stop, num)
+        else:
+            raise StudyError(f"{name}.spacing: allowed 'linear' or 'log'. Got: {spacing!r}")
+    else:
+        items = spec if isinstance(spec, list) else [spec]
+        try:
+            arr = np.array([float(v) for v in items])
+        except (TypeError, ValueError):
+            raise StudyError(f"{name}: allowed numbers. Got: {spec!r}") from None
+    return [float(v) for v in q.to_si(arr, system)]
+
+
+def from_dict(data: Mapping[str, Any], *, units: str | None = None) -> Study:
+    """Build a :class:`Study` from parsed TOML (numbers in ``units``, default the file's ``units``)."""
+    d = dict(data)
+    system = units or d.pop("units", "si")
+    d.pop("units", None)
+    if system not in ("si", "us"):
+        raise StudyError(f"units: allowed 'si' or 'us'. Got: {system!r}")
+    known = {"name", "title", "base", "axes", "mode", "analyses", "batch_size"}
+    unknown = set(d) - known
+    if unknown:
+        raise StudyError(f"{sorted(unknown)[0]}: allowed top-level keys {', '.join(sorted(known | {'units'}))}. "
+                         f"Got: {sorted(unknown)[0]!r}")
+    base = {}
+    for k, v in dict(d.get("base", {})).items():
+        if k not in CASE_PARAMETERS:
+            raise StudyError(f"base.{k}: allowed keys {', '.join(CASE_PARAMETERS)}. Got: {k!r}")
+        base[k] = _values(f"base.{k}", v, CASE_PARAMETERS[k], system)[0]
+    axes = []
+    for i, ax in enumerate(d.get("axes", [])):
+        if not isinstance(ax, Mapping) or "name" not in ax:
+            raise StudyError(f"axes[{i}]: allowed a table with 'name' and 'values' (or start/stop/num). Got: {ax!r}")
+        nm = ax["name"]
+        if nm not in CASE_PARAMETERS:
+            raise StudyError(f"axes[{i}].name: allowed one of {', '.join(CASE_PARAMETERS)}. Got: {nm!r}")
+        spec = ax["values"] if "values" in ax else {k: v for k, v in ax.items() if k != "name"}
+        axes.append(SweepAxis(name=nm, values=tuple(_values(f"axes.{nm}", spec, CASE_PARAMETERS[nm], system))))
+    analyses = []
+    for kind, settings in dict(d.get("analyses", {"natural_frequencies": {}, "rao": {}})).items():
+        if kind not in ANALYSES:
+            raise StudyError(f"analyses.{kind}: allowed {', '.join(ANALYSES)}. Got: {kind!r}")
+        analyses.append(_analysis_from_dict(kind, dict(settings or {}), system))
+    kw = {k: d[k] for k in ("name", "title", "mode", "batch_size") if k in d}
+    return Study(base=base, axes=tuple(axes), analyses=tuple(analyses), **kw)
+
+
+def _analysis_from_dict(kind: str, s: dict, system: str):
+    cls = ANALYSES[kind]
+    allowed = {f.name for f in dataclasses.fields(cls) if f.init}
+    if kind == "rao":
+        allowed = (allowed - {"grid", "values"}) | {"omega", "wavelength"}
+    unknown = set(s) - allowed
+    if unknown:
+        raise StudyError(f"analyses.{kind}.{sorted(unknown)[0]}: allowed keys {', '.join(sorted(allowed))}. "
+                         f"Got: {sorted(unknown)[0]!r}")
+    out: dict[str, Any] = {}
+    for k, v in s.items():
+        q = _ANALYSIS_QUANTITIES.get((kind, k))
+        if k in ("waves", "settings"):
+            qs = _WAVE_QUANTITIES if k == "waves" else _SETTINGS_QUANTITIES
+            out[k] = {kk: (qs[kk].to_si(float(vv), system) if kk in qs else vv) for kk, vv in dict(v).items()}
+        elif q is None:
+            out[k] = v
+        elif isinstance(v, (list, Mapping)) or k in ("hs", "cda", "speeds", "omega", "wavelength"):
+            out[k] = tuple(_values(f"analyses.{kind}.{k}", v, q, system))
+        else:
+            out[k] = _values(f"analyses.{kind}.{k}", v, q, system)[0]
+    if kind == "rao":
+        if "omega" in out and "wavelength" in out:
+            raise StudyError("analyses.rao: allowed one of omega or wavelength. Got: both")
+        for g in ("omega", "wavelength"):
+            if g in out:
+                out["grid"], out["values"] = g, out.pop(g)
+    try:
+        return cls(**out)
+    except TypeError as exc:
+        raise StudyError(f"analyses.{kind}: {exc}") from None
+
+
+def to_dict(study: Study) -> dict[str, Any]:
+    """The TOML-ready dictionary of a study (SI, ``units = "si"``; inf as the float inf)."""
+    analyses: dict[str, Any] = {}
+    for a in study.analyses:
+        s = {f.name: getattr(a, f.name) for f in dataclasses.fields(a) if f.init}
+        if a.kind == "rao":
+            s = {a.grid: list(a.values), "cda": list(a.cda)}
+        s = {k: (list(v) if isinstance(v, tuple) else dict(v) if isinstance(v, Mapping) else v)
+             for k, v in s.items() if v is not None}
+        analyses[a.kind] = s
+    return {
+        "name": study.name, "title": study.title, "units": "si", "mode": study.mode,
+        "batch_size": study.batch_size, "base": dict(study.base),
+        "axes": [{"name": a.name, "values": list(a.values)} for a in study.axes],
+        "analyses": analyses,
+    }
+
+
+def dumps(study: Study | Sequence[Study]) -> str:
+    """TOML text of one study, or of several as ``[[study]]`` tables (SI)."""
+    import tomli_w
+
+    if isinstance(study, Study):
+        return tomli_w.dumps(to_dict(study))
+    return tomli_w.dumps({"study": [to_dict(s) for s in study]})
+
+
+def loads_many(text: str) -> list[Study]:
+    """Studies from TOML text (one study, or ``[[study]]`` tables; a top-level ``units`` applies to all)."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise StudyError(f"study file: allowed valid TOML. Got: {exc}") from None
+    if "study" in data:
+        system = data.get("units")
+        extra = set(data) - {"study", "units", "title"}
+        if extra:
+            raise StudyError(f"{sorted(extra)[0]}: allowed 'study', 'units', 'title' beside [[study]]. "
+                             f"Got: {sorted(extra)[0]!r}")
+        studies = [from_dict(s, units=s.get("units", system)) for s in data["study"]]
+    else:
+        studies = [from_dict(data)]
+    names = [s.name for s in studies]
+    if len(set(names)) != len(names):
+        raise StudyError(f"study.name: allowed distinct names. Got: {names}")
+    return studies
+
+
+def loads(text: str) -> Study:
+    """One study from TOML text."""
+    studies = loads_many(text)
+    if len(studies) != 1:
+        raise StudyError(f"study file: allowed exactly one study here. Got: {len(studies)}")
+    return studies[0]
+
+
+def load_many(path) -> tuple[list[Study], str]:
+    """Studies of a TOML file and its verbatim text."""
+    try:
+        with open(path, encoding="utf-8") as fh:
+            text = fh.read()
+    except OSError as exc:
+        raise StudyError(f"study file: allowed a readable file. Got: {path!s} ({exc.strerror})") from None
+    return loads_many(text), text
+
+
+def load(path) -> Study:
+    studies, _ = load_many(path)
+    if len(studies) != 1:
+        raise StudyError(f"study file: allowed exactly one study. Got: {len(studies)} in {path!s}")
+    return studies[0]
+
+
+__all__ = ["Study", "SweepAxis", "NaturalFrequencyAnalysis", "RAOAnalysis", "SeawayAnalysis",
+           "TimeDomainAnalysis", "CurrentAnalysis", "StudyError", "CASE_PARAMETERS", "ANALYSES",
+           "from_dict", "to_dict", "dumps", "loads", "loads_many", "load", "load_many"]
