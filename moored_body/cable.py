@@ -1,0 +1,80 @@
+"""Unilateral elastic mooring cable for the time-domain model (``cable="elastic"``).
+
+A massless straight cable (the report: "a single cable of negligible mass", no
+hydrodynamic force on it) from the anchor on the bottom, below O at rest, to the keel
+attachment ``R0`` below the axis.  Its tension is ``T = EA (l - l0)/l0`` when stretched and
+0 when slack; the unstretched length ``l0 = h_B / (1 + T_s/EA)`` makes the rest tension the
+static tension ``T_s`` of Eq. (1).
+
+Kinematics: the attachment is on the body z axis, so yaw does not move it and, with roll
+excluded, it sits at ``(x1 - R0 sin xi5, x2, x3 - R0 cos xi5)`` relative to O at rest.
+The linearisation about rest reproduces the report's cable terms exactly (Eqs. 5-8):
+surge and sway stiffness ``T_s/h_B``, surge-pitch coupling ``-T_s R0/h_B``, pitch
+``T_s R0 (1 + R0/h_B)``, plus the axial stiffness ``EA/l0`` in heave, which is what the
+report's restrained heave is the limit of.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .errors import ParameterError
+
+
+class ElasticCable:
+    """Elastic cable of axial stiffness ``ea`` (N) between anchor and keel.
+
+    Parameters
+    ----------
+    r0 : float, m
+        Body radius (attachment below the axis).
+    cable_length : float, m
+        ``h_B`` at the static tension.
+    ea : float, N
+        Axial stiffness ``EA``.
+    static_tension : float, N
+    """
+
+    def __init__(self, r0: float, cable_length: float, ea: float, static_tension: float) -> None:
+        if not math.isfinite(cable_length):
+            raise ParameterError("cable_length", cable_length, "finite for cable='elastic'", "m")
+        self.r0, self.hb, self.ea, self.ts = float(r0), float(cable_length), float(ea), float(static_tension)
+        self.l0 = self.hb / (1.0 + self.ts / self.ea)  # unstretched length, m
+        self.k_axial = self.ea / self.l0  # N/m
+
+    def stiffness(self) -> np.ndarray:
+        """Linearised cable stiffness at rest, 5 x 5 (surge, sway, heave, pitch, yaw), SI."""
+        ts, r0, hb = self.ts, self.r0, self.hb
+        k = np.zeros((5, 5))
+        k[0, 0] = k[1, 1] = ts / hb  # Eqs. (5), (7)
+        k[0, 3] = k[3, 0] = -ts * r0 / hb  # Eqs. (5)-(6)
+        k[3, 3] = ts * r0 * (1.0 + r0 / hb)  # Eq. (6), cable part
+        k[2, 2] = self.k_axial
+        return k
+
+    def vector(self, q: np.ndarray) -> np.ndarray:
+        """Anchor-to-attachment vector (m) for displacements ``q`` (5,)."""
+        s5, c5 = math.sin(q[3]), math.cos(q[3])
+        return np.array([q[0] - self.r0 * s5, q[1], self.hb + q[2] + self.r0 * (1.0 - c5)])
+
+    def stretch(self, q: np.ndarray) -> float:
+        """``l - l0`` (m): positive when the cable is taut."""
+        r = self.vector(q)
+        return math.sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]) - self.l0
+
+    def force(self, q: np.ndarray) -> tuple[np.ndarray, float, np.ndarray]:
+        """Generalised cable force at O (N, N m), tension (N) and the cable vector (m)."""
+        r = self.vector(q)
+        length = math.sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2])
+        t = self.ea * (length - self.l0) / self.l0
+        if t <= 0.0:
+            return np.zeros(5), 0.0, r
+        f = -t * r / length
+        ax, az = -self.r0 * math.sin(q[3]), -self.r0 * math.cos(q[3])  # arm from O
+        return np.array([f[0], f[1], f[2], az * f[0] - ax * f[2], ax * f[1]]), t, r
+
+    def angle(self, r: np.ndarray) -> float:
+        """Cable angle from the vertical (rad)."""
+        return math.atan2(math.hypot(r[0], r[1]), r[2])

@@ -1,0 +1,77 @@
+"""Exponential integrator for ``y' = L y + Re(sum_k b_k c_k e^{-i omega_k t}) + N(y, t)``.
+
+The linear part ``L`` and every harmonic forcing component are integrated exactly over a
+step ``h``; the remaining force ``N`` by the second-order exponential Runge-Kutta scheme
+ETD2RK of Cox & Matthews (J. Comput. Phys. 176, 2002, Eqs. 20-22):
+
+    a  = E y + P1 N(y, t) + harmonic part
+    y1 = a + (P2 / h) (N(a, t + h) - N(y, t))
+
+with ``E = exp(L h)``, ``P1 = h phi1(L h)`` and ``P2 = h^2 phi2(L h)``, all from one Van Loan
+block exponential (Van Loan, IEEE TAC 23, 1978): the top row of
+``exp([[L, I, 0], [0, 0, I], [0, 0, 0]] h)`` is ``[E, P1, P2]``.  The harmonic part uses
+``W_k = integral_0^h exp(L (h - s)) b_k exp(-i omega_k s) ds``, the top-right block of
+``exp([[L, b_k], [0, -i omega_k]] h)`` (batched over the components).  Both are exact
+for any ``L`` (defective or singular included: the yaw has no restoring), so the step
+size is limited by the explicit force only; a stiff elastic cable in ``L`` costs nothing.
+"""
+
+from __future__ import annotations
+
+from collections import OrderedDict
+
+import numpy as np
+from scipy.linalg import expm
+
+#: Sub-step sizes whose matrices are kept (an FMU uses one or two).
+CACHE_SIZE = 8
+
+
+class ExponentialIntegrator:
+    """Cached step matrices of one linear system.
+
+    Parameters
+    ----------
+    lin : (n, n) array, 1/s
+        State matrix ``L``.
+    b : (n, K) complex array
+        Forcing vectors per unit complex amplitude of each harmonic component.
+    omega : (K,) array, rad/s
+    """
+
+    def __init__(self, lin: np.ndarray, b: np.ndarray, omega: np.ndarray) -> None:
+        self.lin = np.asarray(lin, dtype=float)
+        self.b = np.asarray(b, dtype=complex)
+        self.omega = np.asarray(omega, dtype=float)
+        self._cache: OrderedDict = OrderedDict()
+
+    def phi(self, h: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``E, P1, P2 / h`` for step ``h`` (s), uncached."""
+        n = self.lin.shape[0]
+        z = np.zeros((3 * n, 3 * n))
+        z[:n, :n] = self.lin * h
+        z[:n, n:2 * n] = np.eye(n) * h
+        z[n:2 * n, 2 * n:] = np.eye(n) * h
+        ez = expm(z)
+        return ez[:n, :n].copy(), ez[:n, n:2 * n].copy(), ez[:n, 2 * n:] / h
+
+    def harmonic(self, h: float) -> np.ndarray:
+        """``W`` of shape (n, K), complex, for step ``h`` (s)."""
+        n, k = self.b.shape
+        if k == 0:
+            return np.zeros((n, 0), complex)
+        z = np.zeros((k, n + 1, n + 1), complex)
+        z[:, :n, :n] = self.lin * h
+        z[:, :n, n] = self.b.T * h
+        z[:, n, n] = -1j * self.omega * h
+        return np.ascontiguousarray(expm(z)[:, :n, n].T)
+
+    def matrices(self, h: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Cached ``E, P1, P2 / h, W`` for step ``h`` (s)."""
+        m = self._cache.get(h)
+        if m is None:
+            m = (*self.phi(h), self.harmonic(h))
+            self._cache[h] = m
+            if len(self._cache) > CACHE_SIZE:
+                self._cache.popitem(last=False)
+        return m

@@ -1,0 +1,646 @@
+"""Time-domain model of the moored body: a stepping simulator shared by the FMU, studies and TUI.
+
+Equations.  The five degrees of freedom surge, sway, heave, pitch, yaw (roll excluded, as in
+the report) obey, about O,
+
+    (M + A) q'' + B q' + C q = F_w(t) + F_nl(q, q', t)
+
+with the rigid-body mass ``M`` and the constant strip added inertia ``A`` (B1-a..g, B2),
+the restoring ``C`` of Eqs. (5)-(8), the wave excitation ``F_w`` superposed from the
+frequency-domain exciting forces (A14) of every wave component, and the explicit forces
+``F_nl`` (quadratic drag, cable nonlinearity, current, external input).
+
+* ``taut`` cable (the report): heave is restrained, the active degrees of freedom are
+  surge, sway, pitch, yaw, and the cable tension follows from the vertical balance,
+  Eq. (10) generalised to any vertical force: ``T = T_s + F_3(t) - M_3j q''_j - F_3^drag``.
+  The cable goes slack when ``T <= 0``: flagged and counted, the motion is not changed
+  (the report's model does not apply there).
+* ``elastic`` cable (:mod:`moored_body.cable`): heave is free and the unilateral elastic
+  cable of axial stiffness ``EA`` carries the load; slack and snatch are simulated.
+
+Damping.  ``linear`` uses the frequency-domain equivalent coefficients ``B_ij`` (B3) of the
+converged RAO (``frequency_domain.rao``) at the wave frequency (regular waves) or at the
+spectral peak (irregular sea), so a regular-wave steady state reproduces the RAO.
+``quadratic`` integrates the strip-wise cross-flow drag ``1/2 rho C_D 2R |v| v`` of each
+section (:mod:`moored_body.drag`).
+
+Integrator (exponential, "ETD2RK").  The linear part ``y' = L y`` is integrated exactly
+with ``exp(L h)``; every wave component is integrated exactly too, with
+``W_k = integral_0^h exp(L (h-s)) b_k exp(-i omega_k s) ds`` from a Van Loan block
+exponential (so the regular-wave steady state has no time-step error at all); the explicit
+forces use the second-order exponential Runge-Kutta scheme of Cox & Matthews (2002),
+``y1 = e^{Lh} y + h phi1 N0 + h phi2 (N1 - N0)``.  A communication step ``dt`` is split
+into ``ceil(dt / max_step)`` equal sub-steps; the matrices are cached per sub-step size.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .body import Case
+from .cable import ElasticCable
+from .errors import MooredBodyError, ParameterError, check_range
+from .frequency_domain import ANGLE_LIMIT, CDA_A, rao
+from .hydrodynamics import EQ_LIN, coefficients, excitation
+from .integrator import ExponentialIntegrator
+from .units import FT, RHO_SEA, G
+from .waves import depth_factors, pm_b0, pm_spectrum, wavenumber
+
+log = logging.getLogger(__name__)
+
+#: Default axial stiffness EA of the elastic cable (N): a 1/4 in steel wire rope,
+#: E ~ 100 GPa on a metallic area ~ 3e-5 m^2 (order of magnitude; a user parameter).
+EA_DEFAULT = 3.0e6
+#: Default smooth start of the wave excitation (s), about 1.5 pitch resonance periods.
+RAMP_DEFAULT = 30.0
+#: Default largest internal sub-step (s).
+MAX_STEP_DEFAULT = 0.05
+
+DAMPINGS = ("linear", "quadratic")
+CABLES = ("taut", "elastic")
+KINDS = ("none", "regular", "irregular")
+STATE_VERSION = 1.0
+
+OUTPUT_KEYS = ("surge", "sway", "heave", "pitch", "yaw", "surge_velocity", "sway_velocity",
+               "heave_velocity", "pitch_rate", "yaw_rate", "tension", "tension_oscillatory",
+               "cable_angle", "slack", "slack_count", "snap_count", "overload_count",
+               "wave_elevation", "tension_limit", "angle_limit")
+
+
+class SimulationError(MooredBodyError, RuntimeError):
+    """A time step failed (non-finite state, impossible input)."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class WaveField:
+    """What drives the body; the heading comes from ``Case.heading``.
+
+    Parameters
+    ----------
+    kind : "none" | "regular" | "irregular"
+    amplitude : float, m
+        Regular wave amplitude ``A``.
+    omega : float, rad/s
+        Regular wave frequency.
+    hs : float, m
+        Significant wave height ``h_1/3`` of the Pierson-Moskowitz sea, Eq. (13).
+    n_components : int
+        Number of components of the irregular sea.
+    seed : int
+        Seed of the random phases (and of the frequency jitter).
+    omega_min, omega_max : float, rad/s
+        Band of the irregular sea.
+
+    The irregular sea is a sum of ``n`` components in ``n`` equal bands of width
+    ``d omega``; each frequency is drawn uniformly inside its band (so the frequencies are
+    incommensurate and the record does not repeat: a grid of equal spacing would repeat
+    after ``2 pi / d omega``, 8.4 min for 200 components over 0.2-1.6 rad/s), and each
+    amplitude is ``sqrt(2 S(omega_k) d omega)`` so the variance of the band is kept.
+    """
+
+    kind: str = "regular"
+    amplitude: float = 1.0 * FT
+    omega: float = 0.40
+    hs: float = 10.0 * FT
+    n_components: int = 200
+    seed: int = 1
+    omega_min: float = 0.2
+    omega_max: float = 1.6
+
+    def __post_init__(self) -> None:
+        if self.kind not in KINDS:
+            raise ParameterError("kind", self.kind, "one of " + ", ".join(KINDS))
+        check_range("amplitude", self.amplitude, 0.0, None, "m")
+        check_range("omega", self.omega, 0.0, None, "rad/s", lo_open=True)
+        check_range("hs", self.hs, 0.0, None, "m", lo_open=True)
+        if not isinstance(self.n_components, (int, np.integer)) or not 1 <= self.n_components <= 5000:
+            raise ParameterError("n_components", self.n_components, "an integer in [1, 5000]")
+        check_range("omega_min", self.omega_min, 0.0, None, "rad/s", lo_open=True)
+        check_range("omega_max", self.omega_max, self.omega_min, None, "rad/s", lo_open=True)
+
+    def components(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Frequencies (rad/s), amplitudes (m) and phases (rad) of the wave components."""
+        if self.kind == "none":
+            return np.zeros(0), np.zeros(0), np.zeros(0)
+        if self.kind == "regular":
+            return np.array([self.omega]), np.array([self.amplitude]), np.zeros(1)
+        rng = np.random.default_rng(self.seed)
+        n = int(self.n_components)
+        dw = (self.omega_max - self.omega_min) / n
+        w = self.omega_min + dw * (np.arange(n) + rng.uniform(0.0, 1.0, n))
+        amp = np.sqrt(2.0 * pm_spectrum(w, self.hs) * dw)  # Eq. (13)
+        phase = rng.uniform(0.0, 2 * np.pi, n)
+        return w, amp, phase
+
+    @property
+    def peak_omega(self) -> float:
+        """Reference frequency for the linear damping: ``omega`` or the P-M peak (rad/s)."""
+        if self.kind == "irregular":
+            return float((0.8 * pm_b0(self.hs)) ** 0.25)
+        return float(self.omega)
+
+
+@dataclass(frozen=True, kw_only=True)
+class TimeDomainSettings:
+    """Model choices of the time-domain simulation.
+
+    Parameters
+    ----------
+    damping : "linear" | "quadratic"
+    cda : float, m
+        Damping factor ``C_D A`` for ``damping="linear"`` (as in ``frequency_domain.rao``).
+    cable : "taut" | "elastic"
+    axial_stiffness : float, N
+        ``EA`` of the elastic cable.
+    orbital_velocity : bool
+        Include the wave orbital velocity in the quadratic drag (the report neglects it).
+    ramp_time : float, s
+        Length of the smooth ``(1 - cos)/2`` start of the wave excitation (0: none).
+    max_step : float, s
+        Largest internal sub-step.
+    """
+
+    damping: str = "quadratic"
+    cda: float = CDA_A
+    cable: str = "taut"
+    axial_stiffness: float = EA_DEFAULT
+    orbital_velocity: bool = False
+    ramp_time: float = RAMP_DEFAULT
+    max_step: float = MAX_STEP_DEFAULT
+
+    def __post_init__(self) -> None:
+        if self.damping not in DAMPINGS:
+            raise ParameterError("damping", self.damping, "one of " + ", ".join(DAMPINGS))
+        if self.cable not in CABLES:
+            raise ParameterError("cable", self.cable, "one of " + ", ".join(CABLES))
+        check_range("cda", self.cda, 0.0, 100.0, "m")
+        check_range("axial_stiffness", self.axial_stiffness, 0.0, None, "N", lo_open=True)
+        check_range("ramp_time", self.ramp_time, 0.0, None, "s")
+        check_range("max_step", self.max_step, 0.0, 10.0, "s", lo_open=True)
+
+
+def _ramp(t: float, tr: float) -> float:
+    """Smooth start ``(1 - cos(pi t / T_r)) / 2`` of the excitation, 1 after ``T_r``."""
+    if t >= tr:
+        return 1.0
+    if t <= 0.0:
+        return 0.0
+    return 0.5 * (1.0 - math.cos(math.pi * t / tr))
+
+
+def linear_damping(case: Case, omega: float, cda: float) -> np.ndarray:
+    """Equivalent-linear damping matrix ``B_ij`` (B3-a..i) of the converged RAO, 5 x 5 (SI).
+
+    ``B_ij = 8/(3 pi) rho (C_D A) omega |xi_0j / A| G_ij`` at the frequency ``omega`` (rad/s)
+    and damping factor ``cda`` (m), with the amplitudes of ``frequency_domain.rao``
+    (exactly the coefficients its fixed point converged to).  Heave is restrained in the
+    RAO, so ``B_33 = B_53 = 0``; ``B_35`` enters the tension, Eq. (10).
+    """
+    r = rao(case, omega=[omega], cda=cda)
+    if not bool(r.converged[0, 0]):
+        raise SimulationError(f"linear damping: the RAO fixed point did not converge at omega={omega:g} rad/s")
+    c = coefficients(case)
+    kap = EQ_LIN * RHO_SEA * omega * cda
+    x1, x2, x5, x6 = (abs(complex(getattr(r, k)[0, 0])) for k in ("surge", "sway", "pitch", "yaw"))
+    b = np.zeros((5, 5))
+    b[0, 0] = EQ_LIN * omega * float(c.x_uu[0]) * float(r.amplitude[0]) * x1  # (B3-a)
+    b[1, 1] = kap * x2 * float(c.g22[0])  # (B3-b)
+    b[4, 1] = kap * x2 * float(c.g62[0])  # (B3-c)
+    b[3, 3] = kap * x5 * float(c.g55[0])  # (B3-e)
+    b[1, 4] = kap * x6 * float(c.g26[0])  # (B3-g), corrected
+    b[2, 3] = kap * x5 * float(c.g35[0])  # (B3-h), corrected
+    b[4, 4] = kap * x6 * float(c.g55[0])  # (B3-i)
+    return b
+
+
+class Simulator:
+    """Stepping time-domain simulator of one case (the shared contract of FMU, studies, TUI).
+
+    Parameters
+    ----------
+    case : Case
+    waves : WaveField
+    settings : TimeDomainSettings
+
+    The body starts at rest at its static equilibrium (the excitation is ramped in over
+    ``settings.ramp_time``).  ``step`` advances by any ``dt > 0`` with inputs held over
+    the step; ``get_state``/``set_state`` save and restore everything exactly.
+    """
+
+    def __init__(self, case: Case, waves: WaveField = WaveField(),
+                 settings: TimeDomainSettings = TimeDomainSettings()) -> None:
+        if not isinstance(case, Case):
+            raise ParameterError("case", type(case).__name__, "a moored_body.Case")
+        self.case, self.waves, self.settings = case, waves, settings
+        coef = coefficients(case)
+        self._coef = coef
+        self._mass = coef.mass_matrix()[0] + coef.added_mass_matrix()[0]  # (B1), about O
+        elastic = settings.cable == "elastic"
+        self._elastic = elastic
+        self._ts = case.body.static_tension
+        self._snap = case.mooring.snap_tension
+        self._r0 = case.body.hull.radius
+        self._hb = case.mooring.cable_length
+        hb_inv = float(coef.inv_hb[0])
+        # restoring: taut = Eqs. (5)-(8); elastic = gravity only, the cable is in ElasticCable
+        k_taut = coef.restoring_matrix()[0]
+        if elastic:
+            self._cable = ElasticCable(self._r0, self._hb, settings.axial_stiffness, self._ts)
+            k_cable = self._cable.stiffness()
+            self._k_grav = k_taut - k_cable
+            self._k_grav[2, 2] = 0.0
+            self._k_taut_regime = self._k_grav + k_cable
+            self._active = np.arange(5)
+        else:
+            self._cable = None
+            self._k_grav = k_taut
+            self._active = np.array([0, 1, 3, 4])
+        self._hb_inv = hb_inv
+        # damping
+        self._omega_k, amp, phase = waves.components()
+        if settings.damping == "linear" and waves.kind != "none" and settings.cda > 0:
+            self._b = linear_damping(case, waves.peak_omega, settings.cda)
+        else:
+            self._b = np.zeros((5, 5))
+        # wave excitation per component, Eq. (A14); complex amplitude c_k = A_k e^{i phi_k}
+        self._c = amp * np.exp(1j * phase)
+        self._fk = (excitation(case, self._omega_k)[0].T.copy() if self._omega_k.size
+                    else np.zeros((5, 0), complex))  # (5, K) N per m of wave amplitude
+        self._ramp_t = settings.ramp_time
+        ia = self._active
+        self._minv = np.linalg.inv(self._mass[np.ix_(ia, ia)])
+        self._bk = None
+        self._integrators: dict = {}
+        # quadratic cross-flow drag on the strips, App. B (force per unit length rho C_D R |v| v)
+        self._quadratic = settings.damping == "quadratic"
+        x, w, r = case.body.body_x()
+        self._x = x
+        self._cn = RHO_SEA * case.body.drag_coefficient * r * w  # N s^2/m^2 per node
+        self._xuu = case.body.surge_drag
+        self._orbital = settings.orbital_velocity and self._quadratic and self._omega_k.size > 0
+        if self._orbital:
+            self._setup_orbital(case)
+        # state
+        self._q = np.zeros(5)
+        self._v = np.zeros(5)
+        self.t = 0.0
+        self._slack = 0.0
+        self._counts = np.zeros(3)  # slack, snap (re-tautening), overload (T >= T_snap)
+        self._over = 0.0
+        self._inputs = np.zeros(7)  # current speed, direction, external force (5)
+        self._tension = self._ts
+        self._f_end = np.zeros(5)
+        self._f_valid = 0.0
+        self._mcache: dict = {}
+        self._kc = self._cable.stiffness() if elastic else np.zeros((5, 5))
+        self._dependent = self._quadratic or elastic
+
+    # -- set-up ---------------------------------------------------------------------
+    def _setup_orbital(self, case: Case) -> None:
+        """Orbital velocity per unit complex amplitude at the strip nodes (linear wave theory)."""
+        w = self._omega_k
+        depth = case.mooring.depth
+        k = wavenumber(w, depth)
+        gam, dlt = depth_factors(k, depth, case.h_c, case.axis_depth)  # (A6)
+        cb, sb = math.cos(case.heading), math.sin(case.heading)
+        ph = np.exp(1j * np.outer(self._x, k * cb))  # (N, K)
+        amp = G * k / w  # u = g K/omega gamma A, w = -i g K/omega delta A
+        self._orb_u = amp * gam * cb  # surge, at O
+        self._orb_y = ph * (amp * gam * sb)
+        self._orb_z = ph * (-1j * amp * dlt)
+
+    def _integrator(self, regime: int) -> ExponentialIntegrator:
+        it = self._integrators.get(regime)
+        if it is None:
+            ia = self._active
+            n = ia.size
+            k = self._k_taut_regime if (self._elastic and regime == 1) else self._k_grav
+            lin = np.zeros((2 * n, 2 * n))
+            lin[:n, n:] = np.eye(n)
+            lin[n:, :n] = -self._minv @ k[np.ix_(ia, ia)]
+            lin[n:, n:] = -self._minv @ self._b[np.ix_(ia, ia)]
+            b = np.zeros((2 * n, self._omega_k.size), complex)
+            b[n:] = self._minv @ self._fk[ia]
+            it = ExponentialIntegrator(lin, b, self._omega_k)
+            self._integrators[regime] = it
+        return it
+
+    def _mats(self, regime: int, h: float):
+        """Cached step matrices ``E, P1 M^-1, (P2/h) M^-1, W`` for a sub-step ``h``."""
+        key = (regime, h)
+        m = self._mcache.get(key)
+        if m is None:
+            it = self._integrator(regime)
+            e, p1, p2h, w = it.matrices(h)
+            n = self._active.size
+            m = (e, p1[:, n:] @ self._minv, p2h[:, n:] @ self._minv, w)
+            if len(self._mcache) > 16:
+                self._mcache.clear()
+            self._mcache[key] = m
+        return m
+
+    # -- forces ---------------------------------------------------------------------
+    def _wave_z(self, t: float) -> np.ndarray:
+        return self._c * np.exp(-1j * self._omega_k * t)
+
+    def _drag(self, v: np.ndarray, zt: np.ndarray, rr: float, cur: tuple[float, float]) -> np.ndarray:
+        """Strip-wise quadratic drag (N, N m) on the relative velocity of each section.
+
+        Section velocity ``(xi2' + x xi6', xi3' - x xi5')`` minus the current cross-flow and
+        (optionally) the wave orbital velocity; the drag per unit length is
+        ``-1/2 rho C_D 2R |v_rel| v_rel`` with the 2-D cross-flow magnitude
+        ``|v_rel| = sqrt(v_y^2 + v_z^2)`` (App. B's sectional law applied to the vector
+        cross-flow).  The axial drag is ``-X_uu |u_rel| u_rel``.
+        """
+        x = self._x
+        uc, vc = cur
+        vy = v[1] + x * v[4] - vc
+        vz = v[2] - x * v[3]
+        u = v[0] - uc
+        if self._orbital:
+            vy = vy - rr * (self._orb_y @ zt).real
+            vz = vz - rr * (self._orb_z @ zt).real
+            u = u - rr * float((self._orb_u @ zt).real)
+        s = np.sqrt(vy * vy + vz * vz) * self._cn
+        gy, gz = s * vy, s * vz
+        return np.array([-self._xuu * abs(u) * u, -gy.sum(), -gz.sum(), x @ gz, -(x @ gy)])
+
+    def _force(self, q: np.ndarray, v: np.ndarray, t: float, zt: np.ndarray, rr: float,
+               regime: int) -> tuple[np.ndarray, float]:
+        """Explicit generalised force (N, N m) at O, and the elastic cable tension (N)."""
+        f = self._inputs[2:].copy()
+        sp, dr = self._inputs[0], self._inputs[1]
+        cur = (sp * math.cos(dr - q[4]), sp * math.sin(dr - q[4])) if sp else (0.0, 0.0)
+        if self._quadratic:
+            f += self._drag(v, zt, rr, cur)
+        if sp and self._current is not None:
+            f += self._current.force(q, v, cur)
+        tension = self._ts
+        if self._elastic:
+            fc, tension, _ = self._cable.force(q)
+            f += fc
+            f[2] += self._ts  # net buoyancy B - W, Eq. (1)
+            if regime == 1:  # the linear part already holds the linearised cable
+                f += self._kc @ q
+        return f, tension
+
+    _current = None
+
+    # -- stepping -------------------------------------------------------------------
+    def step(self, dt: float, *, current_speed: float = 0.0, current_direction: float = 0.0,
+             external_force: Sequence[float] = (0.0,) * 5) -> None:
+        """Advance by ``dt`` (s) with the inputs held over the step.
+
+        Parameters
+        ----------
+        dt : float, s
+            Any positive step; it is split into ``ceil(dt / max_step)`` equal sub-steps.
+        current_speed : float, m/s
+        current_direction : float, rad
+            Direction the current flows toward, from the body x axis at rest.
+        external_force : 5 floats, N and N m
+            Surge, sway, heave force and pitch, yaw moment at O.
+        """
+        dt = check_range("dt", dt, 0.0, 1.0e6, "s", lo_open=True)
+        sp = check_range("current_speed", current_speed, 0.0, 20.0, "m/s")
+        dr = check_range("current_direction", current_direction, -1.0e3, 1.0e3, "rad")
+        ext = np.asarray(external_force, dtype=float).reshape(-1)
+        if ext.shape != (5,) or not np.all(np.isfinite(ext)):
+            raise ParameterError("external_force", tuple(np.ravel(external_force)),
+                                 "5 finite values (surge, sway, heave force; pitch, yaw moment)", "N, N m")
+        new = np.concatenate([[sp, dr], ext])
+        if not np.array_equal(new, self._inputs):
+            self._inputs = new
+            self._f_valid = 0.0
+        n_sub = max(1, math.ceil(dt / self.settings.max_step - 1e-9))
+        h = dt / n_sub
+        t0 = self.t
+        for i in range(n_sub):
+            self._substep(h, t0 + (i + 1) * h if i < n_sub - 1 else t0 + dt)
+        if not (np.all(np.isfinite(self._q)) and np.all(np.isfinite(self._v)) and math.isfinite(self._tension)):
+            raise SimulationError(f"the state became non-finite at t={self.t:g} s (step dt={dt:g} s): "
+                                  "the motion diverged (an input or parameter outside the model's range)")
+
+    def _substep(self, h: float, t1: float) -> None:
+        ia = self._active
+        t = self.t
+        q, v = self._q, self._v
+        regime = 1
+        if self._elastic:
+            regime = 1 if self._cable.stretch(q) > 0.0 else 0
+        e, p1, p2, w = self._mats(regime, h)
+        zt0 = self._wave_z(t)
+        if self._f_valid:
+            f0 = self._f_end
+        else:
+            f0, _ = self._force(q, v, t, zt0, _ramp(t, self._ramp_t), regime)
+        y = np.concatenate([q[ia], v[ia]])
+        a = e @ y + p1 @ f0[ia]
+        if w.shape[1]:
+            a += (w @ zt0).real * _ramp(t + 0.5 * h, self._ramp_t)
+        zt1 = self._wave_z(t1)
+        r1 = _ramp(t1, self._ramp_t)
+        if self._dependent:
+            qa, va = self._unpack(a)
+            f1, _ = self._force(qa, va, t1, zt1, r1, regime)
+            a += p2 @ (f1 - f0)[ia]
+        if self._elastic:
+            s1 = self._cable.stretch(self._unpack(a)[0])
+            if (s1 > 0.0) != (regime == 1):
+                a = self._cross(y, t, h, regime, s1)
+        qn, vn = self._unpack(a)
+        f_end, tension = self._force(qn, vn, t1, zt1, r1, 1 if not self._elastic else int(self._cable.stretch(qn) > 0))
+        if not self._elastic:
+            fw = (self._fk @ zt1).real * r1
+            tension = self._taut_tension(qn, vn, fw, f_end)
+        self._q, self._v, self.t = qn, vn, t1
+        self._f_end, self._f_valid = f_end, 1.0
+        self._events(tension)
+
+    def _unpack(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        ia = self._active
+        n = ia.size
+        q = np.zeros(5)
+        v = np.zeros(5)
+        q[ia] = y[:n]
+        v[ia] = y[n:]
+        return q, v
+
+    def _cross(self, y: np.ndarray, t: float, h: float, regime: int, s1: float) -> np.ndarray:
+        """Elastic cable: step to the slack/taut switch inside a sub-step, then on in the new regime.
+
+        The switching time is located by linear interpolation of the stretch; both parts are
+        ETD2RK steps with the wave force treated explicitly (uncached matrices; rare).
+        """
+        q0, _ = self._unpack(y)
+        s0 = self._cable.stretch(q0)
+        theta = min(max(s0 / (s0 - s1), 0.0), 1.0) if s0 != s1 else 0.5
+        ym = self._frac(y, t, theta * h, regime)
+        return self._frac(ym, t + theta * h, (1.0 - theta) * h, 1 - regime)
+
+    def _frac(self, y: np.ndarray, t: float, h: float, regime: int) -> np.ndarray:
+        if h <= 0.0:
+            return y
+        ia = self._active
+        e, p1, p2h = self._integrator(regime).phi(h)
+        n = ia.size
+        q, v = self._unpack(y)
+        zt0 = self._wave_z(t)
+        r0 = _ramp(t, self._ramp_t)
+        f0 = self._force(q, v, t, zt0, r0, regime)[0] + (self._fk @ zt0).real * r0
+        a = e @ y + p1[:, n:] @ (self._minv @ f0[ia])
+        t1 = t + h
+        zt1 = self._wave_z(t1)
+        r1 = _ramp(t1, self._ramp_t)
+        qa, va = self._unpack(a)
+        f1 = self._force(qa, va, t1, zt1, r1, regime)[0] + (self._fk @ zt1).real * r1
+        return a + p2h[:, n:] @ (self._minv @ (f1 - f0)[ia])
+
+    def _taut_tension(self, q: np.ndarray, v: np.ndarray, fw: np.ndarray, f: np.ndarray) -> float:
+        """Total tension of the taut cable from the vertical balance, Eq. (10) generalised (N).
+
+        ``T = T_s + F_3 - (-m x_G + A35) xi5'' - B35 xi5'`` with ``F_3`` the vertical
+        wave, drag and external force and the pitch acceleration from the equations of motion.
+        """
+        ia = self._active
+        ftot = fw + f
+        acc = self._minv @ (ftot[ia] - self._k_grav[np.ix_(ia, ia)] @ q[ia] - self._b[np.ix_(ia, ia)] @ v[ia])
+        return self._ts + ftot[2] - self._mass[2, ia] @ acc - self._b[2, ia] @ v[ia]  # Eq. (10)
+
+    def _events(self, tension: float) -> None:
+        self._tension = tension
+        slack = 1.0 if tension <= 0.0 else 0.0
+        if slack and not self._slack:
+            self._counts[0] += 1
+        elif self._slack and not slack:
+            self._counts[1] += 1  # snatch: the cable goes taut again (report, after Eq. 9)
+        self._slack = slack
+        over = 1.0 if tension >= self._snap else 0.0
+        if over and not self._over:
+            self._counts[2] += 1
+        self._over = over
+
+    # -- outputs and state ----------------------------------------------------------
+    def outputs(self) -> dict[str, float]:
+        """Motions (m, rad), velocities (m/s, rad/s), tension (N), angles (rad), flags, SI."""
+        q, v, t = self._q, self._v, self.t
+        rr = _ramp(t, self._ramp_t)
+        eta = float((self._c * np.exp(-1j * self._omega_k * t)).real.sum()) * rr
+        if self._elastic:
+            angle = self._cable.angle(self._cable.vector(q))
+        else:
+            xa = q[0] - self._r0 * math.sin(q[3])
+            angle = math.atan(math.hypot(xa, q[1]) * self._hb_inv)
+        tension = float(self._tension)
+        margin = min(self._ts, self._snap - self._ts)  # Eq. (11)
+        out = {
+            "surge": q[0], "sway": q[1], "heave": q[2], "pitch": q[3], "yaw": q[4],
+            "surge_velocity": v[0], "sway_velocity": v[1], "heave_velocity": v[2],
+            "pitch_rate": v[3], "yaw_rate": v[4],
+            "tension": tension, "tension_oscillatory": tension - self._ts, "cable_angle": angle,
+            "slack": self._slack, "slack_count": self._counts[0], "snap_count": self._counts[1],
+            "overload_count": self._counts[2], "wave_elevation": eta,
+            "tension_limit": float(abs(tension - self._ts) >= margin),
+            "angle_limit": float(max(abs(q[3]), abs(q[4]), angle) > ANGLE_LIMIT),
+        }
+        return {k: float(val) for k, val in out.items()}
+
+    def get_state(self) -> np.ndarray:
+        """A 1-D float64 copy of all internal state (restorable with :meth:`set_state`)."""
+        return np.concatenate([[STATE_VERSION, self.t], self._q, self._v,
+                               [self._slack, *self._counts, self._over, self._tension],
+                               self._inputs, self._f_end, [self._f_valid]]).astype(np.float64)
+
+    STATE_SIZE = 2 + 5 + 5 + 6 + 7 + 5 + 1
+
+    def set_state(self, state: np.ndarray) -> None:
+        """Restore a state from :meth:`get_state` (of a simulator of the same case and settings)."""
+        s = np.array(state, dtype=np.float64).reshape(-1)
+        if s.shape != (self.STATE_SIZE,) or s[0] != STATE_VERSION:
+            raise ParameterError("state", f"array of shape {s.shape}",
+                                 f"a get_state() array of length {self.STATE_SIZE}, version {STATE_VERSION:g}")
+        if not np.all(np.isfinite(s[:17])):
+            raise ParameterError("state", "non-finite values", "finite state values")
+        self.t = float(s[1])
+        self._q, self._v = s[2:7].copy(), s[7:12].copy()
+        self._slack = float(s[12])
+        self._counts = s[13:16].copy()
+        self._over, self._tension = float(s[16]), float(s[17])
+        self._inputs = s[18:25].copy()
+        self._f_end, self._f_valid = s[25:30].copy(), float(s[30])
+
+
+@dataclass(frozen=True)
+class TimeSeries:
+    """Recorded outputs: ``t`` (s) and one array per output key (SI), e.g. ``ts["pitch"]``."""
+
+    t: np.ndarray
+    data: dict = field(default_factory=dict)
+
+    def __getitem__(self, key: str) -> np.ndarray:
+        return self.data[key]
+
+    def __getattr__(self, key: str) -> np.ndarray:
+        data = self.__dict__.get("data", {})
+        if key in data:
+            return data[key]
+        raise AttributeError(key)
+
+    def keys(self):
+        return self.data.keys()
+
+
+def simulate(case: Case, waves: WaveField = WaveField(), settings: TimeDomainSettings = TimeDomainSettings(),
+             *, duration: float, dt: float, record_every: int = 1,
+             progress: Callable[[float], object] | None = None,
+             current_speed: float = 0.0, current_direction: float = 0.0) -> TimeSeries:
+    """Run a simulation from rest and record the outputs.
+
+    Parameters
+    ----------
+    duration : float, s
+    dt : float, s
+        Communication step.
+    record_every : int
+        Record every n-th step (the initial state is recorded too).
+    progress : callable, optional
+        Called with the fraction done (0..1) about a hundred times.
+    current_speed : float, m/s
+    current_direction : float, rad
+
+    Returns
+    -------
+    TimeSeries
+    """
+    duration = check_range("duration", duration, 0.0, 1.0e7, "s", lo_open=True)
+    dt = check_range("dt", dt, 0.0, duration, "s", lo_open=True)
+    if not isinstance(record_every, (int, np.integer)) or record_every < 1:
+        raise ParameterError("record_every", record_every, "an integer >= 1")
+    sim = Simulator(case, waves, settings)
+    n = int(math.ceil(duration / dt - 1e-9))
+    n_rec = n // record_every + 1
+    rec = np.empty((n_rec, len(OUTPUT_KEYS)))
+    ts = np.empty(n_rec)
+    rec[0] = [sim.outputs()[k] for k in OUTPUT_KEYS]
+    ts[0] = 0.0
+    j = 1
+    every = max(1, n // 100)
+    for i in range(1, n + 1):
+        sim.step(dt, current_speed=current_speed, current_direction=current_direction)
+        if i % record_every == 0:
+            o = sim.outputs()
+            rec[j] = [o[k] for k in OUTPUT_KEYS]
+            ts[j] = sim.t
+            j += 1
+        if progress is not None and i % every == 0:
+            progress(i / n)
+    return TimeSeries(t=ts[:j], data={k: rec[:j, c].copy() for c, k in enumerate(OUTPUT_KEYS)})
+
+
+__all__ = ["WaveField", "TimeDomainSettings", "Simulator", "TimeSeries", "simulate", "SimulationError",
+           "linear_damping", "OUTPUT_KEYS", "EA_DEFAULT"]
