@@ -71,6 +71,9 @@ class Seaway:
         (significant surge or sway above half the cable length)
     converged : bool array
     duration : s
+    damping_velocity_std : dict surge, sway, pitch, yaw -> array, m/s or rad/s
+        For ``damping="stochastic"`` the velocity standard deviations the drag was linearised
+        with (at the fixed point they equal ``sqrt(m2)`` of the responses); NaN otherwise.
     """
 
     hs: np.ndarray
@@ -83,6 +86,7 @@ class Seaway:
     flags: dict
     converged: np.ndarray
     duration: float
+    damping_velocity_std: dict | None = None
 
     def envelope(self, mode: str) -> tuple[np.ndarray, np.ndarray]:
         """Minimum and maximum significant amplitude over the damping factors, ``(n_cases, n_hs)``."""
@@ -243,4 +247,5 @@ def _stochastic(cases, hs, omega, duration, tol: float = 1e-9, max_iter: int = 3
     }
     return Seaway(hs=hs, cda=np.array([np.nan]), omega=omega, significant=sig_d, most_probable_max=mpm,
                   zero_crossing_period=tz, slack_rate=slack, flags=flags,
-                  converged=conv.reshape(n, 1, nh), duration=float(duration))
+                  converged=conv.reshape(n, 1, nh), duration=float(duration),
+                  damping_velocity_std={m: v.reshape(n, 1, nh) for m, v in zip(MODES[:4], sig)})

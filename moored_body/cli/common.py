@@ -114,6 +114,10 @@ def case_from_args(args: argparse.Namespace) -> Case:
         if "depth" in changes and not math.isinf(changes["depth"]):
             raise CliError(f"--depth: allowed inf with --cable-length inf. Got: {args.depth:g} {LENGTH.unit(system)}")
         changes["depth"] = math.inf
+    d = changes.get("depth")
+    if d is not None and math.isinf(d) and not math.isinf(changes.get("cable_length", 0.0)):
+        got = f"{args.cable_length:g} {LENGTH.unit(system)}" if args.cable_length is not None else "the default 20 ft"
+        raise CliError(f"--cable-length: allowed inf with --depth inf (deep water has no bottom). Got: {got}")
     if "submergence" in changes and not math.isinf(changes.get("depth", 0.0)):
         raise CliError("--submergence: allowed only with --depth inf (otherwise it is depth - cable length). "
                        f"Got: {args.submergence:g} {LENGTH.unit(system)}")
