@@ -1,0 +1,192 @@
+"""Run the FMUs in OSP libcosim (``libcosimpy``): a single body FMU, or an OSP system structure.
+
+libcosim works in integer nanoseconds; times here are seconds.  A step that an FMU refuses
+(pythonfmu returns ``fmi2Discard`` when the slave's ``do_step`` returns ``False``) makes
+``CosimExecution.step`` return ``False``; :func:`run_execution` then raises
+:class:`CosimRunError` with libcosim's last error message, after the execution is stopped.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import os
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import MooredBodyError
+
+logger = logging.getLogger(__name__)
+
+NANO = 1_000_000_000
+
+
+class CosimRunError(MooredBodyError, RuntimeError):
+    """libcosim could not load or step the system."""
+
+
+@dataclass(frozen=True)
+class CosimResult:
+    """Observed variables of a libcosim run.
+
+    Attributes
+    ----------
+    t : ndarray, s
+        Times of the samples, one after each successful base step.
+    values : dict
+        ``values[simulator][variable]`` -> ndarray of the samples (SI, as the FMU gives them).
+    completed : bool
+        False if a step failed (then ``t`` ends at the last successful step).
+    error : str
+        libcosim's message when a step failed.
+    """
+
+    t: np.ndarray
+    values: dict[str, dict[str, np.ndarray]]
+    completed: bool
+    error: str = ""
+
+
+def _lib():
+    try:
+        from libcosimpy.CosimExecution import CosimExecution
+        from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+        from libcosimpy.CosimObserver import CosimObserver
+    except ImportError as exc:  # pragma: no cover - libcosimpy is an install extra
+        raise CosimRunError("libcosimpy is needed: pip install 'moored-body[fmu]'") from exc
+    # libcosim logs every FMI Library call at debug level by default; keep warnings and errors
+    log_output_level(CosimLogLevel.WARNING)
+    return CosimExecution, CosimObserver
+
+
+def _last_error() -> str:
+    from libcosimpy._internal import get_last_error_message
+    return get_last_error_message()
+
+
+def run_execution(execution, duration: float, step_size: float,
+                  observe: Mapping[str, Sequence[str]]) -> CosimResult:
+    """Step a libcosim execution for ``duration`` s and sample variables after every step.
+
+    Parameters
+    ----------
+    execution : CosimExecution
+    duration : float, s
+    step_size : float, s
+        The execution's base step.
+    observe : mapping
+        Simulator instance name -> names of Real, Integer or Boolean variables to sample.
+    """
+    _, CosimObserver = _lib()
+    from libcosimpy.CosimEnums import CosimVariableType
+
+    observer = CosimObserver.create_last_value()
+    execution.add_observer(observer)
+    refs = {}
+    for sim, names in observe.items():
+        index = execution.slave_index_from_instance_name(sim)
+        if index is None:
+            raise CosimRunError(f"observe: no simulator named {sim!r} in the execution")
+        by_name = {v.name.decode(): v for v in execution.slave_variables(index)}
+        for name in names:
+            if name not in by_name:
+                raise CosimRunError(f"observe: simulator {sim!r} has no variable {name!r}")
+            v = by_name[name]
+            refs[(sim, name)] = (index, v.reference, CosimVariableType(v.type))
+
+    def sample() -> list[float]:
+        row = []
+        for index, ref, kind in refs.values():
+            if kind == CosimVariableType.REAL:
+                row.append(observer.last_real_values(index, [ref])[0])
+            elif kind == CosimVariableType.INTEGER:
+                row.append(float(observer.last_integer_values(index, [ref])[0]))
+            else:
+                row.append(float(observer.last_boolean_values(index, [ref])[0]))
+        return row
+
+    n = int(round(duration / step_size))
+    times, rows = [], []
+    completed, error = True, ""
+    for i in range(n):  # the first step also initialises the slaves
+        if not execution.step(1):
+            completed, error = False, _last_error()
+            logger.warning("libcosim step %d failed: %s", i + 1, error)
+            break
+        times.append((i + 1) * step_size)
+        rows.append(sample())
+    data = np.array(rows, dtype=float).reshape(len(rows), len(refs))
+    values: dict[str, dict[str, np.ndarray]] = {}
+    for j, (sim, name) in enumerate(refs):
+        values.setdefault(sim, {})[name] = data[:, j]
+    return CosimResult(t=np.array(times, dtype=float), values=values,
+                       completed=completed, error=error)
+
+
+def run_fmu(fmu: str | os.PathLike, duration: float, step_size: float, observe: Sequence[str], *,
+            initial_values: Mapping[str, float | int | bool | str] | None = None,
+            instance_name: str = "body") -> CosimResult:
+    """Run one FMU alone in libcosim with a fixed base step.
+
+    Parameters
+    ----------
+    fmu : path
+    duration, step_size : float, s
+    observe : names of variables to sample after every step
+    initial_values : mapping, optional
+        Variable name -> start value (parameters and inputs), set before initialisation.
+    """
+    CosimExecution, _ = _lib()
+    from libcosimpy.CosimEnums import CosimVariableType
+    from libcosimpy.CosimSlave import CosimLocalSlave
+
+    if not (step_size > 0 and math.isfinite(step_size)):
+        raise CosimRunError(f"step_size: allowed (0, inf) s. Got: {step_size!r} s")
+    execution = CosimExecution.from_step_size(step_size=int(round(step_size * NANO)))
+    slave = CosimLocalSlave(fmu_path=str(Path(fmu).resolve()), instance_name=instance_name)
+    index = execution.add_local_slave(local_slave=slave)
+    if index < 0:
+        raise CosimRunError(f"libcosim could not load {fmu}: {_last_error()}")
+    by_name = {v.name.decode(): v for v in execution.slave_variables(index)}
+    for name, value in (initial_values or {}).items():
+        if name not in by_name:
+            raise CosimRunError(f"initial_values: {Path(fmu).name} has no variable {name!r}")
+        v = by_name[name]
+        kind = CosimVariableType(v.type)
+        setter = {CosimVariableType.REAL: execution.real_initial_value,
+                  CosimVariableType.INTEGER: execution.integer_initial_value,
+                  CosimVariableType.BOOLEAN: execution.boolean_initial_value,
+                  CosimVariableType.STRING: execution.string_initial_value}[kind]
+        if not setter(index, v.reference, value):
+            raise CosimRunError(f"initial_values: libcosim refused {name} = {value!r}: {_last_error()}")
+    return run_execution(execution, duration, step_size, {instance_name: list(observe)})
+
+
+def run_system(structure: str | os.PathLike, duration: float,
+               observe: Mapping[str, Sequence[str]]) -> CosimResult:
+    """Run an OSP system structure (``OspSystemStructure.xml`` with its FMUs beside it) in libcosim."""
+    CosimExecution, _ = _lib()
+    path = Path(structure).resolve()
+    if not path.is_file():
+        raise CosimRunError(f"structure: allowed an OspSystemStructure.xml file. Got: {structure}")
+    try:
+        execution = CosimExecution.from_osp_config_file(osp_path=str(path))
+    except AssertionError as exc:
+        raise CosimRunError(f"libcosim could not load {path}: {exc}") from None
+    step = _base_step(path)
+    return run_execution(execution, duration, step, observe)
+
+
+def _base_step(path: Path) -> float:
+    from xml.etree import ElementTree as ET
+    root = ET.parse(path).getroot()
+    for e in root.iter():
+        if e.tag.endswith("BaseStepSize"):
+            return float(e.text)
+    raise CosimRunError(f"{path}: no BaseStepSize")
+
+
+__all__ = ["CosimResult", "CosimRunError", "run_execution", "run_fmu", "run_system"]

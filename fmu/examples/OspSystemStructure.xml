@@ -1,0 +1,46 @@
+<?xml version="1.0" encoding="utf-8" ?>
+<!-- The moored body in a tidal current: the tidal current source (TidalCurrent.fmu) drives the
+     current inputs of the body (MooredBody.fmu) in the report's nominal case and its default
+     moderate regular head sea.  `moored-body fmu example -o DIR` builds both FMUs into DIR,
+     copies this file beside them and runs the system in libcosim. -->
+<OspSystemStructure xmlns="http://opensimulationplatform.com/MSMI/OSPSystemStructure" version="0.1">
+    <StartTime>0.0</StartTime>
+    <BaseStepSize>0.05</BaseStepSize>
+    <Algorithm>fixedStep</Algorithm>
+    <Simulators>
+        <Simulator name="body" source="MooredBody.fmu" stepSize="0.05">
+            <InitialValues>
+                <InitialValue variable="waves.kind">
+                    <String value="regular"/>
+                </InitialValue>
+                <InitialValue variable="settings.damping">
+                    <String value="quadratic"/>
+                </InitialValue>
+            </InitialValues>
+        </Simulator>
+        <Simulator name="tide" source="TidalCurrent.fmu" stepSize="0.05">
+            <InitialValues>
+                <!-- 0.4 m/s (0.78 knot) M2 tide, starting at peak flood toward the body's bow -->
+                <InitialValue variable="tide.amplitude">
+                    <Real value="0.4"/>
+                </InitialValue>
+                <InitialValue variable="tide.phase">
+                    <Real value="0.0"/>
+                </InitialValue>
+                <InitialValue variable="tide.flood_direction">
+                    <Real value="0.0"/>
+                </InitialValue>
+            </InitialValues>
+        </Simulator>
+    </Simulators>
+    <Connections>
+        <VariableConnection>
+            <Variable simulator="tide" name="current.speed"/>
+            <Variable simulator="body" name="current.speed"/>
+        </VariableConnection>
+        <VariableConnection>
+            <Variable simulator="tide" name="current.direction"/>
+            <Variable simulator="body" name="current.direction"/>
+        </VariableConnection>
+    </Connections>
+</OspSystemStructure>
