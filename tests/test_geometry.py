@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 from moored_body import Body, HullProfile, ParameterError, scheme_a_hull
 from moored_body.geometry import LCB_A, VOLUME_A
-from moored_body.units import FT, G, LBF, RHO_SEA, SLUG
+from moored_body.units import FT, LBF, RHO_SEA, SLUG, G
 
 
 def test_fitted_hull_matches_table1_volume_and_lcb():
