@@ -1,0 +1,238 @@
+"""Archive tab: open an archive (file picker), list its studies, load one, compare two, export."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from textual import on, work
+from textual.app import ComposeResult
+from textual.containers import Horizontal, Vertical
+from textual.widgets import Button, DataTable, Input, Label, Static
+
+from moored_body.errors import MooredBodyError
+
+from .file_picker import FilePicker
+from .messages import JobFinished
+from .plots import StudyPlot
+from .study_tab import show_result
+
+
+class ArchiveView(Vertical):
+    """Browse a moored-body HDF5 archive (``moored_body.archive``)."""
+
+    def __init__(self, **kw) -> None:
+        super().__init__(**kw)
+        self.path: Path | None = None
+        self.studies: list = []
+        self.loaded = None
+        self.system = "us"
+        self.marked: list[str] = []
+
+    def compose(self) -> ComposeResult:
+        with Horizontal(classes="toolbar"):
+            yield Button("Open... (Ctrl+O)", id="ar-open")
+            yield Input("", placeholder="archive path", id="ar-path", classes="st-path")
+            yield Button("Load", id="ar-load", disabled=True)
+            yield Button("Mark for compare", id="ar-mark", disabled=True)
+            yield Button("Compare", id="ar-compare", disabled=True)
+        with Horizontal(classes="toolbar"):
+            yield Label("export to")
+            yield Input("", placeholder="export path (.h5, or .csv for the table)", id="ar-export-path",
+                        classes="st-path")
+            yield Button("Export", id="ar-export", disabled=True)
+        yield DataTable(id="ar-studies", cursor_type="row", zebra_stripes=True)
+        yield Static("Open an archive (Ctrl+O) to list its studies.", id="ar-status", classes="tab-note")
+        with Horizontal(id="ar-results"):
+            yield DataTable(id="ar-table", zebra_stripes=True, cursor_type="row")
+            yield StudyPlot(id="ar-plot")
+
+    def on_mount(self) -> None:
+        self.query_one("#ar-studies", DataTable).add_columns("study", "title", "cases", "dims", "analyses",
+                                                             "elapsed [s]")
+
+    def set_units(self, system: str) -> None:
+        self.system = system
+        if self.loaded is not None:
+            self._show_loaded()
+
+    # -- opening --------------------------------------------------------------------------------
+    def pick(self) -> None:
+        start = self.path or Path.cwd()
+        self.app.push_screen(FilePicker(start), self._picked)
+
+    def _picked(self, path: Path | None) -> None:
+        if path is not None:
+            self.open_path(path)
+
+    def open_path(self, path: str | Path) -> None:
+        self.query_one("#ar-path", Input).value = str(path)
+        self._list(Path(path))
+
+    @work(thread=True, exclusive=True, group="archive")
+    def _list(self, path: Path) -> None:
+        from moored_body import archive
+
+        try:
+            studies = archive.list_studies(path)
+        except (MooredBodyError, OSError) as exc:
+            self.post_message(JobFinished("archive-list", error=f"{path}: {exc}"))
+            return
+        self.post_message(JobFinished("archive-list", result=(path, studies)))
+
+    @work(thread=True, exclusive=True, group="archive")
+    def _load(self, path: Path, name: str) -> None:
+        from moored_body import archive
+
+        try:
+            res = archive.load(path, name)
+        except (MooredBodyError, OSError) as exc:
+            self.post_message(JobFinished("archive-load", error=str(exc)))
+            return
+        self.post_message(JobFinished("archive-load", result=res))
+
+    @work(thread=True, exclusive=True, group="archive")
+    def _compare(self, path: Path, a: str, b: str) -> None:
+        from moored_body import archive
+
+        try:
+            ra, rb = archive.load(path, a), archive.load(path, b)
+            # same-named comparison of the two studies' analyses
+            rb_as_a = archive.StudyResult(name=a, definition=rb.definition, analyses=rb.analyses, attrs=rb.attrs)
+            diffs = archive.compare(ra, rb_as_a)
+        except (MooredBodyError, OSError) as exc:
+            self.post_message(JobFinished("archive-compare", error=str(exc)))
+            return
+        self.post_message(JobFinished("archive-compare", result=(a, b, diffs)))
+
+    def selected_study(self) -> str | None:
+        t = self.query_one("#ar-studies", DataTable)
+        if not self.studies or t.cursor_row is None or t.cursor_row >= len(self.studies):
+            return None
+        return self.studies[t.cursor_row].name
+
+    def load_selected(self) -> None:
+        name = self.selected_study()
+        if name is not None and self.path is not None:
+            self._load(self.path, name)
+
+    def mark_selected(self) -> None:
+        name = self.selected_study()
+        if name is None:
+            return
+        self.marked = [m for m in self.marked if m != name][-1:] + [name]
+        self.query_one("#ar-compare", Button).disabled = len(self.marked) < 2
+        self.query_one("#ar-status", Static).update("marked for compare: " + ", ".join(self.marked))
+
+    def compare_marked(self) -> None:
+        if len(self.marked) == 2 and self.path is not None:
+            self._compare(self.path, *self.marked)
+
+    def export(self, target: str | None = None) -> bool:
+        if self.loaded is None:
+            self.app.notify("Load a study first.", severity="warning")
+            return False
+        target = target or self.query_one("#ar-export-path", Input).value.strip()
+        if not target:
+            self.app.notify("Export: allowed a file path (.h5 or .csv). Got: empty", severity="error")
+            return False
+        from moored_body import archive
+
+        try:
+            if target.endswith(".csv"):
+                archive.atomic_write(target, lambda tmp: _write_csv(tmp, self.loaded))
+            else:
+                archive.write(target, [self.loaded], history=f"TUI exported {self.loaded.name}")
+        except (MooredBodyError, OSError, ValueError) as exc:
+            self.app.notify(f"export {target}: {exc}", title="Export failed", severity="error")
+            return False
+        self.app.notify(f"Exported {self.loaded.name!r} to {Path(target).name}.")
+        return True
+
+    # -- results ------------------------------------------------------------------------------
+    @on(JobFinished)
+    def _finished(self, event: JobFinished) -> None:
+        if not event.job.startswith("archive"):
+            return
+        event.stop()
+        status = self.query_one("#ar-status", Static)
+        if event.error:
+            status.update(f"! {event.error}")
+            self.app.notify(event.error, title="Archive", severity="error")
+            return
+        if event.job == "archive-list":
+            self.path, self.studies = event.result
+            t = self.query_one("#ar-studies", DataTable)
+            t.clear()
+            for s in self.studies:
+                t.add_row(s.name, s.title[:40], f"{s.n_cases:,}", " x ".join(s.dims), ", ".join(s.analyses),
+                          f"{s.elapsed:.2f}" if np.isfinite(s.elapsed) else "-")
+            self.marked = []
+            for b in ("#ar-load", "#ar-mark"):
+                self.query_one(b, Button).disabled = not self.studies
+            self.query_one("#ar-compare", Button).disabled = True
+            status.update(f"{self.path.name}: {len(self.studies)} studies. Enter or Load opens the selected one.")
+        elif event.job == "archive-load":
+            self.loaded = event.result
+            self.query_one("#ar-export", Button).disabled = False
+            self._show_loaded()
+            status.update(f"loaded {self.loaded.name!r}: " + ", ".join(self.loaded.analyses))
+        elif event.job == "archive-compare":
+            a, b, diffs = event.result
+            if not diffs:
+                text = f"{a} and {b}: identical results (bit for bit)."
+            else:
+                lines = [f"{d.analysis}/{d.variable}: {d.reason}" + (
+                    f" (max abs {d.max_abs:.3g}, max rel {d.max_rel:.3g})" if d.reason == "values" else "")
+                    for d in diffs[:12]]
+                text = f"{a} vs {b}: {len(diffs)} differences\n  " + "\n  ".join(lines)
+            status.update(text)
+            self.app.notify(f"Compared {a} and {b}: {len(diffs)} differences.")
+
+    def _show_loaded(self) -> None:
+        show_result(self.loaded, self.query_one("#ar-table", DataTable), self.query_one("#ar-plot", StudyPlot),
+                    self.system)
+
+    @on(DataTable.RowSelected, "#ar-studies")
+    def _row(self) -> None:
+        self.load_selected()
+
+    @on(Button.Pressed, "#ar-open")
+    def _open(self) -> None:
+        self.pick()
+
+    @on(Input.Submitted, "#ar-path")
+    def _path_entered(self, event: Input.Submitted) -> None:
+        if event.value.strip():
+            self.open_path(event.value.strip())
+
+    @on(Button.Pressed, "#ar-load")
+    def _load_pressed(self) -> None:
+        self.load_selected()
+
+    @on(Button.Pressed, "#ar-mark")
+    def _mark_pressed(self) -> None:
+        self.mark_selected()
+
+    @on(Button.Pressed, "#ar-compare")
+    def _compare_pressed(self) -> None:
+        self.compare_marked()
+
+    @on(Button.Pressed, "#ar-export")
+    def _export_pressed(self) -> None:
+        self.export()
+
+
+def _write_csv(tmp: str, result) -> None:
+    """Every data variable of every analysis, flattened with its dims and units (one long table)."""
+    import csv
+
+    with open(tmp, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["analysis", "variable", "units", "dims", "index", "value"])
+        for kind, ds in result.analyses.items():
+            for name, v in ds.data_vars.items():
+                flat = np.asarray(v.data).ravel()
+                for i, x in enumerate(flat):
+                    w.writerow([kind, name, v.units, " ".join(v.dims), i, repr(complex(x) if np.iscomplexobj(flat)
+                                                                                else x.item())])

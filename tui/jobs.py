@@ -1,0 +1,151 @@
+"""What the TUI's thread workers run: calls into the core, packaged for display.
+
+Nothing here computes physics; every number comes from :mod:`moored_body` (the RAO solver,
+natural frequencies, seaway statistics, the time-domain model, studies).  The functions
+are plain and synchronous so tests can call them without an app; the app runs them in
+``@work(thread=True)`` workers.
+"""
+
+from __future__ import annotations
+
+import importlib
+import logging
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from moored_body.body import Case
+from moored_body.frequency_domain import MODES, RAO, NaturalFrequencies, natural_frequencies, rao
+from moored_body.units import FT
+
+log = logging.getLogger(__name__)
+
+#: Wavelength axis of the report's regular-wave figures, 50 to 1500 ft (m).
+WAVELENGTH_RANGE = (50.0 * FT, 1500.0 * FT)
+#: Frequency axis, 0.1 to 1.6 rad/s, spanning the report's 0.25..1.4 rad/s band.
+OMEGA_RANGE = (0.1, 1.6)
+N_POINTS = 241
+#: Significant wave heights of the report's seaway figures, 1 to 35 ft (m).
+HS_RANGE = (1.0 * FT, 35.0 * FT)
+N_HS = 35
+
+FLAG_TEXT = {
+    "tension_limit": "tension limit (Eq. 11): |T_03| >= min(T_s, T_snap - T_s)",
+    "angle_limit": "large angles: pitch, yaw or cable angle above 30 deg",
+    "excursion_limit": "large excursion: surge or sway above half the cable length",
+}
+
+
+def optional_module(name: str):
+    """The core module ``name`` or None while it is not written yet (other issues)."""
+    try:
+        return importlib.import_module(name)
+    except ModuleNotFoundError as exc:
+        if exc.name == name:
+            return None
+        raise
+
+
+@dataclass(frozen=True)
+class Results:
+    """Everything the results tabs show for the form's case family.
+
+    ``labels[i]`` names curve ``i``: family member x damping factor; ``rao_lambda`` and
+    ``rao_omega`` hold those curves on the wavelength and on the frequency axis.
+    """
+
+    members: tuple[tuple[str, Case], ...]
+    cda: tuple[float, ...]
+    labels: tuple[str, ...]
+    rao_lambda: RAO
+    rao_omega: RAO
+    natural: NaturalFrequencies
+    seaway: object | None = None
+    seaway_labels: tuple[str, ...] = ()
+    warnings: tuple[str, ...] = ()
+    notes: dict = field(default_factory=dict)
+
+
+def curve_cases(members: Sequence[tuple[str, Case]], cda: Sequence[float]) -> tuple[list[Case], np.ndarray, list]:
+    """The (member, C_D A) product, flattened: cases, damping factors (m), labels."""
+    cases, cdas, labels = [], [], []
+    for label, case in members:
+        for c in cda:
+            cases.append(case)
+            cdas.append(c)
+            labels.append(f"{label} CdA={c / FT:g}ft" if len(members) > 1 else f"CdA={c / FT:g} ft")
+    return cases, np.array(cdas), labels
+
+
+def _span(x: np.ndarray, mask: np.ndarray) -> tuple[float, float]:
+    v = x[mask]
+    return float(v.min()), float(v.max())
+
+
+def warnings_for(r: RAO, labels: Sequence[str], axis_values: np.ndarray, axis_unit: str,
+                 to_axis: Callable[[np.ndarray], np.ndarray]) -> list[str]:
+    """Validity warnings of a RAO set: which flag is raised, for which curve, over which range."""
+    out = []
+    for i, lab in enumerate(labels):
+        amp = r.amplitude[i]
+        for key, raised in r.flags.items():
+            if raised[i].any():
+                lo, hi = _span(to_axis(axis_values[i]), raised[i])
+                out.append(f"{lab}: {FLAG_TEXT.get(key, key)} at A = {amp / FT:.3g} ft "
+                           f"for {lo:.4g}..{hi:.4g} {axis_unit}")
+        if not r.converged[i].all():
+            n = int(np.count_nonzero(~r.converged[i]))
+            out.append(f"{lab}: damping fixed point not reached at {n} points (not plotted)")
+    return out
+
+
+def compute_results(members: Sequence[tuple[str, Case]], cda: Sequence[float], *,
+                    with_seaway: bool = True) -> Results:
+    """RAOs on both axes, natural frequencies and the seaway envelope of a case family.
+
+    Parameters
+    ----------
+    members : (label, Case) pairs
+    cda : damping factors C_D A, m
+    """
+    cases, cdas, labels = curve_cases(members, cda)
+    lam = np.linspace(*WAVELENGTH_RANGE, N_POINTS)
+    om = np.linspace(*OMEGA_RANGE, N_POINTS)
+    r_l = rao(cases, wavelength=lam, cda=cdas)
+    r_w = rao(cases, omega=om, cda=cdas)
+    nat = natural_frequencies([c for _, c in members])
+    warns = warnings_for(r_l, labels, r_l.wavelength, "ft", lambda x: x / FT)
+    sw, sw_labels = None, ()
+    seaway = optional_module("moored_body.seaway") if with_seaway else None
+    if seaway is not None:
+        env = np.array(sorted({*getattr(seaway, "CDA_ENVELOPE", (0.2 * FT, 2.0 * FT)), *cda}))
+        hs = np.linspace(*HS_RANGE, N_HS)
+        sw = seaway.significant([c for _, c in members], hs, cda=env)
+        sw_labels = tuple(lab for lab, _ in members)
+        for i, lab in enumerate(sw_labels):
+            for key, raised in sw.flags.items():
+                hit = raised[i].any(axis=0)
+                if hit.any():
+                    out = f"{lab}: seaway {FLAG_TEXT.get(key, key)} (significant) for h_1/3 >= " \
+                          f"{hs[hit].min() / FT:.3g} ft"
+                    warns.append(out.replace("|T_03|", "T_1/3"))
+    return Results(members=tuple(members), cda=tuple(cda), labels=tuple(labels), rao_lambda=r_l, rao_omega=r_w,
+                   natural=nat, seaway=sw, seaway_labels=sw_labels, warnings=tuple(warns))
+
+
+def mode_values(r: RAO, mode: str) -> np.ndarray:
+    """|RAO| of ``mode`` (SI per metre of wave amplitude), NaN where not converged."""
+    if mode not in MODES:
+        raise ValueError(mode)
+    a = np.abs(getattr(r, mode))
+    return np.where(r.converged & np.isfinite(a), a, np.nan)
+
+
+def is_finite_number(x: float) -> bool:
+    return isinstance(x, (int, float)) and math.isfinite(x)
+
+
+__all__ = ["Results", "compute_results", "curve_cases", "mode_values", "optional_module", "warnings_for",
+           "FLAG_TEXT", "WAVELENGTH_RANGE", "OMEGA_RANGE", "HS_RANGE"]

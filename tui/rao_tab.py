@@ -1,0 +1,80 @@
+"""RAO tab: |RAO| of every mode, wavelength or frequency axis, damping factors overlaid."""
+
+from __future__ import annotations
+
+import numpy as np
+from textual import on
+from textual.app import ComposeResult
+from textual.containers import Horizontal, Vertical
+from textual.widgets import Label, RadioButton, RadioSet, Select, Static
+
+from moored_body.frequency_domain import MODES
+from moored_body.units import FREQUENCY, LENGTH
+
+from .jobs import Results, mode_values
+from .plots import RAO_QUANTITY, RaoPlot, unit_label
+
+
+class RaoView(Vertical):
+    """Regular-wave responses per unit wave amplitude (report Figures 3, 6-19)."""
+
+    def __init__(self, **kw) -> None:
+        super().__init__(**kw)
+        self.results: Results | None = None
+        self.system = "us"
+        self.mode = "pitch"
+        self.axis = "wavelength"
+
+    def compose(self) -> ComposeResult:
+        with Horizontal(classes="toolbar"):
+            yield Label("Mode")
+            yield Select([(m, m) for m in MODES], value=self.mode, allow_blank=False, id="rao-mode")
+            with RadioSet(id="rao-axis"):
+                yield RadioButton("wavelength", value=True, id="axis-wavelength")
+                yield RadioButton("frequency", id="axis-frequency")
+        yield RaoPlot(id="rao-plot")
+        yield Static("", id="rao-warnings", classes="warnings")
+
+    def show(self, results: Results | None = None, system: str | None = None) -> None:
+        if results is not None:
+            self.results = results
+        if system is not None:
+            self.system = system
+        self.redraw()
+
+    def redraw(self) -> None:
+        r = self.results
+        if r is None:
+            return
+        s = self.system
+        res = r.rao_lambda if self.axis == "wavelength" else r.rao_omega
+        q = RAO_QUANTITY[self.mode]
+        ys = [q.from_si(v, s) for v in mode_values(res, self.mode)]
+        if self.axis == "wavelength":
+            x = [LENGTH.from_si(v, s) for v in res.wavelength]
+            xlabel = f"wavelength [{LENGTH.unit(s)}]"
+        else:
+            x = [np.asarray(v) for v in res.omega]
+            xlabel = f"frequency [{FREQUENCY.unit(s)}]"
+        self.query_one(RaoPlot).draw(x, ys, r.labels, title=f"{self.mode} per unit wave amplitude",
+                                     xlabel=xlabel, ylabel=f"|{self.mode}|/A [{unit_label(q, s, self.mode)}]")
+        warn = self.query_one("#rao-warnings", Static)
+        if r.warnings:
+            warn.update("Validity warnings:\n" + "\n".join(f"  ! {w}" for w in r.warnings))
+            warn.add_class("-active")
+        else:
+            warn.update("Linear theory valid at these damping factors (A = C_D A / C_D): no flag raised.")
+            warn.remove_class("-active")
+
+    def set_mode(self, mode: str) -> None:
+        self.query_one("#rao-mode", Select).value = mode
+
+    @on(Select.Changed, "#rao-mode")
+    def _mode(self, event: Select.Changed) -> None:
+        self.mode = str(event.value)
+        self.redraw()
+
+    @on(RadioSet.Changed, "#rao-axis")
+    def _axis(self, event: RadioSet.Changed) -> None:
+        self.axis = "frequency" if event.pressed.id == "axis-frequency" else "wavelength"
+        self.redraw()

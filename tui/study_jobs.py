@@ -1,0 +1,88 @@
+"""Running a :class:`moored_body.study.Study` from the TUI: progress, ETA and cancellation.
+
+The study layer (``moored_body.study``) defines studies and ``moored_body.executors`` runs
+them in work units with a progress hook and a cancel check; this module parses the study
+form's values and adapts the runner's hooks to the TUI's worker.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+
+class StudyCancelled(Exception):
+    """The user cancelled the study; nothing partial is returned."""
+
+
+def parse_values(text: str, to_si: Callable[[float], float]) -> tuple[float, ...]:
+    """Sweep values from ``"a, b, c"`` or ``"start:stop:num[:log]"`` (display units) to SI.
+
+    Raises ValueError with a message naming what is allowed.
+    """
+    t = text.strip()
+    if not t:
+        raise ValueError("allowed a list 'a, b, c' or a range 'start:stop:num'. Got: empty")
+    if ":" in t:
+        parts = [p.strip() for p in t.split(":")]
+        if len(parts) not in (3, 4) or (len(parts) == 4 and parts[3] not in ("log", "lin")):
+            raise ValueError(f"allowed 'start:stop:num' or 'start:stop:num:log'. Got: {t!r}")
+        try:
+            a, b, n = float(parts[0]), float(parts[1]), int(parts[2])
+        except ValueError:
+            raise ValueError(f"allowed numbers in 'start:stop:num' (num an integer). Got: {t!r}") from None
+        if not 1 <= n <= 1_000_000:
+            raise ValueError(f"num: allowed [1, 1000000]. Got: {n}")
+        if len(parts) == 4 and parts[3] == "log":
+            if a <= 0 or b <= 0:
+                raise ValueError(f"log spacing: allowed start, stop > 0. Got: {t!r}")
+            vals = np.geomspace(a, b, n)
+        else:
+            vals = np.linspace(a, b, n)
+        return tuple(float(to_si(float(v))) for v in vals)
+    out = []
+    for p in t.replace(";", ",").split(","):
+        if not p.strip():
+            continue
+        try:
+            out.append(float(to_si(float(p))))
+        except ValueError:
+            raise ValueError(f"allowed numbers. Got: {p.strip()!r}") from None
+    if not out:
+        raise ValueError(f"allowed at least one number. Got: {t!r}")
+    return tuple(out)
+
+
+def case_count(lengths: Sequence[int], mode: str = "grid") -> int:
+    """Number of cases of a sweep: product of the axis lengths (grid) or the common length (zip)."""
+    if not lengths:
+        return 1
+    if mode == "zip":
+        return lengths[0] if len(set(lengths)) == 1 else 0
+    return int(math.prod(lengths))
+
+
+def run_study(study, *, progress: Callable[[int, int], None] | None = None,
+              cancelled: Callable[[], bool] = lambda: False):
+    """Run ``study`` with the library's runner (:func:`moored_body.executors.run`, serial, in
+    this worker thread); return its :class:`moored_body.archive.StudyResult`.
+
+    ``progress(done, total)`` counts cases x analyses and is called after every work unit;
+    when ``cancelled()`` returns True the runner stops at the next unit boundary and
+    :class:`StudyCancelled` is raised (nothing partial is returned).
+    """
+    from moored_body import executors
+
+    def cb(done: int, total: int, message: str = "") -> None:
+        if progress is not None:
+            progress(done, total)
+
+    try:
+        return executors.run(study, progress=cb, cancel=cancelled)
+    except executors.Cancelled as exc:
+        raise StudyCancelled(str(exc)) from None
+
+
+__all__ = ["StudyCancelled", "parse_values", "case_count", "run_study"]

@@ -1,0 +1,365 @@
+"""Study tab: pick sweep axes and values, see the case count, run in a background worker
+with progress, ETA and cancel, browse the results as a table and overlaid curves, save to
+an archive."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+from textual import on, work
+from textual.app import ComposeResult
+from textual.containers import Horizontal, Vertical
+from textual.widgets import Button, Checkbox, DataTable, Input, Label, ProgressBar, Select, Static
+from textual.worker import Worker, get_current_worker
+
+from moored_body.body import Case, scheme_a
+from moored_body.errors import MooredBodyError
+from moored_body.frequency_domain import MODES
+from moored_body.units import FREQUENCY, LENGTH
+
+from .jobs import optional_module
+from .messages import JobFinished, JobProgress
+from .model import case_values, fmt
+from .plots import RAO_QUANTITY, StudyPlot, unit_label
+from .study_jobs import StudyCancelled, case_count, parse_values, run_study
+
+N_AXES = 3
+DEFAULT_AXES = (("cable_length", "10, 20, 50"), ("static_tension", "20, 60, 120"), ("", ""))
+TABLE_ROWS = 200
+MAX_CURVES = 9
+
+
+def _parameters() -> dict:
+    mod = optional_module("moored_body.study")
+    return dict(getattr(mod, "CASE_PARAMETERS", {}))
+
+
+class StudyView(Vertical):
+    """Parameter studies over the form's case (the base case)."""
+
+    def __init__(self, **kw) -> None:
+        super().__init__(**kw)
+        self.base: Case = scheme_a()
+        self.system = "us"
+        self.params = _parameters()
+        self.result = None
+        self._worker: Worker | None = None
+        self._t0 = 0.0
+
+    def compose(self) -> ComposeResult:
+        opts = [(k, k) for k in self.params]
+        for i, (name, values) in enumerate(DEFAULT_AXES):
+            with Horizontal(classes="toolbar axis-row"):
+                yield Label(f"Axis {i + 1}")
+                yield Select(opts, value=name if name else Select.NULL, prompt="(none)", id=f"st-axis-{i}",
+                             classes="st-axis")
+                yield Input(values, id=f"st-values-{i}", classes="st-values",
+                            placeholder="a, b, c  or  start:stop:num")
+                yield Label(self._unit(name), id=f"st-unit-{i}", classes="field-unit")
+        with Horizontal(classes="toolbar"):
+            yield Checkbox("natural freq.", True, id="st-an-natural")
+            yield Checkbox("RAO", True, id="st-an-rao")
+            yield Checkbox("seaway", False, id="st-an-seaway")
+            yield Label("name")
+            yield Input("study", id="st-name", classes="st-short")
+            yield Label("", id="st-count")
+        with Horizontal(classes="toolbar"):
+            yield Button("Run (F6)", id="st-run", variant="primary")
+            yield Button("Cancel", id="st-cancel", variant="error", disabled=True)
+            yield ProgressBar(total=100, show_eta=True, id="st-progress")
+            yield Static("", id="st-status")
+        with Horizontal(classes="toolbar"):
+            yield Label("archive")
+            yield Input("moored-body-tui.h5", id="st-archive", classes="st-path")
+            yield Button("Save", id="st-save", disabled=True)
+            yield Select([(m, m) for m in MODES], value="pitch", allow_blank=False, id="st-mode")
+        with Horizontal(id="st-results"):
+            yield DataTable(id="st-table", zebra_stripes=True, cursor_type="row")
+            yield StudyPlot(id="st-plot")
+
+    def on_mount(self) -> None:
+        self.update_count()
+
+    # -- form ------------------------------------------------------------------------------
+    def _unit(self, name: str) -> str:
+        q = self.params.get(name)
+        return q.unit(self.system) if q is not None else ""
+
+    def set_base(self, case: Case) -> None:
+        self.base = case
+
+    def set_units(self, system: str) -> None:
+        old, self.system = self.system, system
+        for i in range(N_AXES):
+            name = self._axis_name(i)
+            q = self.params.get(name)
+            inp = self.query_one(f"#st-values-{i}", Input)
+            if q is not None and inp.value.strip():
+                try:
+                    vals = parse_values(inp.value, lambda v, q=q: q.to_si(v, old))
+                except ValueError:
+                    pass
+                else:
+                    inp.value = ", ".join(fmt(q.from_si(v, system), 5) for v in vals) if len(vals) <= 12 \
+                        else f"{fmt(q.from_si(vals[0], system), 5)}:{fmt(q.from_si(vals[-1], system), 5)}:{len(vals)}"
+            self.query_one(f"#st-unit-{i}", Label).update(self._unit(name))
+        if self.result is not None:
+            self.show_result(self.result)
+
+    def _axis_name(self, i: int) -> str:
+        v = self.query_one(f"#st-axis-{i}", Select).value
+        return "" if v is Select.NULL or v is None else str(v)
+
+    def axes(self) -> list[tuple[str, tuple[float, ...]]]:
+        """The chosen axes as (parameter, SI values); ValueError names the bad entry."""
+        out = []
+        for i in range(N_AXES):
+            name = self._axis_name(i)
+            if not name:
+                continue
+            q = self.params[name]
+            text = self.query_one(f"#st-values-{i}", Input).value
+            try:
+                vals = parse_values(text, lambda v, q=q: q.to_si(v, self.system))
+            except ValueError as exc:
+                raise ValueError(f"axis {i + 1} ({name}, {q.unit(self.system)}): {exc}") from None
+            out.append((name, vals))
+        return out
+
+    def update_count(self) -> int:
+        label = self.query_one("#st-count", Label)
+        try:
+            axes = self.axes()
+        except ValueError as exc:
+            label.update(f"! {exc}")
+            return 0
+        n = case_count([len(v) for _, v in axes])
+        label.update(f"{n:,} cases")
+        return n
+
+    @on(Select.Changed, ".st-axis")
+    def _axis_changed(self, event: Select.Changed) -> None:
+        i = int(str(event.select.id).rsplit("-", 1)[1])
+        self.query_one(f"#st-unit-{i}", Label).update(self._unit(self._axis_name(i)))
+        self.update_count()
+
+    @on(Input.Changed, ".st-values")
+    def _values_changed(self) -> None:
+        self.update_count()
+
+    def form_spec(self) -> dict:
+        """The form read into plain values (UI thread); :func:`make_study` builds the Study."""
+        return {
+            "name": self.query_one("#st-name", Input).value.strip() or "study",
+            "axes": self.axes(),
+            "analyses": tuple(k for k, wid in (("natural_frequencies", "#st-an-natural"), ("rao", "#st-an-rao"),
+                                               ("seaway", "#st-an-seaway"))
+                              if self.query_one(wid, Checkbox).value),
+            "base": self.base,
+        }
+
+    def build_study(self):
+        return make_study(self.form_spec())
+
+    # -- running ---------------------------------------------------------------------------------
+    def run(self) -> None:
+        if self._worker is not None and self._worker.is_running:
+            self.app.notify("A study is already running (Escape cancels it).", severity="warning")
+            return
+        try:
+            spec = self.form_spec()
+        except ValueError as exc:
+            self.app.notify(str(exc), title="Invalid study", severity="error")
+            return
+        self.query_one("#st-run", Button).disabled = True
+        self.query_one("#st-cancel", Button).disabled = False
+        self.query_one(ProgressBar).update(total=None, progress=0)
+        self.query_one("#st-status", Static).update("building cases...")
+        self._t0 = time.perf_counter()
+        self._worker = self._run(spec)
+
+    @work(thread=True, exclusive=True, group="study")
+    def _run(self, spec: dict) -> None:
+        worker = get_current_worker()
+        t0 = time.perf_counter()
+        try:
+            study = make_study(spec)  # builds and validates every case: in the worker, not the UI thread
+            def progress(done: int, total: int) -> None:
+                el = time.perf_counter() - t0
+                eta = el / done * (total - done) if done else None
+                self.post_message(JobProgress("study", done, total, eta))
+
+            res = run_study(study, progress=progress, cancelled=lambda: worker.is_cancelled)
+        except StudyCancelled:
+            self.post_message(JobFinished("study", cancelled=True))
+            return
+        except (MooredBodyError, ValueError) as exc:
+            self.post_message(JobFinished("study", error=str(exc)))
+            return
+        self.post_message(JobFinished("study", result=res))
+
+    def cancel(self) -> bool:
+        if self._worker is not None and self._worker.is_running:
+            self._worker.cancel()
+            self.query_one("#st-status", Static).update("cancelling...")
+            return True
+        return False
+
+    @on(JobProgress)
+    def _progress(self, event: JobProgress) -> None:
+        if event.job != "study":
+            return
+        event.stop()
+        self.query_one(ProgressBar).update(total=event.total, progress=event.done)
+        eta = f", ETA {event.eta:.1f} s" if event.eta is not None else ""
+        self.query_one("#st-status", Static).update(f"{event.done:,}/{event.total:,} cases{eta}")
+
+    @on(JobFinished)
+    def _finished(self, event: JobFinished) -> None:
+        if event.job != "study":
+            return
+        event.stop()
+        self.query_one("#st-run", Button).disabled = False
+        self.query_one("#st-cancel", Button).disabled = True
+        status = self.query_one("#st-status", Static)
+        if event.cancelled:
+            status.update("cancelled")
+            self.app.notify("Study cancelled.", severity="warning")
+            return
+        if event.error:
+            status.update(event.error)
+            self.app.notify(event.error, title="Study failed", severity="error")
+            return
+        self.result = event.result
+        self.query_one("#st-save", Button).disabled = False
+        n = int(self.result.attrs.get("n_cases", 0))
+        status.update(f"done: {n:,} cases in {time.perf_counter() - self._t0:.1f} s")
+        self.show_result(self.result)
+        self.app.notify(f"Study {self.result.name!r} finished: {n:,} cases.")
+
+    # -- results ---------------------------------------------------------------------------------
+    def show_result(self, result) -> None:
+        """Table (swept parameters, natural frequencies, RAO peaks) and overlaid RAO curves."""
+        show_result(result, self.query_one(DataTable), self.query_one(StudyPlot), self.system,
+                    str(self.query_one("#st-mode", Select).value))
+
+    @on(Select.Changed, "#st-mode")
+    def _mode(self) -> None:
+        if self.result is not None:
+            self.show_result(self.result)
+
+    def save(self, path: str | None = None) -> bool:
+        if self.result is None:
+            self.app.notify("No study result to save yet: run one first (F6).", severity="warning")
+            return False
+        path = path or self.query_one("#st-archive", Input).value.strip()
+        from moored_body import archive
+
+        try:
+            archive.write(path, [self.result], history=f"TUI saved study {self.result.name}")
+        except (MooredBodyError, OSError) as exc:
+            self.app.notify(f"archive {path}: {exc}", title="Save failed", severity="error")
+            return False
+        self.app.notify(f"Saved study {self.result.name!r} to {Path(path).name}.")
+        return True
+
+    @on(Button.Pressed, "#st-run")
+    def _run_pressed(self) -> None:
+        self.run()
+
+    @on(Button.Pressed, "#st-cancel")
+    def _cancel_pressed(self) -> None:
+        self.cancel()
+
+    @on(Button.Pressed, "#st-save")
+    def _save_pressed(self) -> None:
+        self.save()
+
+
+def make_study(spec: dict):
+    """A :class:`moored_body.study.Study` from :meth:`StudyView.form_spec` (validated by the study layer)."""
+    from moored_body import study as st
+
+    kinds = {"natural_frequencies": st.NaturalFrequencyAnalysis, "rao": st.RAOAnalysis,
+             "seaway": st.SeawayAnalysis}
+    base_case: Case = spec["base"]
+    base = {k: v for k, v in case_values(base_case).items() if v is not None and k in st.CASE_PARAMETERS}
+    swept = {name for name, _ in spec["axes"]}
+    if not base_case.mooring.deep or swept & {"depth", "cable_length"}:
+        base.pop("submergence", None)
+    for name in swept:
+        base.pop(name, None)
+    return st.Study(name=spec["name"], title="TUI study: " + (" x ".join(n for n, _ in spec["axes"]) or "base case"),
+                    base=base, axes=tuple(st.SweepAxis(name=n, values=v) for n, v in spec["axes"]),
+                    analyses=tuple(kinds[k]() for k in spec["analyses"]))
+
+
+def _param_columns(result) -> list[tuple[str, np.ndarray, str]]:
+    """(name, flat SI values, SI unit) of each swept parameter of a StudyResult."""
+    ds = next(iter(result.analyses.values()), None)
+    if ds is None:
+        return []
+    dims = tuple(result.attrs.get("dims", ()))
+    shape = tuple(int(s) for s in np.atleast_1d(result.attrs.get("shape", ())))
+    cols = []
+    if dims and dims != ("case",) and all(d in ds.coords for d in dims):
+        grids = np.meshgrid(*[ds.coords[d].data for d in dims], indexing="ij")
+        cols = [(d, g.ravel(), ds.coords[d].units) for d, g in zip(dims, grids)]
+    else:
+        n = int(np.prod(shape)) if shape else 0
+        for name, v in ds.data_vars.items():
+            if v.dims == dims and name not in ("pitch", "surge", "sway_yaw") and v.data.size == n:
+                cols.append((name, v.data.ravel(), v.units))
+    return cols
+
+
+def show_result(result, table: DataTable, plot: StudyPlot, system: str, mode: str = "pitch") -> None:
+    """Fill ``table`` and ``plot`` from a :class:`moored_body.archive.StudyResult`."""
+    params = _param_columns(result)
+    quantities = _parameters()
+    table.clear(columns=True)
+    cols = [f"{n} [{quantities[n].unit(system)}]" if n in quantities else n for n, _, _ in params]
+    nat = result.analyses.get("natural_frequencies")
+    rao_ds = result.analyses.get("rao")
+    if nat is not None:
+        cols += ["w pitch", "w surge", "w sway-yaw"]
+    q = RAO_QUANTITY[mode]
+    if rao_ds is not None:
+        cols += [f"max |{mode}|/A [{unit_label(q, system, mode)}]"]
+    table.add_columns(*cols)
+    n = int(result.attrs.get("n_cases", len(params[0][1]) if params else 1))
+    peak = None
+    if rao_ds is not None and mode in rao_ds.data_vars:
+        a = np.abs(rao_ds.data_vars[mode].data).reshape(n, -1)
+        peak = q.from_si(np.nanmax(np.where(np.isfinite(a), a, np.nan), axis=1), system)
+    for i in range(min(n, TABLE_ROWS)):
+        row = []
+        for name, vals, _ in params:
+            qq = quantities.get(name)
+            row.append(fmt(qq.from_si(float(vals[i]), system) if qq else float(vals[i]), 5))
+        if nat is not None:
+            row += [f"{float(nat.data_vars[k].data.ravel()[i]):.3f}" for k in ("pitch", "surge", "sway_yaw")]
+        if peak is not None:
+            row.append(f"{peak[i]:.4g}")
+        table.add_row(*row)
+    if rao_ds is None or mode not in rao_ds.data_vars:
+        plot.message("no RAO analysis in this study")
+        return
+    var = rao_ds.data_vars[mode]
+    grid = var.dims[-1]
+    x = rao_ds.coords[grid].data
+    xq = LENGTH if grid == "wavelength" else FREQUENCY
+    amp = np.abs(var.data).reshape(n, -1, x.size)
+    pick = np.unique(np.linspace(0, n - 1, min(n, MAX_CURVES)).round().astype(int))
+    labels = []
+    for i in pick:
+        parts = []
+        for name, vals, _ in params:
+            qq = quantities.get(name)
+            parts.append(f"{name}={fmt(qq.from_si(float(vals[i]), system) if qq else float(vals[i]), 4)}")
+        labels.append(", ".join(parts) or f"case {i}")
+    plot.draw(xq.from_si(x, system), [q.from_si(amp[i, 0], system) for i in pick], labels,
+              title=f"{result.name}: |{mode}|/A, first C_D A ({len(pick)} of {n} cases)",
+              xlabel=f"{grid} [{xq.unit(system)}]", ylabel=f"[{unit_label(q, system, mode)}]")

@@ -1,0 +1,273 @@
+"""Time-domain tab: run :func:`moored_body.time_domain.simulate` for a sea state in a worker,
+plot motions and tension, show slack events."""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+from textual import on, work
+from textual.app import ComposeResult
+from textual.containers import Horizontal, Vertical
+from textual.widgets import Button, Input, Label, ProgressBar, Select, Static
+from textual.worker import Worker, get_current_worker
+
+from moored_body.body import Case, scheme_a
+from moored_body.errors import MooredBodyError
+from moored_body.units import FREQUENCY, LENGTH, TIME
+
+from .jobs import optional_module
+from .messages import JobFinished, JobProgress
+from .model import FormError, fmt
+from .plots import AMPLITUDE_QUANTITY, TimePlot
+
+OUTPUTS = ("pitch", "surge", "sway", "heave", "yaw", "tension", "tension_oscillatory", "cable_angle",
+           "wave_elevation")
+#: the run form: name -> (label, quantity, SI default)
+TIME_FIELDS = {
+    "amplitude": ("A / h_1/3", LENGTH, 1.0 * LENGTH.factor),
+    "omega": ("omega", FREQUENCY, 0.40),
+    "duration": ("duration", TIME, 300.0),
+    "dt": ("dt", TIME, 0.5),
+    "seed": ("seed", None, 1.0),
+}
+
+
+class Cancelled(Exception):
+    """Raised from the progress callback to stop a cancelled run."""
+
+
+def run_time_domain(case: Case, kind: str, values: dict[str, float], damping: str, cable: str, *,
+                    progress=None, cancelled=lambda: False):
+    """One time-domain run through the library's ``simulate`` (no physics here).
+
+    ``values`` holds SI numbers: amplitude (or h_1/3 for irregular seas), omega, duration,
+    dt, seed.  ``progress(fraction)`` is called as the run advances; ``cancelled()``
+    returning True stops the run with :class:`Cancelled`.
+    """
+    td = optional_module("moored_body.time_domain")
+    if td is None or not hasattr(td, "simulate"):
+        raise MooredBodyError("time domain: moored_body.time_domain.simulate is not available yet")
+    wkw = {"kind": kind}
+    if kind == "regular":
+        wkw.update(amplitude=values["amplitude"], omega=values["omega"])
+    elif kind == "irregular":
+        wkw.update(hs=values["amplitude"], seed=int(values["seed"]))
+    waves = td.WaveField(**wkw)
+    settings = td.TimeDomainSettings(damping=damping, cable=cable)
+    duration = values["duration"]
+
+    def cb(*args):
+        if cancelled():
+            raise Cancelled
+        if progress is not None and args:
+            a = float(args[0])
+            frac = a / float(args[1]) if len(args) > 1 and args[1] else (a if a <= 1.0 else a / duration)
+            progress(min(max(frac, 0.0), 1.0))
+
+    return td.simulate(case, waves, settings, duration=duration, dt=values["dt"], progress=cb)
+
+
+class TimeView(Vertical):
+    """Time series of a sea state (regular or Pierson-Moskowitz irregular)."""
+
+    def __init__(self, **kw) -> None:
+        super().__init__(**kw)
+        self.case: Case = scheme_a()
+        self.system = "us"
+        self.series = None
+        self.output = "pitch"
+        self._worker: Worker | None = None
+        self._t0 = 0.0
+
+    def compose(self) -> ComposeResult:
+        with Horizontal(classes="toolbar"):
+            yield Select([("regular", "regular"), ("irregular", "irregular"), ("none", "none")], value="regular",
+                         allow_blank=False, id="td-kind")
+            for name, (label, q, default) in TIME_FIELDS.items():
+                yield Label(f"{label} [{q.unit(self.system)}]" if q else label, id=f"td-l-{name}")
+                yield Input(fmt(q.from_si(default, self.system) if q else default), id=f"td-{name}",
+                            classes="td-input")
+        with Horizontal(classes="toolbar"):
+            yield Select([("quadratic drag", "quadratic"), ("linear (C_D A)", "linear")], value="quadratic",
+                         allow_blank=False, id="td-damping")
+            yield Select([("taut cable", "taut"), ("elastic cable", "elastic")], value="taut", allow_blank=False,
+                         id="td-cable")
+            yield Button("Run (F7)", id="td-run", variant="primary")
+            yield Button("Cancel", id="td-cancel", variant="error", disabled=True)
+            yield ProgressBar(total=100, show_eta=False, id="td-progress")
+        with Horizontal(classes="toolbar"):
+            yield Label("Plot")
+            yield Select([(o, o) for o in OUTPUTS], value=self.output, allow_blank=False, id="td-output")
+        yield TimePlot(id="td-plot")
+        yield Static("Press F7 to run the time-domain model for this sea state.", id="td-summary",
+                     classes="tab-note")
+
+    def set_case(self, case: Case) -> None:
+        self.case = case
+
+    def set_units(self, system: str) -> None:
+        old, self.system = self.system, system
+        for name, (label, q, _) in TIME_FIELDS.items():
+            if q is None:
+                continue
+            inp = self.query_one(f"#td-{name}", Input)
+            try:
+                inp.value = fmt(q.from_si(q.to_si(float(inp.value), old), system))
+            except ValueError:
+                pass
+            self.query_one(f"#td-l-{name}", Label).update(f"{label} [{q.unit(system)}]")
+        self.redraw()
+
+    def values(self) -> dict[str, float]:
+        out = {}
+        for name, (label, q, _) in TIME_FIELDS.items():
+            text = self.query_one(f"#td-{name}", Input).value.strip()
+            unit = q.unit(self.system) if q else ""
+            try:
+                v = float(text)
+            except ValueError:
+                raise FormError(name, f"time domain {label}: allowed a number {unit}. Got: {text!r}") from None
+            if not math.isfinite(v) or v < 0 or (v == 0 and name in ("duration", "dt")):
+                rng = "(0, inf)" if name in ("duration", "dt", "omega") else "[0, inf)"
+                raise FormError(name, f"time domain {label}: allowed {rng} {unit}. Got: {text} {unit}")
+            out[name] = q.to_si(v, self.system) if q else v
+        return out
+
+    # -- running ---------------------------------------------------------------------------------
+    def run(self) -> None:
+        if self._worker is not None and self._worker.is_running:
+            self.app.notify("A time-domain run is already going (Escape cancels it).", severity="warning")
+            return
+        try:
+            values = self.values()
+        except FormError as exc:
+            self.app.notify(str(exc), title="Invalid time-domain input", severity="error")
+            return
+        kind = str(self.query_one("#td-kind", Select).value)
+        damping = str(self.query_one("#td-damping", Select).value)
+        cable = str(self.query_one("#td-cable", Select).value)
+        self.query_one("#td-run", Button).disabled = True
+        self.query_one("#td-cancel", Button).disabled = False
+        self.query_one(ProgressBar).update(total=100, progress=0)
+        self.query_one("#td-summary", Static).update("running...")
+        self._t0 = time.perf_counter()
+        self._worker = self._run(self.case, kind, values, damping, cable)
+
+    @work(thread=True, exclusive=True, group="time")
+    def _run(self, case: Case, kind: str, values: dict, damping: str, cable: str) -> None:
+        worker = get_current_worker()
+        last = [0.0]
+
+        def progress(frac: float) -> None:
+            now = time.perf_counter()
+            if now - last[0] > 0.05 or frac >= 1.0:
+                last[0] = now
+                self.post_message(JobProgress("time", int(frac * 1000), 1000))
+
+        try:
+            ts = run_time_domain(case, kind, values, damping, cable, progress=progress,
+                                 cancelled=lambda: worker.is_cancelled)
+        except Cancelled:
+            self.post_message(JobFinished("time", cancelled=True))
+            return
+        except MooredBodyError as exc:
+            self.post_message(JobFinished("time", error=str(exc)))
+            return
+        self.post_message(JobFinished("time", result=ts))
+
+    def cancel(self) -> bool:
+        if self._worker is not None and self._worker.is_running:
+            self._worker.cancel()
+            return True
+        return False
+
+    @on(JobProgress)
+    def _progress(self, event: JobProgress) -> None:
+        if event.job == "time":
+            event.stop()
+            self.query_one(ProgressBar).update(total=event.total, progress=event.done)
+
+    @on(JobFinished)
+    def _finished(self, event: JobFinished) -> None:
+        if event.job != "time":
+            return
+        event.stop()
+        self.query_one("#td-run", Button).disabled = False
+        self.query_one("#td-cancel", Button).disabled = True
+        summary = self.query_one("#td-summary", Static)
+        if event.cancelled:
+            summary.update("Time-domain run cancelled.")
+            self.app.notify("Time-domain run cancelled.", severity="warning")
+            return
+        if event.error:
+            summary.update(event.error)
+            self.app.notify(event.error, title="Time domain failed", severity="error")
+            return
+        self.series = event.result
+        bar = self.query_one(ProgressBar)
+        bar.update(total=bar.total or 100, progress=bar.total or 100)
+        self.redraw()
+        self.app.notify(f"Time-domain run finished ({time.perf_counter() - self._t0:.1f} s).")
+
+    def _get(self, key: str) -> np.ndarray | None:
+        ts = self.series
+        if ts is None:
+            return None
+        if hasattr(ts, key):
+            return np.asarray(getattr(ts, key))
+        data = getattr(ts, "data", None) or getattr(ts, "outputs", None)
+        if isinstance(data, dict) and key in data:
+            return np.asarray(data[key])
+        return None
+
+    def redraw(self) -> None:
+        ts = self.series
+        if ts is None:
+            return
+        s = self.system
+        t, y = self._get("t"), self._get(self.output)
+        plot = self.query_one(TimePlot)
+        if t is None or y is None:
+            plot.message(f"{self.output}: not in the time series")
+            return
+        q = AMPLITUDE_QUANTITY[self.output]
+        plot.draw(t, [q.from_si(y, s)], [self.output], title=f"{self.output} time series",
+                  xlabel="t [s]", ylabel=f"{self.output} [{q.unit(s)}]")
+        lines = []
+        slack = self._get("slack")
+        count = self._get("slack_count")
+        n_slack = int(count[-1]) if count is not None and count.size else None
+        if n_slack is not None:
+            lines.append(f"slack events: {n_slack}")
+        if slack is not None and slack.size and np.any(slack > 0):
+            ti = t[np.flatnonzero(np.diff(np.concatenate([[0], (slack > 0).astype(int)])) == 1)]
+            lines.append("slack starts at t = " + ", ".join(f"{v:.1f}" for v in ti[:12]) + (" ..." if ti.size > 12
+                                                                                             else "") + " s")
+        snap = self._get("snap_count")
+        if snap is not None and snap.size:
+            lines.append(f"snap events: {int(snap[-1])}")
+        ten = self._get("tension")
+        if ten is not None and ten.size:
+            f = AMPLITUDE_QUANTITY["tension"]
+            lines.append(f"tension {f.from_si(float(np.min(ten)), s):.4g}..{f.from_si(float(np.max(ten)), s):.4g} "
+                         f"{f.unit(s)}")
+        for flag, text in (("tension_limit", "Eq. 11 tension limit"), ("angle_limit", "angles above 30 deg")):
+            v = self._get(flag)
+            if v is not None and v.size and np.any(v > 0):
+                lines.append(f"! {text} exceeded for {100 * float(np.mean(v > 0)):.1f}% of the record")
+        self.query_one("#td-summary", Static).update("; ".join(lines) or "no slack events")
+
+    @on(Select.Changed, "#td-output")
+    def _output(self, event: Select.Changed) -> None:
+        self.output = str(event.value)
+        self.redraw()
+
+    @on(Button.Pressed, "#td-run")
+    def _run_pressed(self) -> None:
+        self.run()
+
+    @on(Button.Pressed, "#td-cancel")
+    def _cancel_pressed(self) -> None:
+        self.cancel()
