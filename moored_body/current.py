@@ -22,9 +22,27 @@ cable force, Table 5 in the dynamic stability equations of Appendix C.
 
 from __future__ import annotations
 
+import logging
+import math
 from dataclasses import dataclass
 
-__all__ = ["StaticCoefficients", "StabilityDerivatives", "TABLE_4", "TABLE_5"]
+import numpy as np
+from scipy.optimize import brentq
+
+from .body import Case
+from .errors import ParameterError
+from .units import RHO_SEA, G
+
+log = logging.getLogger(__name__)
+
+__all__ = [
+    "StaticCoefficients", "StabilityDerivatives", "TABLE_4", "TABLE_5",
+    "restoring_moment", "pitch_moment", "pitch_moment_coefficient", "yaw_moment", "yaw_moment_coefficient",
+    "hydrodynamic_moment_coefficient", "moment_slope", "lateral_force",
+    "pitch_equilibria", "heading_equilibria", "bifurcation_speed",
+    "CableState", "cable_state", "stable_heading",
+    "REGIMES", "RegimeThresholds", "classify_regime", "oscillation_velocity",
+]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -162,3 +180,440 @@ class StabilityDerivatives:
 TABLE_4 = StaticCoefficients()
 #: The report's Table 5 (moments about O).
 TABLE_5 = StabilityDerivatives()
+
+
+# -- static moments (Eqs. 14-15) ------------------------------------------------------------
+def _q(case: Case) -> tuple[float, float, float]:
+    """``(rho/2, L, R0)`` in SI."""
+    return 0.5 * RHO_SEA, case.body.hull.length, case.body.hull.radius
+
+
+def restoring_moment(case: Case) -> float:
+    """Pitch restoring moment per unit ``sin(alpha)`` of the cable and the CG, N m.
+
+    ``T_s R0 (1 + R0/h_B) - m g z_G`` (bracket of Eq. 14a); for an infinite cable the
+    ``R0/h_B`` part vanishes.  ``m g`` is the case's weight ``W = B - T_s`` (Eq. 1).
+    """
+    b = case.body
+    r0 = b.hull.radius
+    inv_hb = 0.0 if math.isinf(case.mooring.cable_length) else 1.0 / case.mooring.cable_length
+    return b.static_tension * r0 * (1.0 + r0 * inv_hb) - b.mass * G * b.zg  # Eq. (14a)
+
+
+def _poly(lin: float, quad: float, angle) -> np.ndarray:
+    """``lin cos a sin a + quad sin a |sin a|``: the report's static fit (Table 4 footnote text)."""
+    a = np.asarray(angle, dtype=float)
+    s = np.sin(a)
+    return lin * np.cos(a) * s + quad * s * np.abs(s)
+
+
+def _moment_terms(case: Case, coefficients: StaticCoefficients) -> tuple[float, float]:
+    """Linear and quadratic coefficients of the hydrodynamic moment about O, Eq. (15a) corrected.
+
+    About O the moment of the force ``Z`` acting at the CG adds ``-x_G Z`` (z up:
+    ``M_y = z F_x - x F_z``).  The transcript's Eq. (14a)/(15a) prints ``+x_G Z``; that sign
+    contradicts the report's own statement that (15a) and (15b) coincide at infinite speed
+    (REPORT-NOTES).  With ``-x_G Z`` the pitch curve equals the yaw curve (15b), its zeros are
+    near +-22 deg and the non-zero equilibria appear just above 2 knots, as the report says.
+    """
+    xg = case.body.x_g / case.body.hull.length
+    lin = coefficients.m_w - xg * coefficients.z_w  # Eq. (15a), corrected sign of the x_G Z term
+    quad = coefficients.m_ww - xg * coefficients.z_ww  # Eq. (15a), corrected
+    return lin, quad
+
+
+def hydrodynamic_moment_coefficient(case: Case, angle, coefficients: StaticCoefficients = TABLE_4) -> np.ndarray:
+    """Hydrodynamic part of the static pitch moment about O over ``rho/2 L^3 U^2``, 1.
+
+    This is Figure 34's infinite-speed curve; by the symmetry of the body it is also the
+    static yaw moment (15b), see :func:`yaw_moment_coefficient`.
+
+    Parameters
+    ----------
+    case : Case
+    angle : array, rad
+        Angle of attack ``alpha_0`` (pitch) or drift ``beta_0`` (heading).
+    """
+    lin, quad = _moment_terms(case, coefficients)
+    return _poly(lin, quad, angle)
+
+
+def moment_slope(case: Case, angle, coefficients: StaticCoefficients = TABLE_4) -> np.ndarray:
+    """``d/d(alpha)`` of :func:`hydrodynamic_moment_coefficient`, 1/rad.
+
+    The report's estimate of ``M'_w`` (and ``-N'_v``) away from zero angle: "the slope ... of the
+    nondimensional total moment curve for infinite current speed ... represents the stability
+    derivative M_w'" (Dynamic stability, vertical plane).  For the fit
+    ``A cos a sin a + B sin a |sin a|`` the slope is ``A cos 2a + 2 B |sin a| cos a``.
+    """
+    lin, quad = _moment_terms(case, coefficients)
+    a = np.asarray(angle, dtype=float)
+    return lin * np.cos(2 * a) + 2.0 * quad * np.abs(np.sin(a)) * np.cos(a)
+
+
+def _speed_array(speed, name: str = "speed", allow_inf: bool = True) -> np.ndarray:
+    u = np.asarray(speed, dtype=float)
+    bad = ~(u >= 0) | (np.isinf(u) & (not allow_inf))
+    if np.any(bad):
+        v = u[bad].flat[0]
+        raise ParameterError(name, float(v), "[0, inf]" if allow_inf else "[0, inf)", "m/s")
+    return u
+
+
+def pitch_moment_coefficient(case: Case, alpha, speed, coefficients: StaticCoefficients = TABLE_4) -> np.ndarray:
+    """Total static pitch moment about O over ``rho/2 L^3 U^2``, Eq. (15a) corrected, 1.
+
+    ``(M'_w cos sin + M'_w|w| sin|sin|) - x_G/L (Z'_w cos sin + Z'_w|w| sin|sin|)
+    - [T_s R0 (1 + R0/h_B) - m g z_G] sin(alpha) / (rho/2 L^3 U^2)``.
+
+    Parameters
+    ----------
+    case : Case
+    alpha : array, rad
+        Pitch angle relative to the current (positive nose down, a positive rotation about y).
+    speed : array, m/s
+        Current speed ``U_0``, ``> 0``; ``inf`` gives the infinite-speed curve.
+    """
+    u = _speed_array(speed)
+    if np.any(u == 0):
+        raise ParameterError("speed", 0.0, "(0, inf] for a moment coefficient (use pitch_moment)", "m/s")
+    q, length, _ = _q(case)
+    with np.errstate(divide="ignore"):
+        lam = restoring_moment(case) / (q * length**3 * u**2)  # 0 at infinite speed
+    a = np.asarray(alpha, dtype=float)
+    return hydrodynamic_moment_coefficient(case, a, coefficients) - lam * np.sin(a)  # Eq. (15a)
+
+
+def pitch_moment(case: Case, alpha, speed, coefficients: StaticCoefficients = TABLE_4) -> np.ndarray:
+    """Total static pitch moment about O, Eq. (14a) with the corrected ``-x_G Z``, N m.
+
+    ``M_T = M(alpha) - x_G Z(alpha) - [T_s R0 (1 + R0/h_B) - m g z_G] sin(alpha)``, with
+    ``M``, ``Z`` from the Table 4 fit.  Positive ``M_T`` turns the nose down (increases alpha).
+
+    Parameters
+    ----------
+    alpha : array, rad
+    speed : array, m/s
+        Finite current speed(s) ``>= 0``.
+    """
+    u = _speed_array(speed, allow_inf=False)
+    q, length, _ = _q(case)
+    a = np.asarray(alpha, dtype=float)
+    hyd = q * length**3 * u**2 * hydrodynamic_moment_coefficient(case, a, coefficients)  # Eq. (14a)
+    return hyd - restoring_moment(case) * np.sin(a)  # Eq. (14a)
+
+
+def yaw_moment_coefficient(case: Case, beta, coefficients: StaticCoefficients = TABLE_4) -> np.ndarray:
+    """Static yaw moment about O over ``rho/2 L^3 U^2``, Eq. (15b), 1 (independent of speed).
+
+    ``-(N'_v cos sin + N'_v|v| sin|sin|) - x_G/L (Y'_v cos sin + Y'_v|v| sin|sin|)``, printed
+    consistently in the transcript.  With ``N'_v = -M'_w``, ``Y'_v = Z'_w`` it equals the
+    hydrodynamic part of (15a).  There is no restoring term: the vertical cable, attached below
+    O, gives no yaw moment.
+
+    Parameters
+    ----------
+    beta : array, rad
+        Heading relative to the current (``v_0 = -U_0 sin beta``; positive is a rotation about z).
+    """
+    xg = case.body.x_g / case.body.hull.length
+    c = coefficients
+    return -_poly(c.n_v, c.n_vv, beta) - xg * _poly(c.y_v, c.y_vv, beta)  # Eq. (15b)
+
+
+def yaw_moment(case: Case, beta, speed, coefficients: StaticCoefficients = TABLE_4) -> np.ndarray:
+    """Static yaw moment about O, Eq. (14b) ``N_T = N + x_G Y``, N m."""
+    u = _speed_array(speed, allow_inf=False)
+    q, length, _ = _q(case)
+    return q * length**3 * u**2 * yaw_moment_coefficient(case, beta, coefficients)  # Eq. (14b)
+
+
+def lateral_force(case: Case, beta, speed, coefficients: StaticCoefficients = TABLE_4) -> np.ndarray:
+    """Static lateral hydrodynamic force, N ("Cable orientation").
+
+    ``Y(beta) = rho/2 L^2 U^2 (-Y'_v cos beta sin beta - Y'_v|v| sin beta |sin beta|)``; the
+    transcript prints ``sin beta sin beta`` for the quadratic term, which would make ``Y`` even in
+    ``beta``; the fit of the report (and Eq. 15b) has ``sin |sin|``, which we follow.
+    """
+    u = _speed_array(speed, allow_inf=False)
+    q, length, _ = _q(case)
+    c = coefficients
+    return q * length**2 * u**2 * -_poly(c.y_v, c.y_vv, beta)
+
+
+# -- equilibria ------------------------------------------------------------------------------
+#: Bracketing grid on (0, pi/2] for the reduced moment M_T / sin(alpha).
+N_BRACKET = 2049
+#: Largest equilibrium angle searched: the fit is for an angle of attack, |alpha| <= 90 deg.
+MAX_ANGLE = 0.5 * math.pi
+
+
+def _reduced_roots(h, n: int = N_BRACKET) -> np.ndarray:
+    """Roots in (0, MAX_ANGLE] of ``h``, bracketed on a fine grid and refined by brentq."""
+    grid = np.linspace(0.0, MAX_ANGLE, n)[1:]
+    v = h(grid)
+    roots = list(grid[v == 0.0])
+    idx = np.nonzero(np.sign(v[:-1]) * np.sign(v[1:]) < 0)[0]
+    for i in idx:
+        roots.append(brentq(h, grid[i], grid[i + 1], xtol=1e-14, rtol=4 * np.finfo(float).eps))
+    # a root between 0 and the first node (h changes sign there)
+    h0 = h(np.array([1e-12]))[0]
+    if h0 * v[0] < 0:
+        roots.append(brentq(h, 1e-12, grid[0], xtol=1e-15))
+    roots = np.sort(np.asarray(roots, dtype=float))
+    if roots.size > 1:
+        roots = roots[np.concatenate([[True], np.diff(roots) > 1e-9])]
+    return roots
+
+
+def _symmetric(pos: np.ndarray) -> np.ndarray:
+    """0 and the mirror images (the moments are odd in the angle)."""
+    return np.concatenate([-pos[::-1], [0.0], pos])
+
+
+def pitch_equilibria(case: Case, speed: float, coefficients: StaticCoefficients = TABLE_4) -> np.ndarray:
+    """All static pitch equilibria ``M_T(alpha) = 0`` at one current speed, sorted, rad.
+
+    ``alpha = 0`` is always a root (the moment is odd).  The others are the roots of
+    ``M_T / sin(alpha)`` in ``(0, 90 deg]``, bracketed on a fine grid (:data:`N_BRACKET` nodes),
+    refined by :func:`scipy.optimize.brentq`, de-duplicated and mirrored.  A double root (a
+    tangency, exactly at :func:`bifurcation_speed`) may be missed; it is a single speed.
+
+    Parameters
+    ----------
+    speed : float, m/s
+        ``>= 0``; ``inf`` for the infinite-speed case.  At zero speed only 0 is an equilibrium.
+    """
+    u = float(_speed_array(speed))
+    if u == 0.0:
+        return np.zeros(1)
+    q, length, _ = _q(case)
+    lam = 0.0 if math.isinf(u) else restoring_moment(case) / (q * length**3 * u**2)
+
+    def h(a):
+        return hydrodynamic_moment_coefficient(case, a, coefficients) / np.sin(a) - lam  # Eq. (15a) / sin
+
+    return _symmetric(_reduced_roots(h))
+
+
+def heading_equilibria(case: Case, coefficients: StaticCoefficients = TABLE_4) -> np.ndarray:
+    """All static heading equilibria ``N_T(beta) = 0``, Eq. (15b), sorted, rad.
+
+    Independent of the current speed (for any ``U_0 > 0``): the yaw moment has no restoring part.
+    """
+
+    def h(b):
+        return yaw_moment_coefficient(case, b, coefficients) / np.sin(b)
+
+    return _symmetric(_reduced_roots(h))
+
+
+def bifurcation_speed(case: Case, coefficients: StaticCoefficients = TABLE_4) -> float:
+    """The current speed above which non-zero pitch equilibria exist, m/s (``inf`` if never).
+
+    With the fit ``A cos a sin a + B sin a |sin a|`` about O, a root ``a`` in ``(0, 90 deg]``
+    solves ``A cos a + B sin a = K / (rho/2 L^3 U^2)``, ``K`` = :func:`restoring_moment`.  The
+    left side's supremum ``S`` over ``(0, 90 deg]`` is ``A`` (approached at 0) or its interior
+    maximum ``sqrt(A^2 + B^2)``; roots exist iff ``U^2 > K / (rho/2 L^3 S)`` (for ``S > 0``).
+    """
+    a_lin, b_quad = _moment_terms(case, coefficients)
+    phi = math.atan2(b_quad, a_lin)  # maximiser of A cos + B sin
+    sup = math.hypot(a_lin, b_quad) if 0.0 < phi <= MAX_ANGLE else max(a_lin, b_quad * math.sin(MAX_ANGLE))
+    k = restoring_moment(case)
+    if sup <= 0.0:
+        return math.inf
+    if k <= 0.0:
+        return 0.0
+    q, length, _ = _q(case)
+    return math.sqrt(k / (q * length**3 * sup))
+
+
+# -- cable deflection and tension (Figures 35-36) --------------------------------------------
+@dataclass(frozen=True)
+class CableState:
+    """Static cable state in a current; arrays broadcast over speed and net buoyancy.
+
+    Attributes
+    ----------
+    speed : m/s
+    net_buoyancy : N
+        ``B - W``.
+    heading : rad
+        Heading ``beta_0`` relative to the current used for the lateral force.
+    lateral_force : N
+        ``Y(beta_0)`` ("Cable orientation").
+    deflection : rad
+        ``theta_0 = atan(Y / (B - W))`` from the vertical.
+    tension : N
+        ``T_s = [(B - W)^2 + Y^2]^(1/2)``.
+    """
+
+    speed: np.ndarray
+    net_buoyancy: np.ndarray
+    heading: np.ndarray
+    lateral_force: np.ndarray
+    deflection: np.ndarray
+    tension: np.ndarray
+
+
+def stable_heading(case: Case, coefficients: StaticCoefficients = TABLE_4) -> float:
+    """The report's stable heading: the positive non-zero root of Eq. (15b), rad (nan if none).
+
+    The report finds the +-23 deg headings stable at every speed, cable length and tension (and
+    more strongly so than zero heading) and uses ``beta_0 = 23 deg`` for Figures 35-36.  We take
+    the computed root (21.9 deg with Table 4 and the corrected ``-x_G`` term), not the printed
+    23 deg.  Symmetry: ``-beta_0`` gives the mirror-image cable state.
+    """
+    eq = heading_equilibria(case, coefficients)
+    pos = eq[eq > 0]
+    return float(pos[0]) if pos.size else math.nan
+
+
+def cable_state(case: Case, speed, *, heading=None, net_buoyancy=None,
+                coefficients: StaticCoefficients = TABLE_4) -> CableState:
+    """Static cable deflection and tension in a steady current (report, "Cable orientation").
+
+    Force balance of Figure 33, with a massless cable free of hydrodynamic load and the axial
+    drag of the body neglected (as in the report): ``theta_0 = atan(Y(beta_0) / (B - W))``,
+    ``T_s = [(B - W)^2 + Y(beta_0)^2]^(1/2)``.
+
+    Parameters
+    ----------
+    case : Case
+    speed : array, m/s
+        Current speeds ``>= 0``, finite.
+    heading : float or array, rad, optional
+        ``beta_0``; default :func:`stable_heading` (the report uses the +-23 deg heading).
+    net_buoyancy : float or array, N, optional
+        ``B - W`` (default the case's ``static_tension``), broadcast against ``speed`` (e.g.
+        ``speed[:, None]`` and ``net_buoyancy[None, :]`` for the families of Figures 35-36).
+    """
+    u = _speed_array(speed, allow_inf=False)
+    nb = np.asarray(case.body.static_tension if net_buoyancy is None else net_buoyancy, dtype=float)
+    if np.any(~(nb > 0)) or np.any(~np.isfinite(nb)):
+        raise ParameterError("net_buoyancy", float(np.min(nb)), "(0, inf)", "N")
+    beta = np.asarray(stable_heading(case, coefficients) if heading is None else heading, dtype=float)
+    y = lateral_force(case, beta, u, coefficients)
+    y, nb_b = np.broadcast_arrays(y, nb)
+    deflection = np.arctan2(y, nb_b)  # "Cable orientation": theta_0 = atan(Y / (B - W))
+    tension = np.hypot(nb_b, y)  # "Cable orientation": T_s = [(B - W)^2 + Y^2]^(1/2)
+    return CableState(speed=np.broadcast_to(u, y.shape), net_buoyancy=nb_b, heading=np.broadcast_to(beta, y.shape),
+                      lateral_force=y, deflection=deflection, tension=tension)
+
+
+# -- wave-current regimes (report, "Wave-current interactions") ------------------------------
+#: The report's five conditions: (what happens, which formulation is valid).
+REGIMES: dict[int, tuple[str, str]] = {
+    1: ("current without waves: the body takes the stable static attitude (pitch 0 below the vertical "
+        "critical speed; heading +-23 deg, or 0 where stable)",
+        "steady-current statics and Appendix C stability (Eqs. 14-17)"),
+    2: ("very small waves on a current: small oscillations about the mean attitude set by the current; "
+        "linear damping proportional to the current speed",
+        "perturbation equations about the current equilibrium (Appendix C plus wave excitation); "
+        "the zero-current RAOs do not apply"),
+    3: ("oscillatory velocity below the current speed: steady second-order drag forces reduce the stable "
+        "heading angle; lift damping and cross-flow drag damping both act",
+        "second-order wave-current theory (outside the report); neither linear formulation is quantitative"),
+    4: ("oscillatory velocity of the order of the current speed or larger: the body heads into the current "
+        "and nonlinear cross-flow drag dominates the damping",
+        "zero-current equations (5)-(8): the frequency-domain RAOs, current only aligning the mean attitude"),
+    5: ("waves without current: no steady force, no preferred direction",
+        "zero-current equations (5)-(8): the frequency-domain RAOs"),
+}
+
+
+@dataclass(frozen=True, kw_only=True)
+class RegimeThresholds:
+    """Ratio thresholds of oscillatory velocity to current speed, ``r = V / U_0``.
+
+    The report gives words, not numbers: "very small" (condition 2), "less than current speed"
+    (3), "of the same order or greater" (4).  We read "very small" as an order of magnitude
+    below (``r < small``) and "same order" as within a factor of two (``r >= same_order``).
+
+    Parameters
+    ----------
+    small : float, 1
+        Below this ratio the oscillation is "very small" (default 0.1).
+    same_order : float, 1
+        At or above this ratio the oscillation is of the order of the current (default 0.5).
+    """
+
+    small: float = 0.1
+    same_order: float = 0.5
+
+    def __post_init__(self) -> None:
+        if not (0.0 < self.small < self.same_order < math.inf):
+            raise ParameterError("same_order", self.same_order, f"(small={self.small:g}, inf) with small > 0")
+
+
+def classify_regime(speed, velocity_amplitude, thresholds: RegimeThresholds = RegimeThresholds()) -> np.ndarray:
+    """Which of the report's wave-current conditions 1-5 applies (see :data:`REGIMES`).
+
+    Condition 4 is printed "When current speed is of the same order or greater than oscillatory
+    velocities"; its consequences (nonlinear drag dominant, Eqs. 5-8 valid) and the next paragraph
+    ("for current speeds less than 1 knot, condition 4 is probably the most likely ... velocities
+    ... > U_0") show the comparison is reversed in the transcript: condition 4 is oscillatory
+    velocity of the order of the current speed or greater.
+
+    Parameters
+    ----------
+    speed : array, m/s
+        Current speed ``U_0 >= 0``.
+    velocity_amplitude : array, m/s
+        Oscillation velocity amplitude ``V >= 0`` (the largest of ``xi1dot``, ``xi2dot``,
+        ``L/2 xi5dot``, ``L/2 xi6dot``, e.g. from :func:`oscillation_velocity`).
+
+    Returns
+    -------
+    int array, broadcast shape: 1 (current only), 2 (``V/U < small``), 3 (``small <= V/U <
+    same_order``), 4 (``V/U >= same_order``), 5 (no current).
+    """
+    u = _speed_array(speed, allow_inf=False)
+    v = _speed_array(velocity_amplitude, "velocity_amplitude", allow_inf=False)
+    u, v = np.broadcast_arrays(u, v)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r = np.where(u > 0, v / np.where(u > 0, u, 1.0), np.inf)
+    out = np.where(r < thresholds.small, 2, np.where(r < thresholds.same_order, 3, 4))
+    out = np.where((v == 0) & (u > 0), 1, out)
+    return np.where(u == 0, 5, out).astype(int)
+
+
+def oscillation_velocity(case: Case, *, omega, amplitude: float, cda: float | None = None) -> dict[str, np.ndarray]:
+    """Oscillation velocity amplitudes in a regular wave from the zero-current RAOs, m/s.
+
+    ``|xi_01| omega A``, ``|xi_02| omega A``, ``L/2 |xi_05| omega A``, ``L/2 |xi_06| omega A``
+    (report, "Wave-current interactions") with the RAOs of
+    :func:`moored_body.frequency_domain.rao`.
+
+    Parameters
+    ----------
+    omega : array, rad/s
+        Wave frequencies.
+    amplitude : float, m
+        Wave amplitude ``A >= 0``.
+    cda : float, m, optional
+        Damping factor ``C_D A``; default the case's ``C_D`` times ``amplitude``.
+
+    Returns
+    -------
+    dict with ``surge``, ``sway``, ``pitch``, ``yaw`` and ``max`` arrays over ``omega`` (m/s).
+    """
+    from .frequency_domain import rao  # local: the frequency-domain solver is only needed here
+
+    a = float(amplitude)
+    if not (a >= 0) or math.isinf(a):
+        raise ParameterError("amplitude", amplitude, "[0, inf)", "m")
+    w = np.atleast_1d(np.asarray(omega, dtype=float))
+    if a == 0.0:
+        z = np.zeros_like(w)
+        return {"surge": z, "sway": z, "pitch": z, "yaw": z, "max": z}
+    if cda is None:
+        cda = case.body.drag_coefficient * a
+    r = rao(case, omega=w, cda=cda)
+    if not np.all(r.converged):
+        log.warning("oscillation_velocity: damping fixed point not reached at some frequencies")
+    half = 0.5 * case.body.hull.length
+    out = {"surge": np.abs(r.surge[0]) * w * a, "sway": np.abs(r.sway[0]) * w * a,
+           "pitch": half * np.abs(r.pitch[0]) * w * a, "yaw": half * np.abs(r.yaw[0]) * w * a}
+    out["max"] = np.maximum.reduce([out["surge"], out["sway"], out["pitch"], out["yaw"]])
+    return out
