@@ -35,6 +35,7 @@ from .archive import Dataset, StudyResult, Variable, fsync_dir
 from .errors import MooredBodyError
 from .frequency_domain import MODES, natural_frequencies, rao
 from .study import Study, dumps
+from .waves import pm_characteristics
 
 log = logging.getLogger(__name__)
 
@@ -70,7 +71,9 @@ def units(study: Study) -> list[Unit]:
     """The study's work units, in a fixed order."""
     out = []
     for a in study.analyses:
-        if a.kind in ("time_domain", "current"):
+        if a.kind == "spectrum":
+            out.append(Unit(a.kind, 0, 1))
+        elif a.kind in ("time_domain", "current"):
             out += [Unit(a.kind, i, i + 1) for i in range(study.n_cases)]
         else:
             out += [Unit(a.kind, s, e) for s, e in study.batches()]
@@ -82,6 +85,12 @@ def compute_unit(study: Study, kind: str, start: int, stop: int) -> dict[str, np
     """Arrays of one work unit, leading axis over cases ``start:stop`` (SI)."""
     cases = study.cases(start, stop)
     a = study.analysis(kind)
+    if kind == "spectrum":
+        ch = pm_characteristics(np.asarray(a.hs))
+        rng = ch["significant_period_range"]
+        return {"peak_period": ch["peak_period"][None], "average_period": ch["average_period"][None],
+                "period_range_low": rng[..., 0][None], "period_range_high": rng[..., 1][None],
+                "average_wavelength": ch["average_wavelength"][None]}
     if kind == "natural_frequencies":
         nf = natural_frequencies(cases)
         return {"pitch": nf.pitch, "surge": nf.surge, "sway_yaw": nf.sway_yaw, "coupled": nf.coupled}
@@ -308,7 +317,8 @@ def estimate(study: Study, *, sample: int = 32) -> float:
             compute_unit(sub, a.kind, 0, 1)
             total += (time.perf_counter() - t0) * a.duration / short * n
             continue
-        m = min(sample, study.batch_size, n)
+        m = 1 if a.kind == "spectrum" else min(sample, study.batch_size, n)
+        n = 1 if a.kind == "spectrum" else n
         t0 = time.perf_counter()
         compute_unit(study, a.kind, 0, m)
         total += (time.perf_counter() - t0) * n / m
@@ -462,6 +472,18 @@ def assemble(study: Study, parts: dict[Unit, dict[str, np.ndarray]], *, elapsed:
             coords["time"] = Variable(t[0], ("time",), "s")
             for k, v in d.items():
                 dv[k] = cv(v, ("time",), TIME_SERIES_UNITS.get(k, "1"))
+        elif a.kind == "spectrum":
+            coords = {"hs": Variable(np.asarray(a.hs), ("hs",), "m", "significant wave height")}
+            dv = {"peak_period": Variable(d["peak_period"][0], ("hs",), "s", "period of maximum energy, Table 3"),
+                  "average_period": Variable(d["average_period"][0], ("hs",), "s", "average period, Table 3"),
+                  "period_range_low": Variable(d["period_range_low"][0], ("hs",), "s",
+                                               "significant range of periods, low end, Table 3"),
+                  "period_range_high": Variable(d["period_range_high"][0], ("hs",), "s",
+                                                "significant range of periods, high end, Table 3"),
+                  "average_wavelength": Variable(d["average_wavelength"][0], ("hs",), "m",
+                                                 "average wavelength, Table 3")}
+            analyses[a.kind] = Dataset(coords=coords, data_vars=dv, attrs={"analysis": a.kind})
+            continue
         elif a.kind == "current":
             from .current_study import current_dataset
 

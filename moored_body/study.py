@@ -256,14 +256,35 @@ class CurrentAnalysis:
         object.__setattr__(self, "speeds", _positive_tuple("analyses.current.speeds", self.speeds, "m/s", zero=True))
 
 
+@dataclass(frozen=True, kw_only=True)
+class SpectrumAnalysis:
+    """Pierson-Moskowitz characteristics (Table 3, :func:`moored_body.waves.pm_characteristics`).
+
+    Case-independent: its results have the single dimension ``hs``.
+
+    Parameters
+    ----------
+    hs : tuple of float, m
+        Significant wave heights.
+    """
+
+    kind: str = field(default="spectrum", init=False)
+    hs: tuple[float, ...] = tuple((np.array([1.0, 5.0, 10.0, 20.0, 30.0, 40.0]) * LENGTH.factor).tolist())
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "hs", _positive_tuple("analyses.spectrum.hs", self.hs, "m"))
+
+
 ANALYSES = {
     "natural_frequencies": NaturalFrequencyAnalysis,
     "rao": RAOAnalysis,
     "seaway": SeawayAnalysis,
     "time_domain": TimeDomainAnalysis,
     "current": CurrentAnalysis,
+    "spectrum": SpectrumAnalysis,
 }
-Analysis = NaturalFrequencyAnalysis | RAOAnalysis | SeawayAnalysis | TimeDomainAnalysis | CurrentAnalysis
+Analysis = (NaturalFrequencyAnalysis | RAOAnalysis | SeawayAnalysis | TimeDomainAnalysis | CurrentAnalysis
+            | SpectrumAnalysis)
 
 # units of the analysis keys in a TOML file (for units = "us")
 _ANALYSIS_QUANTITIES = {
@@ -273,6 +294,7 @@ _ANALYSIS_QUANTITIES = {
     ("time_domain", "duration"): TIME, ("time_domain", "dt"): TIME,
     ("time_domain", "current_speed"): SPEED, ("time_domain", "current_direction"): ANGLE,
     ("current", "speeds"): SPEED,
+    ("spectrum", "hs"): LENGTH,
 }
 _WAVE_QUANTITIES = {"amplitude": LENGTH, "omega": FREQUENCY, "hs": LENGTH, "omega_min": FREQUENCY,
                     "omega_max": FREQUENCY}
@@ -424,11 +446,26 @@ def _fmt(v: float) -> str:
 
 
 def _build_case(changes: Mapping[str, float], start: Case) -> Case:
+    """The case of one grid point.
+
+    Rules beyond :meth:`Case.replace`: an infinite ``cable_length`` without a ``depth``
+    means infinite depth; with a finite depth, a ``submergence`` and no ``cable_length``
+    give ``cable_length = depth - submergence`` (so a depth sweep at constant submergence,
+    the report's Figures 6-10, is one axis); with both given they must agree.
+    """
     ch = dict(changes)
     if math.isinf(ch.get("cable_length", 0.0)) and "depth" not in ch:
         ch["depth"] = math.inf
-    if "submergence" in ch and not math.isinf(ch.get("depth", start.mooring.depth)):
-        ch.pop("submergence")  # derived from depth - cable_length for finite depth
+    depth = ch.get("depth", start.mooring.depth)
+    if "submergence" in ch and not math.isinf(depth):
+        sub = ch.pop("submergence")
+        if "cable_length" not in ch:
+            ch["cable_length"] = depth - sub
+            if not ch["cable_length"] > 0:
+                raise ParameterError("submergence", sub, f"(0, {depth:g}) (less than depth)", "m")
+        elif abs(ch["cable_length"] - (depth - sub)) > 1e-9 * depth:
+            raise ParameterError("submergence", sub, f"depth - cable_length = {depth - ch['cable_length']:g} "
+                                 "(or omitted)", "m")
     return scheme_a(**ch)
 
 
@@ -628,5 +665,5 @@ def load(path) -> Study:
 
 
 __all__ = ["Study", "SweepAxis", "NaturalFrequencyAnalysis", "RAOAnalysis", "SeawayAnalysis",
-           "TimeDomainAnalysis", "CurrentAnalysis", "StudyError", "CASE_PARAMETERS", "ANALYSES",
+           "TimeDomainAnalysis", "CurrentAnalysis", "SpectrumAnalysis", "StudyError", "CASE_PARAMETERS", "ANALYSES",
            "from_dict", "to_dict", "dumps", "loads", "loads_many", "load", "load_many"]
