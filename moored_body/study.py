@@ -247,13 +247,18 @@ class CurrentAnalysis:
     ----------
     speeds : tuple of float, m/s
         Current speeds for the cable deflection and tension.
+    net_buoyancy : tuple of float, N
+        Net buoyancies ``B - W`` of the cable families (Figures 35-36; default 20, 60, 120 lbf).
     """
 
     kind: str = field(default="current", init=False)
     speeds: tuple[float, ...] = tuple((np.linspace(0.0, 3.0, 31) * SPEED.factor).tolist())
+    net_buoyancy: tuple[float, ...] = tuple((np.array([20.0, 60.0, 120.0]) * FORCE.factor).tolist())
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "speeds", _positive_tuple("analyses.current.speeds", self.speeds, "m/s", zero=True))
+        object.__setattr__(self, "net_buoyancy", _positive_tuple("analyses.current.net_buoyancy",
+                                                                 self.net_buoyancy, "N"))
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -293,7 +298,7 @@ _ANALYSIS_QUANTITIES = {
     ("seaway", "duration"): TIME,
     ("time_domain", "duration"): TIME, ("time_domain", "dt"): TIME,
     ("time_domain", "current_speed"): SPEED, ("time_domain", "current_direction"): ANGLE,
-    ("current", "speeds"): SPEED,
+    ("current", "speeds"): SPEED, ("current", "net_buoyancy"): FORCE,
     ("spectrum", "hs"): LENGTH,
 }
 _WAVE_QUANTITIES = {"amplitude": LENGTH, "omega": FREQUENCY, "hs": LENGTH, "omega_min": FREQUENCY,
@@ -575,7 +580,7 @@ def _analysis_from_dict(kind: str, s: dict, system: str):
             out[k] = {kk: (qs[kk].to_si(float(vv), system) if kk in qs else vv) for kk, vv in dict(v).items()}
         elif q is None:
             out[k] = v
-        elif isinstance(v, (list, Mapping)) or k in ("hs", "cda", "speeds", "omega", "wavelength"):
+        elif isinstance(v, (list, Mapping)) or k in ("hs", "cda", "speeds", "omega", "wavelength", "net_buoyancy"):
             out[k] = tuple(_values(f"analyses.{kind}.{k}", v, q, system))
         else:
             out[k] = _values(f"analyses.{kind}.{k}", v, q, system)[0]
