@@ -41,7 +41,7 @@ __all__ = [
     "hydrodynamic_moment_coefficient", "moment_slope", "lateral_force",
     "pitch_equilibria", "heading_equilibria", "bifurcation_speed",
     "CableState", "cable_state", "stable_heading",
-    "REGIMES", "RegimeThresholds", "classify_regime", "oscillation_velocity",
+    "REGIMES", "RegimeThresholds", "classify_regime", "oscillation_velocity", "summary",
 ]
 
 
@@ -617,3 +617,19 @@ def oscillation_velocity(case: Case, *, omega, amplitude: float, cda: float | No
            "pitch": half * np.abs(r.pitch[0]) * w * a, "yaw": half * np.abs(r.yaw[0]) * w * a}
     out["max"] = np.maximum.reduce([out["surge"], out["sway"], out["pitch"], out["yaw"]])
     return out
+
+
+def summary(case: Case, speeds) -> dict[str, str]:
+    """Labelled steady-current figures of a case at the given speeds (SI), for displays (TUI)."""
+    from .stability import steady_attitude  # stability builds on this module
+
+    att = steady_attitude(case, speeds)
+
+    def fmt(a, scale=1.0):
+        return ", ".join("nan" if not np.isfinite(x) else f"{x * scale:.4g}" for x in np.ravel(a))
+
+    return {"speed (m/s)": fmt(att.speed), "stable pitch (deg)": fmt(att.equilibrium_pitch, 180 / math.pi),
+            "stable heading (deg)": fmt(att.equilibrium_heading, 180 / math.pi),
+            "cable deflection (deg)": fmt(att.cable_deflection, 180 / math.pi),
+            "static tension (N)": fmt(att.static_tension),
+            "bifurcation speed (m/s)": f"{bifurcation_speed(case):.4g}"}

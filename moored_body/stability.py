@@ -54,6 +54,7 @@ from __future__ import annotations
 
 import logging
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -79,12 +80,14 @@ __all__ = [
     "vertical_matrices", "vertical_polynomial", "vertical_eigenvalues", "pitch_quadratic",
     "simplified_pitch_margin", "horizontal_cubic", "horizontal_eigenvalues", "eq17_coefficients",
     "routh_hurwitz", "hurwitz_stable", "strip_zero_roots", "critical_speed",
-    "EquilibriumStability", "PlaneStability", "vertical_stability", "horizontal_stability",
+    "EquilibriumStability", "PlaneStability", "vertical_equilibria", "horizontal_equilibria",
+    "vertical_critical_speeds", "horizontal_critical_speed", "vertical_stability", "horizontal_stability",
+    "SteadyAttitude", "steady_attitude", "summary",
 ]
 
 #: The report's estimate at a non-zero equilibrium, stated in every result that uses it.
-SLOPE_ASSUMPTION = ("{name} at {angle:.2f} deg is the report's estimate: the slope of the infinite-speed static moment "
-                    "curve (Figure 34, Table 4 about O) at that angle; the other derivatives keep their Table 5 "
+SLOPE_ASSUMPTION = ("{name} at +-{angle:.2f} deg is the report's estimate: the slope of the infinite-speed static "
+                    "moment curve (Figure 34, Table 4 about O) at that angle; the other derivatives keep their Table 5 "
                     "zero-angle values")
 
 
@@ -402,10 +405,6 @@ def _max_real(roots: np.ndarray, n_zero: int) -> float:
     return float(np.max(r.real)) if r.size else -math.inf
 
 
-def _structural_zeros(coeffs) -> int:
-    return strip_zero_roots(coeffs)[1]
-
-
 # -- critical speeds ----------------------------------------------------------------------------
 #: Speed scale of the bracket grid ``U = U_REF t / (1 - t)``, ``t`` in (0, 1]; t = 1 is infinite speed.
 U_REF = 1.0
@@ -442,21 +441,19 @@ def critical_speed(margin, *, n_grid: int = N_SPEED_GRID) -> float | None:
     return _t_to_u(t_c)
 
 
-def _vertical_margin(case: Case, kw) -> callable:
+def _vertical_margin(case: Case, kw) -> Callable[[float], float]:
     def margin(u: float) -> float:
-        p = vertical_polynomial(case, u, **kw)
-        k = _structural_zeros(p)
-        return _max_real(np.roots(strip_zero_roots(p)[0]), 0) if k else _max_real(np.roots(p), 0)
+        return _max_real(np.roots(strip_zero_roots(vertical_polynomial(case, u, **kw))[0]), 0)
     return margin
 
 
-def _simplified_margin(case: Case, kw) -> callable:
+def _simplified_margin(case: Case, kw) -> Callable[[float], float]:
     def margin(u: float) -> float:
         return _max_real(np.roots(pitch_quadratic(case, u, **kw)), 0)
     return margin
 
 
-def _horizontal_margin(case: Case, kw) -> callable:
+def _horizontal_margin(case: Case, kw) -> Callable[[float], float]:
     def margin(u: float) -> float:
         p = horizontal_cubic(case, u, **{k: v for k, v in kw.items() if k not in ("kinematics", "beta0")})
         if kw.get("kinematics", "report") == "report":
@@ -516,9 +513,9 @@ class PlaneStability:
     equilibria: list
 
 
-def vertical_stability(case: Case, speed: float = math.inf, *, statics: StaticCoefficients = TABLE_4,
-                       derivatives: StabilityDerivatives = TABLE_5, source: str = "table") -> PlaneStability:
-    """Vertical-plane stability: critical speeds at zero pitch and every equilibrium at ``speed``.
+def vertical_equilibria(case: Case, speed: float, *, statics: StaticCoefficients = TABLE_4,
+                        derivatives: StabilityDerivatives = TABLE_5, source: str = "table") -> list:
+    """Every static pitch equilibrium at ``speed`` with its dynamic stability (quartic and Eq. 16).
 
     At ``alpha_0 = 0`` Table 5's ``M'_w`` is used; at a non-zero equilibrium the report's estimate,
     the slope of the infinite-speed static moment (:func:`~moored_body.current.moment_slope`), with
@@ -527,58 +524,163 @@ def vertical_stability(case: Case, speed: float = math.inf, *, statics: StaticCo
     Parameters
     ----------
     speed : float, m/s
-        Current speed for the equilibria (``inf``: the report's infinite-speed case).
+        Current speed ``> 0`` (``inf``: the report's infinite-speed case).
+
+    Returns
+    -------
+    list of EquilibriumStability, sorted by angle
     """
     u = float(speed)
     if not (u > 0):
         raise ParameterError("speed", speed, "(0, inf]", "m/s")
     kw = {"derivatives": derivatives, "source": source}
-    crit = critical_speed(_vertical_margin(case, kw))
-    crit_s = critical_speed(_simplified_margin(case, kw))
     eqs = []
     for a in pitch_equilibria(case, u, statics):
         if a == 0.0:
             mw, note = derivatives.m_w, None
         else:
             mw = float(moment_slope(case, a, statics))
-            note = SLOPE_ASSUMPTION.format(name="M'_w", angle=math.degrees(a))
+            note = SLOPE_ASSUMPTION.format(name="M'_w", angle=abs(math.degrees(a)))
         p = vertical_polynomial(case, u, alpha0=a, m_w=mw, **kw)
-        p2, _ = strip_zero_roots(p)
-        roots = np.roots(p2)
+        roots = np.roots(strip_zero_roots(p)[0])
         simple = hurwitz_stable(pitch_quadratic(case, u, alpha0=a, m_w=mw, **kw))
         eqs.append(EquilibriumStability(float(a), hurwitz_stable(p), simple, mw, note, roots))
-    return PlaneStability(crit, crit_s, u, eqs)
+    return eqs
 
 
-def horizontal_stability(case: Case, speed: float = math.inf, *, statics: StaticCoefficients = TABLE_4,
-                         derivatives: StabilityDerivatives = TABLE_5, source: str = "table",
-                         kinematics: str = "report") -> PlaneStability:
-    """Horizontal-plane stability from (C12)-(C13): critical speed at zero heading, equilibria at ``speed``.
+def horizontal_equilibria(case: Case, speed: float, *, statics: StaticCoefficients = TABLE_4,
+                          derivatives: StabilityDerivatives = TABLE_5, source: str = "table",
+                          kinematics: str = "report") -> list:
+    """Every static heading equilibrium (Eq. 15b) with its stability at ``speed`` (C12-C13).
 
     At ``beta_0 = 0`` Table 5's ``N'_v``; at the +-23 deg equilibria the report's estimate
-    ``N'_v = -slope`` of the static yaw moment (15b) (``N'_v = -M'_w`` by symmetry).  With
-    ``kinematics="earth"`` the verdicts come from the eigenvalues of the earth-kinematics variant.
+    ``N'_v = -slope`` of the static yaw moment (15b) (``N'_v = -M'_w`` by symmetry), the other
+    derivatives at their zero-angle values.  With ``kinematics="earth"`` the verdicts come from
+    the eigenvalues of the earth-kinematics variant (module docstring).
     """
     u = float(speed)
     if not (u > 0):
         raise ParameterError("speed", speed, "(0, inf]", "m/s")
     kw = {"derivatives": derivatives, "source": source}
-    crit = critical_speed(_horizontal_margin(case, {**kw, "kinematics": kinematics}))
     eqs = []
     for b in heading_equilibria(case, statics):
         if b == 0.0:
             nv, note = derivatives.n_v, None
         else:
             nv = -float(moment_slope(case, b, statics))
-            note = SLOPE_ASSUMPTION.format(name="N'_v", angle=math.degrees(b))
+            note = SLOPE_ASSUMPTION.format(name="N'_v", angle=abs(math.degrees(b)))
         if kinematics == "report":
             p = horizontal_cubic(case, u, n_v=nv, **kw)
             roots = np.roots(strip_zero_roots(p)[0])
             stable = hurwitz_stable(p)
         else:
-            ev = horizontal_eigenvalues(case, u, n_v=nv, kinematics="earth", beta0=float(b), **kw)
+            ev = horizontal_eigenvalues(case, u, n_v=nv, kinematics=kinematics, beta0=float(b), **kw)
             n0 = int(math.isinf(case.mooring.cable_length))
             roots = ev[np.argsort(np.abs(ev))[n0:]]
             stable = bool(np.all(roots.real < 0))
         eqs.append(EquilibriumStability(float(b), stable, None, nv, note, roots))
-    return PlaneStability(crit, None, u, eqs)
+    return eqs
+
+
+def vertical_critical_speeds(case: Case, *, derivatives: StabilityDerivatives = TABLE_5,
+                             source: str = "table") -> tuple[float | None, float | None]:
+    """Critical speeds at zero pitch, m/s: ``(quartic C3-C4, simplified C5-C7 / Eq. 16)``."""
+    kw = {"derivatives": derivatives, "source": source}
+    return critical_speed(_vertical_margin(case, kw)), critical_speed(_simplified_margin(case, kw))
+
+
+def horizontal_critical_speed(case: Case, *, derivatives: StabilityDerivatives = TABLE_5, source: str = "table",
+                              kinematics: str = "report") -> float | None:
+    """Critical speed at zero heading from (C12)-(C13) (or the earth-kinematics variant), m/s."""
+    return critical_speed(_horizontal_margin(case, {"derivatives": derivatives, "source": source,
+                                                    "kinematics": kinematics}))
+
+
+def vertical_stability(case: Case, speed: float = math.inf, *, statics: StaticCoefficients = TABLE_4,
+                       derivatives: StabilityDerivatives = TABLE_5, source: str = "table") -> PlaneStability:
+    """Vertical plane: critical speeds at zero pitch and every equilibrium at ``speed`` (m/s)."""
+    crit, crit_s = vertical_critical_speeds(case, derivatives=derivatives, source=source)
+    eqs = vertical_equilibria(case, speed, statics=statics, derivatives=derivatives, source=source)
+    return PlaneStability(crit, crit_s, float(speed), eqs)
+
+
+def horizontal_stability(case: Case, speed: float = math.inf, *, statics: StaticCoefficients = TABLE_4,
+                         derivatives: StabilityDerivatives = TABLE_5, source: str = "table",
+                         kinematics: str = "report") -> PlaneStability:
+    """Horizontal plane: critical speed at zero heading and every equilibrium at ``speed`` (m/s)."""
+    crit = horizontal_critical_speed(case, derivatives=derivatives, source=source, kinematics=kinematics)
+    eqs = horizontal_equilibria(case, speed, statics=statics, derivatives=derivatives, source=source,
+                                kinematics=kinematics)
+    return PlaneStability(crit, None, float(speed), eqs)
+
+
+# -- attitude and cable against speed ----------------------------------------------------------
+@dataclass(frozen=True)
+class SteadyAttitude:
+    """Stable attitude and static cable state against current speed (Figures 34-36).
+
+    Arrays over ``speed``.  ``equilibrium_pitch`` is the stable pitch equilibrium nearest zero
+    (its mirror image is equally stable), ``equilibrium_heading`` the stable non-zero heading
+    (the report's +-23 deg, "stronger" than zero heading) or 0 where only zero heading is stable;
+    nan where no equilibrium is stable or (heading at zero speed) none is preferred.
+
+    Attributes
+    ----------
+    speed : m/s
+    equilibrium_pitch, equilibrium_heading : rad
+    zero_heading_stable : bool
+    cable_deflection : rad
+    static_tension : N
+    lateral_force : N
+    """
+
+    speed: np.ndarray
+    equilibrium_pitch: np.ndarray
+    equilibrium_heading: np.ndarray
+    zero_heading_stable: np.ndarray
+    cable_deflection: np.ndarray
+    static_tension: np.ndarray
+    lateral_force: np.ndarray
+
+
+def steady_attitude(case: Case, speeds, *, statics: StaticCoefficients = TABLE_4,
+                    derivatives: StabilityDerivatives = TABLE_5, source: str = "table") -> SteadyAttitude:
+    """Stable pitch and heading, cable deflection and tension at each current speed.
+
+    Parameters
+    ----------
+    speeds : array, m/s
+        Current speeds ``>= 0``, finite.
+    """
+    from .current import cable_state
+
+    u = np.atleast_1d(np.asarray(speeds, dtype=float))
+    if np.any(~(u >= 0)) or np.any(np.isinf(u)):
+        bad = u[~(u >= 0) | np.isinf(u)][0]
+        raise ParameterError("speed", float(bad), "[0, inf)", "m/s")
+    kw = {"statics": statics, "derivatives": derivatives, "source": source}
+    pitch = np.zeros(u.shape)
+    heading = np.full(u.shape, np.nan)
+    zero_ok = np.zeros(u.shape, bool)
+    for i, ui in enumerate(u):
+        if ui == 0.0:
+            continue  # at rest: zero pitch (statically restored), no preferred heading
+        stable_p = [e.angle for e in vertical_equilibria(case, ui, **kw) if e.stable]
+        pitch[i] = min((abs(a) for a in stable_p), default=np.nan)
+        hs = horizontal_equilibria(case, ui, **kw)
+        zero_ok[i] = any(e.stable and e.angle == 0.0 for e in hs)
+        nonzero = [e.angle for e in hs if e.stable and e.angle > 0.0]
+        heading[i] = nonzero[0] if nonzero else (0.0 if zero_ok[i] else np.nan)
+    cs = cable_state(case, u, heading=np.nan_to_num(heading), coefficients=statics)
+    return SteadyAttitude(u, pitch, heading, zero_ok, cs.deflection, cs.tension, cs.lateral_force)
+
+
+def summary(case: Case) -> dict[str, float | str | None]:
+    """Labelled stability figures of a case (SI), for displays such as the TUI."""
+    crit, crit_s = vertical_critical_speeds(case)
+    crit_h = horizontal_critical_speed(case)
+    eq = vertical_equilibria(case, math.inf)
+    return {"vertical critical speed, quartic (m/s)": crit,
+            "vertical critical speed, Eq. 16 (m/s)": crit_s,
+            "horizontal critical speed, C12-C13 (m/s)": crit_h,
+            "stable pitch at infinite speed (deg)": ", ".join(f"{math.degrees(e.angle):.2f}" for e in eq if e.stable)}

@@ -1,0 +1,182 @@
+"""Steady-current subcommands: ``stability`` and ``current``.
+
+``moored-body stability [--speed U]``: critical current speeds of the zero-angle equilibria and
+the stability of every static equilibrium at ``U`` (default infinite speed), vertical and
+horizontal plane (Appendix C).  ``moored-body current --speed U [U ...]``: stable pitch and
+heading, cable deflection and static tension against speed, and the wave-current regime.
+Speeds are m/s, or knots with ``--units us``; ``--json`` is always SI.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+import numpy as np
+
+from .. import stability as st
+from ..current import REGIMES, RegimeThresholds, bifurcation_speed, classify_regime, oscillation_velocity
+from ..units import ANGLE, FORCE, LENGTH, SPEED
+from .common import CliError, add_case_options, case_from_args, describe_case, emit_json, parse_float
+
+_SOURCE_HELP = ("mass properties in the stability equations: 'table' (Table 5's m', I', x'_G, the report's set) or "
+                "'case' (the case's own)")
+
+
+def _speed_si(args, value: float, option: str, allow_inf: bool) -> float:
+    unit = SPEED.unit(args.units)
+    if math.isnan(value) or value < 0 or (math.isinf(value) and not allow_inf) or (value == 0 and allow_inf):
+        allowed = "(0, inf]" if allow_inf else "[0, inf)"
+        raise CliError(f"{option}: allowed {allowed} {unit}. Got: {value:g} {unit}")
+    return SPEED.to_si(value, args.units)
+
+
+def _fmt(value, q, system: str, digits: int = 4) -> str:
+    if value is None:
+        return "none"
+    v = float(value)
+    if math.isnan(v):
+        return "-"
+    if math.isinf(v):
+        return "inf"
+    return f"{q.from_si(v, system):.{digits}g}"
+
+
+def _critical_text(value, system: str) -> str:
+    if value is None:
+        return "none (unstable at every speed)"
+    if math.isinf(value):
+        return "inf (stable at every speed)"
+    return f"{_fmt(value, SPEED, system)} {SPEED.unit(system)}"
+
+
+# -- stability -------------------------------------------------------------------------------
+def _plane_json(res: st.PlaneStability, derivative: str) -> dict:
+    return {
+        "critical_speed": res.critical_speed,
+        "equilibria": [{"angle": e.angle, "stable": e.stable} for e in res.equilibria],
+        "details": [{"angle": e.angle, "stable": e.stable, "stable_simplified": e.stable_simplified,
+                     derivative: e.derivative, "assumption": e.assumption,
+                     "max_real_root": float(np.max(e.roots.real)) if e.roots.size else None}
+                    for e in res.equilibria],
+    }
+
+
+def _stability(args) -> int:
+    case = case_from_args(args)
+    speed = math.inf if args.speed is None else _speed_si(args, args.speed, "--speed", allow_inf=True)
+    v = st.vertical_stability(case, speed, source=args.mass_properties)
+    h = st.horizontal_stability(case, speed, source=args.mass_properties)
+    if args.json:
+        vert = _plane_json(v, "m_w")
+        vert["critical_speed_simplified"] = v.critical_speed_simplified
+        payload = {"speed": speed, "mass_properties": args.mass_properties, "vertical": vert,
+                   "horizontal": _plane_json(h, "n_v")}
+        plane_units = {"critical_speed": "m/s", "equilibria": {"angle": "rad"},
+                       "details": {"angle": "rad", "m_w": "1", "n_v": "1", "max_real_root": "1 (sigma' = L s / U)"}}
+        units = {"speed": "m/s", "vertical": {**plane_units, "critical_speed_simplified": "m/s"},
+                 "horizontal": plane_units}
+        emit_json(payload, units, case)
+        return 0
+    s = args.units
+    su, au = SPEED.unit(s), ANGLE.unit(s)
+    print(f"Case: {describe_case(case, s)}")
+    print(f"Stability in a steady current (Appendix C, Table 5 derivatives, {args.mass_properties} mass properties)")
+    print(f"Vertical plane, zero pitch stable below: {_critical_text(v.critical_speed, s)} (quartic C3-C4); "
+          f"{_critical_text(v.critical_speed_simplified, s)} (simplified, Eq. 16)")
+    print(f"Horizontal plane, zero heading stable below: {_critical_text(h.critical_speed, s)} (C12-C13)")
+    print(f"Equilibria at {_fmt(speed, SPEED, s)} {su}:")
+    for name, res in (("pitch", v), ("heading", h)):
+        for e in res.equilibria:
+            extra = ("" if e.stable_simplified is None
+                     else f" (Eq. 16: {'stable' if e.stable_simplified else 'unstable'})")
+            print(f"  {name} {_fmt(e.angle, ANGLE, s)} {au}: {'stable' if e.stable else 'unstable'}{extra}")
+    notes = {e.assumption for res in (v, h) for e in res.equilibria if e.assumption}
+    for n in sorted(notes):
+        print(f"  note: {n}")
+    return 0
+
+
+# -- current ---------------------------------------------------------------------------------
+def _velocity_amplitude(args, case) -> tuple[float, str]:
+    """Oscillation velocity amplitude (m/s) for the regime, and how it was obtained."""
+    s = args.units
+    if args.oscillation_velocity is not None:
+        if args.wave_amplitude is not None:
+            raise CliError("--oscillation-velocity: allowed without --wave-amplitude. Got: both")
+        return _speed_si(args, args.oscillation_velocity, "--oscillation-velocity", allow_inf=False), "given"
+    if args.wave_amplitude is None:
+        return 0.0, "no waves"
+    a = args.wave_amplitude
+    if math.isnan(a) or a < 0 or math.isinf(a):
+        raise CliError(f"--wave-amplitude: allowed [0, inf) {LENGTH.unit(s)}. Got: {a:g} {LENGTH.unit(s)}")
+    w = args.omega
+    if w is None or math.isnan(w) or not (0 < w < math.inf):
+        got = "missing" if w is None else f"{w:g} rad/s"
+        raise CliError(f"--omega: allowed (0, inf) rad/s with --wave-amplitude. Got: {got}")
+    vel = oscillation_velocity(case, omega=[w], amplitude=LENGTH.to_si(a, s))
+    return float(vel["max"][0]), f"zero-current RAOs at omega {w:g} rad/s, A {a:g} {LENGTH.unit(s)}"
+
+
+def _current(args) -> int:
+    case = case_from_args(args)
+    speeds = np.array([_speed_si(args, u, "--speed", allow_inf=False) for u in args.speed])
+    vel, how = _velocity_amplitude(args, case)
+    att = st.steady_attitude(case, speeds, source=args.mass_properties)
+    regime = classify_regime(speeds, vel, RegimeThresholds())
+    if args.json:
+        payload = {"speed": speeds, "equilibrium_pitch": att.equilibrium_pitch,
+                   "equilibrium_heading": att.equilibrium_heading, "zero_heading_stable": att.zero_heading_stable,
+                   "cable_deflection": att.cable_deflection, "static_tension": att.static_tension,
+                   "lateral_force": att.lateral_force, "bifurcation_speed": bifurcation_speed(case),
+                   "regime": {"oscillation_velocity": vel, "source": how, "condition": regime,
+                              "description": [REGIMES[int(c)][0] for c in regime],
+                              "formulation": [REGIMES[int(c)][1] for c in regime]},
+                   "mass_properties": args.mass_properties}
+        units = {"speed": "m/s", "equilibrium_pitch": "rad", "equilibrium_heading": "rad", "zero_heading_stable": "1",
+                 "cable_deflection": "rad", "static_tension": "N", "lateral_force": "N", "bifurcation_speed": "m/s",
+                 "regime": {"oscillation_velocity": "m/s", "condition": "1"}}
+        emit_json(payload, units, case)
+        return 0
+    s = args.units
+    su, au, fu = SPEED.unit(s), ANGLE.unit(s), FORCE.unit(s)
+    print(f"Case: {describe_case(case, s)}")
+    print(f"Non-zero pitch equilibria exist above {_fmt(bifurcation_speed(case), SPEED, s)} {su} (Eq. 15a)")
+    head = ["speed " + su, "pitch " + au, "heading " + au, "0-heading", "cable defl. " + au, "tension " + fu,
+            "regime"]
+    rows = [[_fmt(u, SPEED, s), _fmt(p, ANGLE, s), _fmt(h, ANGLE, s),
+             "-" if u == 0 else ("stable" if z else "unstable"),
+             _fmt(d, ANGLE, s), _fmt(t, FORCE, s), str(int(c))]
+            for u, p, h, z, d, t, c in zip(speeds, att.equilibrium_pitch, att.equilibrium_heading,
+                                           att.zero_heading_stable, att.cable_deflection, att.static_tension, regime)]
+    widths = [max(len(r[i]) for r in [head] + rows) for i in range(len(head))]
+    for r in [head] + rows:
+        print("  ".join(c.rjust(w) for c, w in zip(r, widths)))
+    print("Angles are +- (mirror-image equilibria are equally stable).")
+    print(f"Oscillation velocity {_fmt(vel, SPEED, s)} {su} ({how}); regimes:")
+    for c in sorted(set(int(c) for c in regime)):
+        print(f"  {c}: {REGIMES[c][0]}. Valid: {REGIMES[c][1]}")
+    return 0
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("stability", help="critical current speeds and stability of the equilibria (App. C)",
+                              description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--speed", type=parse_float, default=None,
+                   help="current speed for the equilibria [m/s | knot] (default inf, the report's infinite speed)")
+    p.add_argument("--mass-properties", choices=("table", "case"), default="table", help=_SOURCE_HELP)
+    add_case_options(p)
+    p.set_defaults(func=_stability)
+
+    p = subparsers.add_parser("current", help="stable attitude, cable deflection and tension against current speed",
+                              description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--speed", type=parse_float, nargs="+", required=True, metavar="U",
+                   help="current speed(s) [m/s | knot], >= 0")
+    p.add_argument("--wave-amplitude", type=parse_float, default=None,
+                   help="regular-wave amplitude A for the regime [m | ft] (with --omega)")
+    p.add_argument("--omega", type=parse_float, default=None, help="wave frequency for the regime [rad/s]")
+    p.add_argument("--oscillation-velocity", type=parse_float, default=None,
+                   help="oscillation velocity amplitude for the regime [m/s | knot], instead of a wave")
+    p.add_argument("--mass-properties", choices=("table", "case"), default="table", help=_SOURCE_HELP)
+    add_case_options(p)
+    p.set_defaults(func=_current)
