@@ -5,10 +5,21 @@ Built on DTNSRDC's analysis of Moored Body Scheme A.  All computation is in SI u
 """
 
 from .body import Body, Case, Mooring, scheme_a
+from .current import (
+    TABLE_4,
+    TABLE_5,
+    StabilityDerivatives,
+    StaticCoefficients,
+    cable_state,
+    classify_regime,
+    heading_equilibria,
+    pitch_equilibria,
+)
 from .errors import ArchiveError, ConvergenceError, MooredBodyError, ParameterError
 from .frequency_domain import RAO, NaturalFrequencies, natural_frequencies, rao
 from .geometry import HullProfile, scheme_a_hull
 from .hydrodynamics import Coefficients, coefficients, excitation
+from .stability import horizontal_stability, steady_attitude, vertical_stability
 from .waves import (
     omega_from_wavelength,
     pm_characteristics,
@@ -25,4 +36,6 @@ __all__ = [
     "RAO", "NaturalFrequencies", "natural_frequencies", "rao",
     "Coefficients", "coefficients", "excitation",
     "omega_from_wavelength", "wavelength_from_omega", "wavenumber", "pm_characteristics", "pm_spectrum",
+    "StaticCoefficients", "StabilityDerivatives", "TABLE_4", "TABLE_5", "pitch_equilibria", "heading_equilibria",
+    "cable_state", "classify_regime", "vertical_stability", "horizontal_stability", "steady_attitude",
 ]
