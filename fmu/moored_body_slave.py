@@ -111,6 +111,9 @@ INPUTS = {
     "external.moment.pitch": ("N.m", "lbf.ft", "external moment on the body about O, y"),
     "external.moment.yaw": ("N.m", "lbf.ft", "external moment on the body about O, z"),
 }
+#: Simulator.step keyword -> FMI input (to name the input in an error message)
+_INPUT_FIELDS = {"current_speed": "current.speed", "current_direction": "current.direction",
+                 "external_force": "external.force / external.moment"}
 _FORCE_INPUTS = ("external.force.surge", "external.force.sway", "external.force.heave",
                  "external.moment.pitch", "external.moment.yaw")
 
@@ -331,6 +334,11 @@ class MooredBody(Fmi2Slave):
         try:
             self._sim.step(step_size, current_speed=u["current.speed"], current_direction=u["current.direction"],
                            external_force=tuple(u[k] for k in _FORCE_INPUTS))
+        except _errors.ParameterError as exc:  # an input out of range: name the FMI input
+            name = _INPUT_FIELDS.get(exc.name, exc.name)
+            self._fail(f"step at t = {current_time:g} s failed: "
+                       f"{_errors.ParameterError(name, exc.value, exc.allowed, exc.unit)}")
+            return False
         except _errors.MooredBodyError as exc:
             self._fail(f"step at t = {current_time:g} s failed: {exc}")
             return False
