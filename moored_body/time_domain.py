@@ -48,6 +48,7 @@ from .errors import MooredBodyError, ParameterError, check_range
 from .frequency_domain import ANGLE_LIMIT, CDA_A, rao
 from .hydrodynamics import EQ_LIN, coefficients, excitation
 from .integrator import ExponentialIntegrator
+from .loads import CurrentLift, StripDrag
 from .units import FT, RHO_SEA, G
 from .waves import depth_factors, pm_b0, pm_spectrum, wavenumber
 
@@ -65,6 +66,8 @@ DAMPINGS = ("linear", "quadratic")
 CABLES = ("taut", "elastic")
 KINDS = ("none", "regular", "irregular")
 STATE_VERSION = 1.0
+#: Chebyshev points for the orbital velocity along the hull.
+ORBITAL_POINTS = 9
 
 OUTPUT_KEYS = ("surge", "sway", "heave", "pitch", "yaw", "surge_velocity", "sway_velocity",
                "heave_velocity", "pitch_rate", "yaw_rate", "tension", "tension_oscillatory",
@@ -218,6 +221,9 @@ def linear_damping(case: Case, omega: float, cda: float) -> np.ndarray:
     return b
 
 
+_NO_FORCE = (0.0,) * 5
+
+
 class Simulator:
     """Stepping time-domain simulator of one case (the shared contract of FMU, studies, TUI).
 
@@ -232,94 +238,120 @@ class Simulator:
     the step; ``get_state``/``set_state`` save and restore everything exactly.
     """
 
+    #: State length without the 2 K wave phasors.
+    STATE_SIZE = 2 + 10 + 6 + 7 + 5 + 1
+
     def __init__(self, case: Case, waves: WaveField = WaveField(),
                  settings: TimeDomainSettings = TimeDomainSettings()) -> None:
         if not isinstance(case, Case):
             raise ParameterError("case", type(case).__name__, "a moored_body.Case")
+        if not isinstance(waves, WaveField):
+            raise ParameterError("waves", type(waves).__name__, "a WaveField")
+        if not isinstance(settings, TimeDomainSettings):
+            raise ParameterError("settings", type(settings).__name__, "a TimeDomainSettings")
         self.case, self.waves, self.settings = case, waves, settings
         coef = coefficients(case)
-        self._coef = coef
         self._mass = coef.mass_matrix()[0] + coef.added_mass_matrix()[0]  # (B1), about O
-        elastic = settings.cable == "elastic"
-        self._elastic = elastic
+        self._elastic = settings.cable == "elastic"
         self._ts = case.body.static_tension
         self._snap = case.mooring.snap_tension
         self._r0 = case.body.hull.radius
-        self._hb = case.mooring.cable_length
-        hb_inv = float(coef.inv_hb[0])
-        # restoring: taut = Eqs. (5)-(8); elastic = gravity only, the cable is in ElasticCable
-        k_taut = coef.restoring_matrix()[0]
-        if elastic:
-            self._cable = ElasticCable(self._r0, self._hb, settings.axial_stiffness, self._ts)
-            k_cable = self._cable.stiffness()
-            self._k_grav = k_taut - k_cable
+        self._hb_inv = float(coef.inv_hb[0])
+        k_taut = coef.restoring_matrix()[0]  # Eqs. (5)-(8)
+        if self._elastic:
+            self._cable = ElasticCable(self._r0, case.mooring.cable_length, settings.axial_stiffness, self._ts)
+            self._kc = self._cable.stiffness()
+            self._k_grav = k_taut - self._kc  # the pitch term -m g z_G of Eq. (6) only
             self._k_grav[2, 2] = 0.0
-            self._k_taut_regime = self._k_grav + k_cable
             self._active = np.arange(5)
         else:
             self._cable = None
+            self._kc = np.zeros((5, 5))
             self._k_grav = k_taut
-            self._active = np.array([0, 1, 3, 4])
-        self._hb_inv = hb_inv
-        # damping
+            self._active = np.array([0, 1, 3, 4])  # heave restrained by the taut cable
+        ia = self._active
+        self._minv = np.linalg.inv(self._mass[np.ix_(ia, ia)])
+        # waves: c_k = A_k e^{i phi_k}; excitation per unit amplitude, Eq. (A14)
         self._omega_k, amp, phase = waves.components()
+        self._c = amp * np.exp(1j * phase)
+        self._fk = (excitation(case, self._omega_k)[0].T.copy() if self._omega_k.size
+                    else np.zeros((5, 0), complex))
+        self._ramp_t = settings.ramp_time
         if settings.damping == "linear" and waves.kind != "none" and settings.cda > 0:
             self._b = linear_damping(case, waves.peak_omega, settings.cda)
         else:
             self._b = np.zeros((5, 5))
-        # wave excitation per component, Eq. (A14); complex amplitude c_k = A_k e^{i phi_k}
-        self._c = amp * np.exp(1j * phase)
-        self._fk = (excitation(case, self._omega_k)[0].T.copy() if self._omega_k.size
-                    else np.zeros((5, 0), complex))  # (5, K) N per m of wave amplitude
-        self._ramp_t = settings.ramp_time
-        ia = self._active
-        self._minv = np.linalg.inv(self._mass[np.ix_(ia, ia)])
-        self._bk = None
-        self._integrators: dict = {}
-        # quadratic cross-flow drag on the strips, App. B (force per unit length rho C_D R |v| v)
         self._quadratic = settings.damping == "quadratic"
-        x, w, r = case.body.body_x()
-        self._x = x
-        self._cn = RHO_SEA * case.body.drag_coefficient * r * w  # N s^2/m^2 per node
-        self._xuu = case.body.surge_drag
+        self._drag = StripDrag(case)
+        self._lift = CurrentLift(case)
         self._orbital = settings.orbital_velocity and self._quadratic and self._omega_k.size > 0
         if self._orbital:
             self._setup_orbital(case)
+        self._setup_tension()
+        self._integrators: dict = {}
+        self._mcache: dict = {}
         # state
-        self._q = np.zeros(5)
-        self._v = np.zeros(5)
+        self._y = np.zeros(10)  # q (5), q' (5)
         self.t = 0.0
         self._slack = 0.0
         self._counts = np.zeros(3)  # slack, snap (re-tautening), overload (T >= T_snap)
         self._over = 0.0
-        self._inputs = np.zeros(7)  # current speed, direction, external force (5)
         self._tension = self._ts
+        self._inputs = np.zeros(7)  # current speed, direction, external force (5)
         self._f_end = np.zeros(5)
         self._f_valid = 0.0
-        self._mcache: dict = {}
-        self._kc = self._cable.stiffness() if elastic else np.zeros((5, 5))
-        self._dependent = self._quadratic or elastic
+        self._z = self._c.copy()  # wave phasors c_k exp(-i omega_k t), m
 
     # -- set-up ---------------------------------------------------------------------
     def _setup_orbital(self, case: Case) -> None:
-        """Orbital velocity per unit complex amplitude at the strip nodes (linear wave theory)."""
+        """Orbital velocity per unit complex amplitude at the strip nodes (linear wave theory).
+
+        ``u = g K / omega gamma A`` horizontally and ``w = -i g K / omega delta A`` vertically at
+        the axis (the potential of App. A, with gamma, delta of Eq. A6), phase ``K x cos beta``.
+        """
         w = self._omega_k
         depth = case.mooring.depth
         k = wavenumber(w, depth)
         gam, dlt = depth_factors(k, depth, case.h_c, case.axis_depth)  # (A6)
         cb, sb = math.cos(case.heading), math.sin(case.heading)
-        ph = np.exp(1j * np.outer(self._x, k * cb))  # (N, K)
-        amp = G * k / w  # u = g K/omega gamma A, w = -i g K/omega delta A
-        self._orb_u = amp * gam * cb  # surge, at O
-        self._orb_y = ph * (amp * gam * sb)
-        self._orb_z = ph * (-1j * amp * dlt)
+        # the orbital velocity varies slowly along the hull (K L < 2 for omega < 1.8 rad/s at
+        # 6 m): evaluated at 9 Chebyshev points and interpolated (error < 1e-6 relative)
+        x = self._drag.x
+        lo, hi = float(x.min()), float(x.max())
+        m = ORBITAL_POINTS
+        xc = 0.5 * (lo + hi) + 0.5 * (hi - lo) * np.cos(np.pi * (np.arange(m) + 0.5) / m)
+        lag = np.ones((x.size, m))
+        for j in range(m):
+            for i in range(m):
+                if i != j:
+                    lag[:, j] *= (x - xc[i]) / (xc[j] - xc[i])
+        ph = np.exp(1j * np.outer(xc, k * cb))  # (m, K)
+        amp = G * k / w
+        self._orb_u = amp * gam * cb
+        self._orb_c = np.vstack([ph * (amp * gam * sb), ph * (-1j * amp * dlt)])  # (2m, K)
+        self._orb_lag = np.zeros((2 * x.size, 2 * m))
+        self._orb_lag[:x.size, :m] = lag
+        self._orb_lag[x.size:, m:] = lag
+
+    def _setup_tension(self) -> None:
+        """Taut cable: ``T = T_s + alpha . F + beta . y`` (Eq. 10 generalised), precomputed rows."""
+        ia = self._active
+        row = self._mass[2, ia] @ self._minv
+        alpha = np.zeros(5)
+        alpha[ia] = -row
+        alpha[2] += 1.0
+        beta = np.zeros(10)
+        beta[ia] = row @ self._k_grav[np.ix_(ia, ia)]
+        beta[5 + ia] = row @ self._b[np.ix_(ia, ia)] - self._b[2, ia]
+        self._t_alpha, self._t_beta = alpha, beta
+        self._t_alpha_k = alpha @ self._fk  # (K,) complex
 
     def _integrator(self, regime: int) -> ExponentialIntegrator:
         it = self._integrators.get(regime)
         if it is None:
             ia = self._active
             n = ia.size
-            k = self._k_taut_regime if (self._elastic and regime == 1) else self._k_grav
+            k = self._k_grav + (self._kc if regime == 1 else 0.0)
             lin = np.zeros((2 * n, 2 * n))
             lin[:n, n:] = np.eye(n)
             lin[n:, :n] = -self._minv @ k[np.ix_(ia, ia)]
@@ -330,15 +362,29 @@ class Simulator:
             self._integrators[regime] = it
         return it
 
+    def _embed(self, e, p1, p2h, w):
+        """Step matrices on the full 10-state (inactive heave rows zero) with ``M^-1`` folded in."""
+        ia = self._active
+        n = ia.size
+        idx = np.concatenate([ia, 5 + ia])
+        ef = np.zeros((10, 10))
+        ef[np.ix_(idx, idx)] = e
+        p1f = np.zeros((10, 5))
+        p1f[np.ix_(idx, ia)] = p1[:, n:] @ self._minv
+        p2f = np.zeros((10, 5))
+        p2f[np.ix_(idx, ia)] = p2h[:, n:] @ self._minv
+        wf = None
+        if w is not None:
+            wf = np.zeros((10, w.shape[1]), complex)
+            wf[idx] = w
+        return ef, p1f, p2f, wf
+
     def _mats(self, regime: int, h: float):
-        """Cached step matrices ``E, P1 M^-1, (P2/h) M^-1, W`` for a sub-step ``h``."""
+        """Cached ``E, P1 M^-1, (P2/h) M^-1, W`` and the phasor rotation for a sub-step ``h`` (s)."""
         key = (regime, h)
         m = self._mcache.get(key)
         if m is None:
-            it = self._integrator(regime)
-            e, p1, p2h, w = it.matrices(h)
-            n = self._active.size
-            m = (e, p1[:, n:] @ self._minv, p2h[:, n:] @ self._minv, w)
+            m = (*self._embed(*self._integrator(regime).matrices(h)), np.exp(-1j * self._omega_k * h))
             if len(self._mcache) > 16:
                 self._mcache.clear()
             self._mcache[key] = m
@@ -346,40 +392,34 @@ class Simulator:
 
     # -- forces ---------------------------------------------------------------------
     def _wave_z(self, t: float) -> np.ndarray:
+        """``c_k exp(-i omega_k t)`` (m), evaluated directly."""
         return self._c * np.exp(-1j * self._omega_k * t)
 
-    def _drag(self, v: np.ndarray, zt: np.ndarray, rr: float, cur: tuple[float, float]) -> np.ndarray:
-        """Strip-wise quadratic drag (N, N m) on the relative velocity of each section.
-
-        Section velocity ``(xi2' + x xi6', xi3' - x xi5')`` minus the current cross-flow and
-        (optionally) the wave orbital velocity; the drag per unit length is
-        ``-1/2 rho C_D 2R |v_rel| v_rel`` with the 2-D cross-flow magnitude
-        ``|v_rel| = sqrt(v_y^2 + v_z^2)`` (App. B's sectional law applied to the vector
-        cross-flow).  The axial drag is ``-X_uu |u_rel| u_rel``.
-        """
-        x = self._x
-        uc, vc = cur
-        vy = v[1] + x * v[4] - vc
-        vz = v[2] - x * v[3]
-        u = v[0] - uc
-        if self._orbital:
-            vy = vy - rr * (self._orb_y @ zt).real
-            vz = vz - rr * (self._orb_z @ zt).real
-            u = u - rr * float((self._orb_u @ zt).real)
-        s = np.sqrt(vy * vy + vz * vz) * self._cn
-        gy, gz = s * vy, s * vz
-        return np.array([-self._xuu * abs(u) * u, -gy.sum(), -gz.sum(), x @ gz, -(x @ gy)])
-
-    def _force(self, q: np.ndarray, v: np.ndarray, t: float, zt: np.ndarray, rr: float,
-               regime: int) -> tuple[np.ndarray, float]:
-        """Explicit generalised force (N, N m) at O, and the elastic cable tension (N)."""
+    def _force(self, y: np.ndarray, zt: np.ndarray, rr: float, regime: int) -> tuple[np.ndarray, float]:
+        """Explicit generalised force (N, N m) at O and the elastic cable tension (N)."""
+        q, v = y[:5], y[5:]
         f = self._inputs[2:].copy()
-        sp, dr = self._inputs[0], self._inputs[1]
-        cur = (sp * math.cos(dr - q[4]), sp * math.sin(dr - q[4])) if sp else (0.0, 0.0)
-        if self._quadratic:
-            f += self._drag(v, zt, rr, cur)
-        if sp and self._current is not None:
-            f += self._current.force(q, v, cur)
+        sp = self._inputs[0]
+        cur = (0.0, 0.0)
+        if sp:
+            dr = self._inputs[1]
+            cur = (sp * math.cos(dr), sp * math.sin(dr))
+            f += self._lift.force(q, v, cur)
+        if self._quadratic or sp:
+            water = None
+            u_w = 0.0
+            if sp:
+                # current cross-flow at the sections in body axes (yaw), uniform along the hull
+                c6, s6 = math.cos(q[4]), math.sin(q[4])
+                water = np.zeros(2 * self._drag.n)
+                water[:self._drag.n] = -cur[0] * s6 + cur[1] * c6
+                u_w = cur[0] * c6 + cur[1] * s6
+            if self._orbital:
+                orb = self._orb_lag @ (self._orb_c @ zt).real * rr
+                water = orb if water is None else water + orb
+                u_w += float((self._orb_u @ zt).real) * rr
+            vd = v if self._quadratic else np.zeros(5)  # linear damping: drag of the current only
+            f += self._drag.force(vd, water, u_w)
         tension = self._ts
         if self._elastic:
             fc, tension, _ = self._cable.force(q)
@@ -389,11 +429,9 @@ class Simulator:
                 f += self._kc @ q
         return f, tension
 
-    _current = None
-
     # -- stepping -------------------------------------------------------------------
     def step(self, dt: float, *, current_speed: float = 0.0, current_direction: float = 0.0,
-             external_force: Sequence[float] = (0.0,) * 5) -> None:
+             external_force: Sequence[float] = _NO_FORCE) -> None:
         """Advance by ``dt`` (s) with the inputs held over the step.
 
         Parameters
@@ -406,70 +444,66 @@ class Simulator:
         external_force : 5 floats, N and N m
             Surge, sway, heave force and pitch, yaw moment at O.
         """
-        dt = check_range("dt", dt, 0.0, 1.0e6, "s", lo_open=True)
-        sp = check_range("current_speed", current_speed, 0.0, 20.0, "m/s")
-        dr = check_range("current_direction", current_direction, -1.0e3, 1.0e3, "rad")
-        ext = np.asarray(external_force, dtype=float).reshape(-1)
-        if ext.shape != (5,) or not np.all(np.isfinite(ext)):
-            raise ParameterError("external_force", tuple(np.ravel(external_force)),
-                                 "5 finite values (surge, sway, heave force; pitch, yaw moment)", "N, N m")
-        new = np.concatenate([[sp, dr], ext])
-        if not np.array_equal(new, self._inputs):
-            self._inputs = new
-            self._f_valid = 0.0
+        if not (dt > 0.0 and dt < 1.0e6):
+            raise ParameterError("dt", dt, "(0, 1e+06)", "s")
+        if not (0.0 <= current_speed <= 20.0):
+            raise ParameterError("current_speed", current_speed, "[0, 20]", "m/s")
+        if not (-1.0e3 <= current_direction <= 1.0e3):
+            raise ParameterError("current_direction", current_direction, "[-1000, 1000]", "rad")
+        inputs = self._inputs
+        if external_force is not _NO_FORCE or current_speed != inputs[0] or current_direction != inputs[1]:
+            new = np.empty(7)
+            new[0], new[1] = current_speed, current_direction
+            try:
+                new[2:] = external_force
+            except (TypeError, ValueError):
+                new[2:] = np.nan
+            if not np.all(np.isfinite(new[2:])):
+                raise ParameterError("external_force", tuple(np.ravel(np.asarray(external_force, dtype=object))),
+                                     "5 finite values (surge, sway, heave force; pitch, yaw moment)", "N, N m")
+            if not np.array_equal(new, inputs):
+                self._inputs = new
+                self._f_valid = 0.0
         n_sub = max(1, math.ceil(dt / self.settings.max_step - 1e-9))
         h = dt / n_sub
         t0 = self.t
-        for i in range(n_sub):
-            self._substep(h, t0 + (i + 1) * h if i < n_sub - 1 else t0 + dt)
-        if not (np.all(np.isfinite(self._q)) and np.all(np.isfinite(self._v)) and math.isfinite(self._tension)):
+        for i in range(1, n_sub + 1):
+            self._substep(h, t0 + i * h if i < n_sub else t0 + dt)
+        if not math.isfinite(self._tension + float(self._y.sum())):
             raise SimulationError(f"the state became non-finite at t={self.t:g} s (step dt={dt:g} s): "
                                   "the motion diverged (an input or parameter outside the model's range)")
 
     def _substep(self, h: float, t1: float) -> None:
-        ia = self._active
         t = self.t
-        q, v = self._q, self._v
+        y = self._y
         regime = 1
         if self._elastic:
-            regime = 1 if self._cable.stretch(q) > 0.0 else 0
-        e, p1, p2, w = self._mats(regime, h)
-        zt0 = self._wave_z(t)
-        if self._f_valid:
-            f0 = self._f_end
-        else:
-            f0, _ = self._force(q, v, t, zt0, _ramp(t, self._ramp_t), regime)
-        y = np.concatenate([q[ia], v[ia]])
-        a = e @ y + p1 @ f0[ia]
+            regime = 1 if self._cable.stretch(y) > 0.0 else 0
+        e, p1, p2, w, rot = self._mats(regime, h)
+        z0 = self._z
+        tr = self._ramp_t
+        f0 = self._f_end if self._f_valid else self._force(y, z0, _ramp(t, tr), regime)[0]
+        a = e @ y + p1 @ f0
         if w.shape[1]:
-            a += (w @ zt0).real * _ramp(t + 0.5 * h, self._ramp_t)
-        zt1 = self._wave_z(t1)
-        r1 = _ramp(t1, self._ramp_t)
-        if self._dependent:
-            qa, va = self._unpack(a)
-            f1, _ = self._force(qa, va, t1, zt1, r1, regime)
-            a += p2 @ (f1 - f0)[ia]
+            rm = _ramp(t + 0.5 * h, tr)
+            a += (w @ z0).real * rm if rm != 1.0 else (w @ z0).real
+        z1 = z0 * rot  # exp(-i omega_k t1) by rotation, kept in the state
+        r1 = _ramp(t1, tr)
+        dependent = self._quadratic or self._elastic or self._inputs[0] != 0.0
+        if dependent:
+            a += p2 @ (self._force(a, z1, r1, regime)[0] - f0)
         if self._elastic:
-            s1 = self._cable.stretch(self._unpack(a)[0])
+            s1 = self._cable.stretch(a)
             if (s1 > 0.0) != (regime == 1):
                 a = self._cross(y, t, h, regime, s1)
-        qn, vn = self._unpack(a)
-        f_end, tension = self._force(qn, vn, t1, zt1, r1, 1 if not self._elastic else int(self._cable.stretch(qn) > 0))
-        if not self._elastic:
-            fw = (self._fk @ zt1).real * r1
-            tension = self._taut_tension(qn, vn, fw, f_end)
-        self._q, self._v, self.t = qn, vn, t1
+            f_end, tension = self._force(a, z1, r1, 1 if self._cable.stretch(a) > 0.0 else 0)
+        else:
+            f_end = self._force(a, z1, r1, 1)[0] if dependent else f0
+            tension = (self._ts + self._t_alpha @ f_end + self._t_beta @ a
+                       + (self._t_alpha_k @ z1).real * r1)  # Eq. (10) generalised
+        self._y, self.t, self._z = a, t1, z1
         self._f_end, self._f_valid = f_end, 1.0
-        self._events(tension)
-
-    def _unpack(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        ia = self._active
-        n = ia.size
-        q = np.zeros(5)
-        v = np.zeros(5)
-        q[ia] = y[:n]
-        v[ia] = y[n:]
-        return q, v
+        self._events(float(tension))
 
     def _cross(self, y: np.ndarray, t: float, h: float, regime: int, s1: float) -> np.ndarray:
         """Elastic cable: step to the slack/taut switch inside a sub-step, then on in the new regime.
@@ -477,60 +511,43 @@ class Simulator:
         The switching time is located by linear interpolation of the stretch; both parts are
         ETD2RK steps with the wave force treated explicitly (uncached matrices; rare).
         """
-        q0, _ = self._unpack(y)
-        s0 = self._cable.stretch(q0)
+        s0 = self._cable.stretch(y)
         theta = min(max(s0 / (s0 - s1), 0.0), 1.0) if s0 != s1 else 0.5
         ym = self._frac(y, t, theta * h, regime)
         return self._frac(ym, t + theta * h, (1.0 - theta) * h, 1 - regime)
 
     def _frac(self, y: np.ndarray, t: float, h: float, regime: int) -> np.ndarray:
-        if h <= 0.0:
+        if h <= 1e-12:
             return y
-        ia = self._active
-        e, p1, p2h = self._integrator(regime).phi(h)
-        n = ia.size
-        q, v = self._unpack(y)
-        zt0 = self._wave_z(t)
-        r0 = _ramp(t, self._ramp_t)
-        f0 = self._force(q, v, t, zt0, r0, regime)[0] + (self._fk @ zt0).real * r0
-        a = e @ y + p1[:, n:] @ (self._minv @ f0[ia])
+        e, p1, p2, _ = self._embed(*self._integrator(regime).phi(h), None)
+        tr = self._ramp_t
+        zt0 = self._c * np.exp(-1j * self._omega_k * t)
+        r0 = _ramp(t, tr)
+        f0 = self._force(y, zt0, r0, regime)[0] + (self._fk @ zt0).real * r0
+        a = e @ y + p1 @ f0
         t1 = t + h
-        zt1 = self._wave_z(t1)
-        r1 = _ramp(t1, self._ramp_t)
-        qa, va = self._unpack(a)
-        f1 = self._force(qa, va, t1, zt1, r1, regime)[0] + (self._fk @ zt1).real * r1
-        return a + p2h[:, n:] @ (self._minv @ (f1 - f0)[ia])
-
-    def _taut_tension(self, q: np.ndarray, v: np.ndarray, fw: np.ndarray, f: np.ndarray) -> float:
-        """Total tension of the taut cable from the vertical balance, Eq. (10) generalised (N).
-
-        ``T = T_s + F_3 - (-m x_G + A35) xi5'' - B35 xi5'`` with ``F_3`` the vertical
-        wave, drag and external force and the pitch acceleration from the equations of motion.
-        """
-        ia = self._active
-        ftot = fw + f
-        acc = self._minv @ (ftot[ia] - self._k_grav[np.ix_(ia, ia)] @ q[ia] - self._b[np.ix_(ia, ia)] @ v[ia])
-        return self._ts + ftot[2] - self._mass[2, ia] @ acc - self._b[2, ia] @ v[ia]  # Eq. (10)
+        zt1 = self._c * np.exp(-1j * self._omega_k * t1)
+        r1 = _ramp(t1, tr)
+        f1 = self._force(a, zt1, r1, regime)[0] + (self._fk @ zt1).real * r1
+        return a + p2 @ (f1 - f0)
 
     def _events(self, tension: float) -> None:
         self._tension = tension
         slack = 1.0 if tension <= 0.0 else 0.0
-        if slack and not self._slack:
-            self._counts[0] += 1
-        elif self._slack and not slack:
-            self._counts[1] += 1  # snatch: the cable goes taut again (report, after Eq. 9)
-        self._slack = slack
+        if slack != self._slack:
+            self._counts[0 if slack else 1] += 1  # slack; snap = the cable goes taut again (after Eq. 9)
+            self._slack = slack
         over = 1.0 if tension >= self._snap else 0.0
-        if over and not self._over:
-            self._counts[2] += 1
-        self._over = over
+        if over != self._over:
+            if over:
+                self._counts[2] += 1
+            self._over = over
 
     # -- outputs and state ----------------------------------------------------------
     def outputs(self) -> dict[str, float]:
         """Motions (m, rad), velocities (m/s, rad/s), tension (N), angles (rad), flags, SI."""
-        q, v, t = self._q, self._v, self.t
-        rr = _ramp(t, self._ramp_t)
-        eta = float((self._c * np.exp(-1j * self._omega_k * t)).real.sum()) * rr
+        q, v = self._y[:5], self._y[5:]
+        eta = float(self._z.real.sum()) * _ramp(self.t, self._ramp_t)
         if self._elastic:
             angle = self._cable.angle(self._cable.vector(q))
         else:
@@ -551,28 +568,36 @@ class Simulator:
         return {k: float(val) for k, val in out.items()}
 
     def get_state(self) -> np.ndarray:
-        """A 1-D float64 copy of all internal state (restorable with :meth:`set_state`)."""
-        return np.concatenate([[STATE_VERSION, self.t], self._q, self._v,
-                               [self._slack, *self._counts, self._over, self._tension],
-                               self._inputs, self._f_end, [self._f_valid]]).astype(np.float64)
+        """A 1-D float64 copy of all internal state (restorable with :meth:`set_state`).
 
-    STATE_SIZE = 2 + 5 + 5 + 6 + 7 + 5 + 1
+        Layout: version, t, q (5), q' (5), slack, slack/snap/overload counts, overload flag,
+        tension, inputs (current speed, direction, external force 5), the explicit force at
+        the end of the last sub-step (5) and its validity flag, and the wave phasors
+        ``c_k exp(-i omega_k t)`` (real parts, imaginary parts).
+        """
+        return np.concatenate([[STATE_VERSION, self.t], self._y,
+                               [self._slack, *self._counts, self._over, self._tension],
+                               self._inputs, self._f_end, [self._f_valid], self._z.real, self._z.imag]
+                              ).astype(np.float64)
 
     def set_state(self, state: np.ndarray) -> None:
         """Restore a state from :meth:`get_state` (of a simulator of the same case and settings)."""
         s = np.array(state, dtype=np.float64).reshape(-1)
-        if s.shape != (self.STATE_SIZE,) or s[0] != STATE_VERSION:
+        size = self.STATE_SIZE + 2 * self._c.size
+        if s.shape != (size,) or s[0] != STATE_VERSION:
             raise ParameterError("state", f"array of shape {s.shape}",
-                                 f"a get_state() array of length {self.STATE_SIZE}, version {STATE_VERSION:g}")
-        if not np.all(np.isfinite(s[:17])):
+                                 f"a get_state() array of length {size}, version {STATE_VERSION:g}")
+        if not np.all(np.isfinite(s)):
             raise ParameterError("state", "non-finite values", "finite state values")
         self.t = float(s[1])
-        self._q, self._v = s[2:7].copy(), s[7:12].copy()
+        self._y = s[2:12].copy()
         self._slack = float(s[12])
         self._counts = s[13:16].copy()
         self._over, self._tension = float(s[16]), float(s[17])
         self._inputs = s[18:25].copy()
         self._f_end, self._f_valid = s[25:30].copy(), float(s[30])
+        k = self._c.size
+        self._z = s[31:31 + k] + 1j * s[31 + k:]
 
 
 @dataclass(frozen=True)
