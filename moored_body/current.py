@@ -412,20 +412,25 @@ def bifurcation_speed(case: Case, coefficients: StaticCoefficients = TABLE_4) ->
     """The current speed above which non-zero pitch equilibria exist, m/s (``inf`` if never).
 
     With the fit ``A cos a sin a + B sin a |sin a|`` about O, a root ``a`` in ``(0, 90 deg]``
-    solves ``A cos a + B sin a = K / (rho/2 L^3 U^2)``, ``K`` = :func:`restoring_moment`.  The
-    left side's supremum ``S`` over ``(0, 90 deg]`` is ``A`` (approached at 0) or its interior
-    maximum ``sqrt(A^2 + B^2)``; roots exist iff ``U^2 > K / (rho/2 L^3 S)`` (for ``S > 0``).
+    solves ``h(a) = A cos a + B sin a = K / (rho/2 L^3 U^2)``, ``K`` = :func:`restoring_moment`.
+    On ``(0, 90 deg]`` ``h = R cos(a - phi)`` takes values between its endpoint minimum
+    ``min(A, B)`` and its supremum ``S`` (``R = sqrt(A^2 + B^2)`` if ``phi = atan2(B, A)`` is inside,
+    else ``max(A, B)``).  For ``K > 0`` roots exist once ``K / (rho/2 L^3 U^2) < S``; for a
+    top-heavy body (``K < 0``) once it exceeds ``min(A, B)``.  (If the range of ``h`` lay entirely
+    above zero the roots would disappear again at high speed; this is the speed where they first
+    appear.)
     """
     a_lin, b_quad = _moment_terms(case, coefficients)
     phi = math.atan2(b_quad, a_lin)  # maximiser of A cos + B sin
-    sup = math.hypot(a_lin, b_quad) if 0.0 < phi <= MAX_ANGLE else max(a_lin, b_quad * math.sin(MAX_ANGLE))
+    sup = math.hypot(a_lin, b_quad) if 0.0 < phi < MAX_ANGLE else max(a_lin, b_quad)
+    low = min(a_lin, b_quad)
     k = restoring_moment(case)
-    if sup <= 0.0:
-        return math.inf
-    if k <= 0.0:
-        return 0.0
     q, length, _ = _q(case)
-    return math.sqrt(k / (q * length**3 * sup))
+    if k > 0.0:
+        return math.sqrt(k / (q * length**3 * sup)) if sup > 0.0 else math.inf
+    if k < 0.0:
+        return math.sqrt(k / (q * length**3 * low)) if low < 0.0 else math.inf
+    return 0.0 if low < 0.0 < sup else math.inf
 
 
 # -- cable deflection and tension (Figures 35-36) --------------------------------------------
