@@ -165,34 +165,36 @@ def _archive_show(args) -> int:
     return 0
 
 
-def _export_rows(ds: arc.Dataset):
-    """Tidy rows: one per element of the largest variables, coordinates as columns."""
+def _export_blocks(ds: arc.Dataset):
+    """Tidy tables: one per distinct set of dimensions, coordinates as the first columns.
+
+    Each block holds the variables sharing those dimensions, one row per element; the
+    auxiliary case coordinates (zip studies) are repeated as columns.
+    """
     groups: dict[tuple[str, ...], list[str]] = {}
     for n, v in ds.data_vars.items():
-        groups.setdefault(v.dims, []).append(n)
-    dims = max(groups, key=len)
-    coords = [ds.coords[d].data for d in dims]
-    grids = np.meshgrid(*coords, indexing="ij") if dims else []
-    cols: dict[str, np.ndarray] = {d: g.ravel() for d, g in zip(dims, grids)}
-    # lower-dimensional variables broadcast along the missing dims
-    for dd, nn in groups.items():
-        if set(dd) <= set(dims):
-            for n in nn:
-                v = ds.data_vars[n]
-                idx = [dims.index(d) for d in dd]
-                arr = np.moveaxis(v.data.reshape(v.data.shape + (1,) * (len(dims) - len(dd))),
-                                  list(range(len(dd))), idx)
-                arr = np.broadcast_to(arr, tuple(len(c) for c in coords))
-                if np.iscomplexobj(arr):
-                    cols[f"{n}_re"], cols[f"{n}_im"] = arr.real.ravel(), arr.imag.ravel()
-                    cols[f"{n}_abs"] = np.abs(arr).ravel()
-                else:
-                    cols[n] = arr.ravel()
-    units = {}
-    for c in cols:
-        base = c[:-3] if c.endswith(("_re", "_im")) else c[:-4] if c.endswith("_abs") and c[:-4] in ds else c
-        units[c] = ds[base].units if base in ds else "1"
-    return cols, units
+        if n not in ds.aux_coords:
+            groups.setdefault(v.dims, []).append(n)
+    for dims, names in sorted(groups.items(), key=lambda kv: len(kv[0])):
+        coords = [ds.coords[d].data for d in dims]
+        grids = np.meshgrid(*coords, indexing="ij") if dims else []
+        cols: dict[str, np.ndarray] = {d: g.ravel() for d, g in zip(dims, grids)}
+        units = {d: ds.coords[d].units for d in dims}
+        shape = tuple(len(c) for c in coords)
+        for n in list(ds.aux_coords) + names:
+            v = ds.data_vars[n]
+            if not set(v.dims) <= set(dims):
+                continue
+            idx = [dims.index(d) for d in v.dims]
+            arr = np.moveaxis(v.data.reshape(v.data.shape + (1,) * (len(dims) - len(v.dims))),
+                              list(range(len(v.dims))), idx)
+            arr = np.broadcast_to(arr, shape)
+            if np.iscomplexobj(arr):
+                for suffix, part in (("_re", arr.real), ("_im", arr.imag), ("_abs", np.abs(arr))):
+                    cols[n + suffix], units[n + suffix] = part.ravel(), v.units
+            else:
+                cols[n], units[n] = arr.ravel(), v.units
+        yield dims, cols, units
 
 
 def _archive_export(args) -> int:
@@ -221,17 +223,20 @@ def _archive_export(args) -> int:
             out.write("\n")
         else:
             w = csv.writer(out)
-            for i, k in enumerate(kinds):
-                cols, units = _export_rows(r.analyses[k])
-                if i:
-                    w.writerow([])
-                w.writerow([f"# study {r.name}; analysis {k}; rows: names, units, values"])
-                w.writerow(list(cols))
-                w.writerow([units[c] for c in cols])
-                n = len(next(iter(cols.values()))) if cols else 0
-                data = [cols[c] for c in cols]
-                for j in range(n):
-                    w.writerow([_csv_num(col[j]) for col in data])
+            first = True
+            for k in kinds:
+                for dims, cols, units in _export_blocks(r.analyses[k]):
+                    if not first:
+                        w.writerow([])
+                    first = False
+                    w.writerow([f"# study {r.name}; analysis {k}; dims ({' '.join(dims)}); rows: names, units, "
+                                "values"])
+                    w.writerow(list(cols))
+                    w.writerow([units[c] for c in cols])
+                    data = [cols[c] for c in cols]
+                    n = len(data[0]) if data else 0
+                    for j in range(n):
+                        w.writerow([_csv_num(col[j]) for col in data])
     finally:
         if out is not sys.stdout:
             out.close()
