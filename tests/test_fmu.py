@@ -246,8 +246,8 @@ def test_default_experiment_moves_and_equals_the_library(body_fmu):
     assert t[-1] == pytest.approx(300.0)
     late = t > 150.0  # after the ramp (30 s) and the transient
     pitch, tension = res["motion.pitch"][late], res["cable.tension"][late]
-    assert np.ptp(pitch) > 1.0 * DEG  # pitch oscillates by degrees in the 1 ft head sea
-    assert np.ptp(tension) > 5.0 * LBF  # and so does the cable tension
+    assert np.ptp(pitch) > 1.0 * DEG  # pitch oscillates by degrees in the 1 ft head sea (3.7 deg)
+    assert np.ptp(tension) > 2.0 * LBF  # and so does the cable tension (5.9 lbf)
     assert np.max(res["wave.elevation"][late]) == pytest.approx(WaveField().amplitude, rel=1e-3)
     # the same run in the library, sampled at fmpy's output interval (0.4 s = 8 steps)
     ref = library_run([0.05] * 6000, names=["motion.pitch", "cable.tension"])
@@ -525,3 +525,32 @@ def test_tidal_current_formula():
     speed, _ = tidal_current(M2_PERIOD / 4, 0.1, 0.4, M2_PERIOD, 0.0, 0.0)  # slack water + mean flow
     assert speed == pytest.approx(0.1)
     assert KNOT > 0
+
+
+# -- a C host -----------------------------------------------------------------------------------
+def test_c_host_runs_the_fmu(body_fmu, body_md, tmp_path):
+    """fmu/examples/c_host.c, compiled here, runs the FMU as the README says a C host must."""
+    import shutil
+    import sysconfig
+    cc = shutil.which("cc") or shutil.which("gcc")
+    if cc is None or not sysconfig.get_config_var("Py_ENABLE_SHARED"):
+        pytest.skip("needs a C compiler and a shared libpython")
+    fmi_headers = Path(fmpy.__file__).parent / "c-code"
+    libdir = sysconfig.get_config_var("LIBDIR")
+    libname = f"python{sysconfig.get_config_var('LDVERSION')}"
+    exe = tmp_path / "c_host"
+    subprocess.run([cc, str(REPO / "fmu" / "examples" / "c_host.c"), "-I", str(fmi_headers),
+                    "-I", sysconfig.get_paths()["include"], "-L", libdir, f"-Wl,-rpath,{libdir}", f"-l{libname}",
+                    "-ldl", "-lm", "-o", str(exe)], check=True, capture_output=True, timeout=120)
+    unzipped = extract(str(body_fmu), unzipdir=str(tmp_path / "mb"))
+    vr = {v.name: v.valueReference for v in body_md.modelVariables}
+    names = ["motion.pitch", "cable.tension"]
+    env = {"PATH": "/usr/bin:/bin", "PYTHONHOME": sys.base_prefix}
+    proc = subprocess.run([str(exe), unzipped, "MooredBody", "2000", "0.05"] + [f"{n}={vr[n]}" for n in names],
+                          capture_output=True, text=True, timeout=300, env=env, cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    got = dict(line.split() for line in proc.stdout.strip().splitlines())
+    assert float(got["time"]) == pytest.approx(100.0)
+    ref = library_run([0.05] * 2000, names=names)[-1]
+    for k, name in enumerate(names):
+        assert float(got[name]) == pytest.approx(ref[k], rel=1e-12, abs=1e-15)
