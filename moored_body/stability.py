@@ -397,12 +397,28 @@ def hurwitz_stable(coeffs) -> bool:
     return bool(np.all(routh_hurwitz(p) > 0))
 
 
-def _max_real(roots: np.ndarray, n_zero: int) -> float:
-    """Largest real part after removing the ``n_zero`` roots nearest 0 (structural zeros)."""
-    r = np.asarray(roots)
-    if n_zero:
-        r = r[np.argsort(np.abs(r))[n_zero:]]
-    return float(np.max(r.real)) if r.size else -math.inf
+def _drop_near_zero(roots: np.ndarray, n_zero) -> np.ndarray:
+    """Largest real part per row after removing the ``n_zero`` roots nearest 0 (structural zeros)."""
+    r = np.atleast_2d(roots)
+    k = np.broadcast_to(np.asarray(n_zero), r.shape[:1])
+    order = np.argsort(np.abs(r), axis=-1)
+    ranks = np.empty_like(order)
+    np.put_along_axis(ranks, order, np.arange(r.shape[-1])[None, :].repeat(r.shape[0], 0), axis=-1)
+    return np.where(ranks < k[:, None], -np.inf, r.real).max(axis=-1)
+
+
+def _poly_max_real(p: np.ndarray) -> np.ndarray:
+    """Largest real root part of each polynomial row (highest power first), structural zeros removed.
+
+    Batched companion matrices and :func:`numpy.linalg.eigvals` (the same as :func:`numpy.roots`).
+    """
+    p = np.atleast_2d(np.asarray(p, dtype=float))
+    n = p.shape[-1] - 1
+    trailing = np.cumprod(p[:, ::-1] == 0.0, axis=-1).sum(axis=-1)  # exactly-zero trailing coefficients
+    comp = np.zeros((p.shape[0], n, n))
+    comp[:, 0, :] = -p[:, 1:] / p[:, :1]
+    comp[:, np.arange(1, n), np.arange(n - 1)] = 1.0
+    return _drop_near_zero(np.linalg.eigvals(comp), trailing)
 
 
 # -- critical speeds ----------------------------------------------------------------------------
@@ -412,20 +428,23 @@ N_SPEED_GRID = 1201
 T_MIN = 1e-3
 
 
-def _t_to_u(t: float) -> float:
-    return math.inf if t >= 1.0 else U_REF * t / (1.0 - t)
+def _t_to_u(t):
+    t = np.asarray(t, dtype=float)
+    with np.errstate(divide="ignore"):
+        return np.where(t >= 1.0, np.inf, U_REF * t / np.where(t >= 1.0, 1.0, 1.0 - t))
 
 
-def critical_speed(margin, *, n_grid: int = N_SPEED_GRID) -> float | None:
+def critical_speed(margin: Callable[[np.ndarray], np.ndarray], *, n_grid: int = N_SPEED_GRID) -> float | None:
     """Largest current speed at which ``margin(U) < 0`` (stable), m/s.
 
-    ``margin`` is continuous in ``U`` (the largest real part of the roots).  It is sampled on a
-    fine grid in ``t = U / (U_REF + U)`` covering ``(~1 mm/s, inf]``, and the last stable-to-unstable
-    crossing is refined by :func:`scipy.optimize.brentq`.  Returns ``inf`` if stable at infinite
-    speed, ``None`` if unstable everywhere on the grid.
+    ``margin`` maps an array of speeds to the largest real part of the roots (continuous in
+    ``U``).  It is sampled (vectorised) on a fine grid in ``t = U / (U_REF + U)`` covering
+    ``(~1 mm/s, inf]``, and the last stable-to-unstable crossing is refined by
+    :func:`scipy.optimize.brentq`.  Returns ``inf`` if stable at infinite speed, ``None`` if
+    unstable everywhere on the grid.
     """
     ts = np.linspace(T_MIN, 1.0, n_grid)
-    v = np.array([margin(_t_to_u(t)) for t in ts])
+    v = np.asarray(margin(_t_to_u(ts)), dtype=float)
     stable = v < 0
     if stable[-1]:
         return math.inf
@@ -433,34 +452,39 @@ def critical_speed(margin, *, n_grid: int = N_SPEED_GRID) -> float | None:
         return None
     i = int(np.nonzero(stable)[0][-1])  # last stable node; the next one is unstable
     if v[i + 1] == 0.0:
-        return _t_to_u(ts[i + 1])
+        return float(_t_to_u(ts[i + 1]))
+
+    def f(t: float) -> float:
+        return float(margin(np.array([float(_t_to_u(t))]))[0])
+
     try:
-        t_c = brentq(lambda t: margin(_t_to_u(t)), ts[i], ts[i + 1], xtol=1e-13, rtol=1e-13)
+        t_c = brentq(f, ts[i], ts[i + 1], xtol=1e-13, rtol=1e-13)
     except ValueError as exc:  # pragma: no cover - guarded by the sign test above
         raise ConvergenceError(f"critical speed: bracket [{ts[i]}, {ts[i + 1]}] lost its sign change") from exc
-    return _t_to_u(t_c)
+    return float(_t_to_u(t_c))
 
 
-def _vertical_margin(case: Case, kw) -> Callable[[float], float]:
-    def margin(u: float) -> float:
-        return _max_real(np.roots(strip_zero_roots(vertical_polynomial(case, u, **kw))[0]), 0)
+def _vertical_margin(case: Case, kw) -> Callable[[np.ndarray], np.ndarray]:
+    def margin(u: np.ndarray) -> np.ndarray:
+        return _poly_max_real(vertical_polynomial(case, u, **kw))
     return margin
 
 
-def _simplified_margin(case: Case, kw) -> Callable[[float], float]:
-    def margin(u: float) -> float:
-        return _max_real(np.roots(pitch_quadratic(case, u, **kw)), 0)
+def _simplified_margin(case: Case, kw) -> Callable[[np.ndarray], np.ndarray]:
+    def margin(u: np.ndarray) -> np.ndarray:
+        return _poly_max_real(pitch_quadratic(case, u, **kw))
     return margin
 
 
-def _horizontal_margin(case: Case, kw) -> Callable[[float], float]:
-    def margin(u: float) -> float:
-        p = horizontal_cubic(case, u, **{k: v for k, v in kw.items() if k not in ("kinematics", "beta0")})
-        if kw.get("kinematics", "report") == "report":
-            p2, _ = strip_zero_roots(p)
-            return _max_real(np.roots(p2), 0)
-        ev = horizontal_eigenvalues(case, u, **kw)
-        return _max_real(ev, int(math.isinf(case.mooring.cable_length)))
+def _horizontal_margin(case: Case, kw) -> Callable[[np.ndarray], np.ndarray]:
+    kinematics = kw.get("kinematics", "report")
+    base = {k: v for k, v in kw.items() if k not in ("kinematics", "beta0")}
+
+    def margin(u: np.ndarray) -> np.ndarray:
+        if kinematics == "report":
+            return _poly_max_real(horizontal_cubic(case, u, **base))
+        kappa, _ = stiffness_parameters(case, u)
+        return _drop_near_zero(horizontal_eigenvalues(case, u, **kw), (kappa == 0.0).astype(int))
     return margin
 
 
