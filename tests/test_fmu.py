@@ -30,7 +30,7 @@ from moored_body.fmu import build  # noqa: E402
 
 from moored_body import scheme_a  # noqa: E402
 from moored_body.time_domain import Simulator, TimeDomainSettings, WaveField  # noqa: E402
-from moored_body.units import DEG, FT, KNOT, LBF  # noqa: E402
+from moored_body.units import DEG, FT, LBF  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
 #: Simulator.outputs key of every FMI output (the adapter's table)
@@ -517,6 +517,25 @@ def test_cli_fmu_build(tmp_path, capsys):
     assert "-o/--output: allowed a directory" in capsys.readouterr().err
 
 
+def test_cli_fmu_example_runs_the_system(tmp_path, capsys):
+    from moored_body.cli.main import main
+    assert main(["fmu", "example", "-o", str(tmp_path / "ex"), "--duration", "2", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["steps"] == 40 and out["units"]["body"]["cable.tension"] == "N"
+    assert out["body"]["current.speed"]["last"] == pytest.approx(0.4, rel=1e-6)
+    assert (tmp_path / "ex" / "OspSystemStructure.xml").is_file()
+    assert main(["fmu", "example", "-o", str(tmp_path / "ex"), "--duration", "-1"]) == 2
+    assert "--duration: allowed (0, inf) s. Got: -1 s" in capsys.readouterr().err
+
+
+def test_tidal_fmu_rejects_a_bad_period_without_crashing(tide_fmu):
+    messages = []
+    res = fmpy.simulate_fmu(str(tide_fmu), start_values={"tide.period": 0.0}, stop_time=2.0, debug_logging=True,
+                            logger=lambda _c, _n, status, _cat, msg: messages.append((status, msg.decode())))
+    assert res["time"][-1] == 0.0
+    assert any(s == 3 and "tide.period: allowed (0, inf) s" in m for s, m in messages), messages
+
+
 def test_tidal_current_formula():
     from moored_body.fmu.examples.tidal_current import M2_PERIOD, tidal_current
     assert tidal_current(0.0, 0.0, 0.4, M2_PERIOD, 0.0, 0.3) == (pytest.approx(0.4), pytest.approx(0.3))
@@ -524,7 +543,6 @@ def test_tidal_current_formula():
     assert speed == pytest.approx(0.4) and direction == pytest.approx(0.3 - math.pi)
     speed, _ = tidal_current(M2_PERIOD / 4, 0.1, 0.4, M2_PERIOD, 0.0, 0.0)  # slack water + mean flow
     assert speed == pytest.approx(0.1)
-    assert KNOT > 0
 
 
 # -- a C host -----------------------------------------------------------------------------------
