@@ -12,21 +12,29 @@ section velocity is ``(xi2' + x xi6', xi3' - x xi5')`` minus the water velocity 
 wave orbital velocity).  The equivalent linearisation of this force for a single mode
 reproduces (B3-b..i), with the corrections of REPORT-NOTES for (B3-g, h).
 
-Current lift (App. C, Table 5).  With a current the body also feels the velocity-dependent
-lift and Munk terms of the standard submarine equations (Gertler & Hagen, the report's
-Reference 5) with the stability derivatives of Table 5 (moments about O):
+Current (App. C, Tables 4-5).  With a current the body feels, besides the drag,
 
-    Z = rho/2 L^2 (Z'_w u w + Z'_q L |u| q),   M = rho/2 L^3 (M'_w u w + M'_q L |u| q)
-    Y = rho/2 L^2 (Y'_v u v + Y'_r L |u| r),   N = rho/2 L^3 (N'_v u v + N'_r L |u| r)
+* the static force and moment of Table 4 (the report's polynomial fit, moments about the CG
+  moved to O with the corrected ``-x_G Z`` of Eq. 15a and ``+x_G Y`` of Eq. 14b), as functions
+  of the current relative to the body's attitude, in velocity-component form
+  ``Z = rho/2 L^2 (Z'_w u w + Z'_w|w| w |c|)``, ``M = rho/2 L^3 (M'_w u w + M'_w|w| w |c|)``
+  (``Y, N`` alike with ``v``), ``|c| = sqrt(v^2 + w^2)`` the cross-flow speed.  For a flow in
+  one plane this is exactly the fit ``cos a sin a``, ``sin a |sin a|`` of Eqs. (15a)-(15b), so
+  a current-only run settles at the equilibria of :mod:`moored_body.current`;
+* Table 5's velocity derivatives for the body's own motion in the current (Appendix C,
+  Eqs. C1-C2, C8-C9): lift ``Z_w u w_m``, ``M_w u w_m``, ``Y_v u v_m``, ``N_v u v_m`` on the
+  translational cross-flow velocity of O, and ``Z_q |u| q``, ``M_q |u| q``, ``Y_r |u| r``,
+  ``N_r |u| r``; ``|u|`` keeps the rotary terms damping for a current from astern.
 
-where ``(u, v, w)`` is the velocity of O relative to the water in body axes and ``q, r`` the
-pitch and yaw rates.  ``u w`` instead of ``U w`` keeps the ``cos sin`` dependence of the
-static polynomials (Table 4's first term) at large angles; the quadratic ``sin |sin|`` part of
-the static force is the strip cross-flow drag of the current, so nothing is counted twice:
-the Table 5 derivatives are slopes at zero angle, where the quadratic drag has no slope,
-and their acceleration derivatives (``Z'_wdot, M'_qdot, ...``) are not used because the strip
-added inertia (B1) already carries them.  ``|u|`` in the rotary terms keeps them damping
-when the current comes from astern.
+Nothing is counted twice: Table 5's acceleration derivatives (``Z'_wdot, M'_qdot, ...``) are
+not used, the strip added inertia (B1) carries them; the static current load is Table 4's, so
+the quadratic strip drag adds only the increment due to the body's motion,
+``D(v_body - v_current) - D(-v_current)`` (at zero current the full drag, with current the
+wave-current interaction terms of the report's last section, e.g. the damping ``~ U v``);
+and Table 5's static-angle derivatives ``Z'_w, M'_w`` act on the body's translation velocity
+only, the flow angle of the attitude being Table 4's.  The report's ``m U r`` of (C8) is a
+body-axes term: in the axes at rest used here the rigid-body inertia is ``M q''`` and the flow
+angle enters through the attitude (``kinematics="earth"`` of :mod:`moored_body.stability`).
 """
 
 from __future__ import annotations
@@ -36,7 +44,7 @@ import math
 import numpy as np
 
 from .body import Case
-from .current import TABLE_5, StabilityDerivatives
+from .current import TABLE_4, TABLE_5, StabilityDerivatives, StaticCoefficients
 from .units import RHO_SEA
 
 
@@ -93,42 +101,80 @@ class StripDrag:
         return f
 
 
-class CurrentLift:
-    """Velocity-dependent current loads of Appendix C with Table 5's derivatives (about O)."""
+class CurrentLoads:
+    """Current loads of Appendix C: Table 4 static polynomials and Table 5 velocity derivatives.
 
-    def __init__(self, case: Case, derivatives: StabilityDerivatives = TABLE_5) -> None:
+    Parameters
+    ----------
+    case : Case
+    static : StaticCoefficients
+        Table 4 (moments about the CG).
+    derivatives : StabilityDerivatives
+        Table 5 (moments about O).
+    """
+
+    def __init__(self, case: Case, static: StaticCoefficients = TABLE_4,
+                 derivatives: StabilityDerivatives = TABLE_5) -> None:
         length = case.body.hull.length
         h = 0.5 * RHO_SEA
-        d = derivatives
-        self.zw, self.zq = h * length**2 * d.z_w, h * length**3 * d.z_q
-        self.mw, self.mq = h * length**3 * d.m_w, h * length**4 * d.m_q
-        self.yv, self.yr = h * length**2 * d.y_v, h * length**3 * d.y_r
-        self.nv, self.nr = h * length**3 * d.n_v, h * length**4 * d.n_r
+        xg = case.body.x_g
+        f2, f3, f4 = h * length**2, h * length**3, h * length**4
+        s, d = static, derivatives
+        # Table 4, forces and moments about O: M_O = M_G - x_G Z (Eq. 15a corrected), N_O = N_G + x_G Y (14b)
+        self.z4, self.zz4 = f2 * s.z_w, f2 * s.z_ww
+        self.m4, self.mm4 = f3 * s.m_w - xg * self.z4, f3 * s.m_ww - xg * self.zz4
+        self.y4, self.yy4 = f2 * s.y_v, f2 * s.y_vv
+        self.n4, self.nn4 = f3 * s.n_v + xg * self.y4, f3 * s.n_vv + xg * self.yy4
+        # Table 5 (about O)
+        self.zw, self.zq = f2 * d.z_w, f3 * d.z_q
+        self.mw, self.mq = f3 * d.m_w, f4 * d.m_q
+        self.yv, self.yr = f2 * d.y_v, f3 * d.y_r
+        self.nv, self.nr = f3 * d.n_v, f4 * d.n_r
 
     @staticmethod
-    def relative_velocity(q: np.ndarray, v: np.ndarray, current: tuple[float, float]) -> tuple[float, float, float]:
-        """Velocity of O relative to the water in body axes, ``(u, v, w)`` (m/s).
-
-        ``current = (U_x, U_y)``, the horizontal current in the axes at rest (m/s).
-        """
-        vx, vy, vz = v[0] - current[0], v[1] - current[1], v[2]
+    def to_body(q: np.ndarray, vec: tuple[float, float, float]) -> tuple[float, float, float]:
+        """Components of an earth vector in body axes (yaw ``q[4]``, then pitch ``q[3]``, bow down)."""
         c6, s6 = math.cos(q[4]), math.sin(q[4])
         c5, s5 = math.cos(q[3]), math.sin(q[3])
-        u1 = vx * c6 + vy * s6
-        v1 = -vx * s6 + vy * c6
-        # body axes after pitch (bow down for q5 > 0): x_b = (c5, 0, -s5), z_b = (s5, 0, c5)
-        return u1 * c5 - vz * s5, v1, u1 * s5 + vz * c5
+        u1 = vec[0] * c6 + vec[1] * s6
+        v1 = -vec[0] * s6 + vec[1] * c6
+        return u1 * c5 - vec[2] * s5, v1, u1 * s5 + vec[2] * c5
 
-    def force(self, q: np.ndarray, v: np.ndarray, current: tuple[float, float]) -> np.ndarray:
-        """Generalised lift force (N, N m) at O in the axes at rest."""
-        u, vb, w = self.relative_velocity(q, v, current)
+    @staticmethod
+    def to_earth(q: np.ndarray, fx: float, fy: float, fz: float) -> tuple[float, float, float]:
+        """Earth components of a body-axes vector (inverse of :meth:`to_body`)."""
+        c6, s6 = math.cos(q[4]), math.sin(q[4])
+        c5, s5 = math.cos(q[3]), math.sin(q[3])
+        x1, z = fx * c5 + fz * s5, -fx * s5 + fz * c5
+        return x1 * c6 - fy * s6, x1 * s6 + fy * c6, z
+
+    def static(self, q: np.ndarray, current: tuple[float, float]) -> np.ndarray:
+        """Table 4 force and moment (N, N m) at O of the current on the body at attitude ``q``."""
+        u, v, w = self.to_body(q, (-current[0], -current[1], 0.0))  # body relative to the water
+        c = math.hypot(v, w)
+        z = self.z4 * u * w + self.zz4 * w * c  # Table 4, Eq. (15a)
+        m = self.m4 * u * w + self.mm4 * w * c
+        y = self.y4 * u * v + self.yy4 * v * c  # Table 4, Eq. (15b)
+        n = self.n4 * u * v + self.nn4 * v * c
+        fx, fy, fz = self.to_earth(q, 0.0, y, z)
+        return np.array([fx, fy, fz, m, n])
+
+    def dynamic(self, q: np.ndarray, v: np.ndarray, current: tuple[float, float]) -> np.ndarray:
+        """Table 5 velocity-derivative force and moment (N, N m) at O for the body's motion."""
+        u = self.to_body(q, (-current[0], -current[1], 0.0))[0]
+        _, vm, wm = self.to_body(q, (v[0], v[1], v[2]))
         au = abs(u)
-        z = self.zw * u * w + self.zq * au * v[3]  # Table 5, App. C (C2)
-        m = self.mw * u * w + self.mq * au * v[3]
-        y = self.yv * u * vb + self.yr * au * v[4]  # Table 5, App. C (C8)-(C9)
-        n = self.nv * u * vb + self.nr * au * v[4]
-        c6, s6 = math.cos(q[4]), math.sin(q[4])
-        c5, s5 = math.cos(q[3]), math.sin(q[3])
-        # body z_b force back to the axes at rest (pitch then yaw); y_b force by yaw
-        fx1, fz = z * s5, z * c5
-        return np.array([fx1 * c6 - y * s6, fx1 * s6 + y * c6, fz, m, n])
+        z = self.zw * u * wm + self.zq * au * v[3]  # Table 5, (C1)-(C2)
+        m = self.mw * u * wm + self.mq * au * v[3]
+        y = self.yv * u * vm + self.yr * au * v[4]  # Table 5, (C8)-(C9)
+        n = self.nv * u * vm + self.nr * au * v[4]
+        fx, fy, fz = self.to_earth(q, 0.0, y, z)
+        return np.array([fx, fy, fz, m, n])
+
+    def water_crossflow(self, q: np.ndarray, current: tuple[float, float], n: int) -> tuple[np.ndarray, float]:
+        """The current at the strips in body axes: cross-flow ``(v; w)`` (2n,) and axial (m/s)."""
+        uc, vc, wc = self.to_body(q, (current[0], current[1], 0.0))
+        water = np.empty(2 * n)
+        water[:n] = vc
+        water[n:] = wc
+        return water, uc

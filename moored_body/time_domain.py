@@ -48,7 +48,7 @@ from .errors import MooredBodyError, ParameterError, check_range
 from .frequency_domain import ANGLE_LIMIT, CDA_A, rao
 from .hydrodynamics import EQ_LIN, coefficients, excitation
 from .integrator import ExponentialIntegrator
-from .loads import CurrentLift, StripDrag
+from .loads import CurrentLoads, StripDrag
 from .units import FT, RHO_SEA, G
 from .waves import depth_factors, pm_b0, pm_spectrum, wavenumber
 
@@ -66,6 +66,9 @@ DAMPINGS = ("linear", "quadratic")
 CABLES = ("taut", "elastic")
 KINDS = ("none", "regular", "irregular")
 STATE_VERSION = 1.0
+#: Elastic cable: largest sub-step times the heave frequency on the cable (explicit
+#: geometric coupling stays stable and accurate; measured in bench_time_domain.py).
+CABLE_STEP_FACTOR = 0.5
 #: Chebyshev points for the orbital velocity along the hull.
 ORBITAL_POINTS = 9
 
@@ -222,6 +225,7 @@ def linear_damping(case: Case, omega: float, cda: float) -> np.ndarray:
 
 
 _NO_FORCE = (0.0,) * 5
+_ZERO5 = np.zeros(5)
 
 
 class Simulator:
@@ -269,8 +273,15 @@ class Simulator:
             self._kc = np.zeros((5, 5))
             self._k_grav = k_taut
             self._active = np.array([0, 1, 3, 4])  # heave restrained by the taut cable
+        self._c55_sin = self._k_grav[3, 3]  # taut: Eq. (6) c55; elastic: -m g z_G (cable exact)
         ia = self._active
         self._minv = np.linalg.inv(self._mass[np.ix_(ia, ia)])
+        self._max_step = settings.max_step
+        if self._elastic:
+            # the cable's geometric coupling (axial stiffness times the cable slope) is explicit:
+            # keep omega_c h <= CABLE_STEP_FACTOR, omega_c the heave frequency on the cable
+            omega_c = math.sqrt(self._cable.k_axial / self._mass[2, 2])
+            self._max_step = min(self._max_step, CABLE_STEP_FACTOR / omega_c)
         # waves: c_k = A_k e^{i phi_k}; excitation per unit amplitude, Eq. (A14)
         self._omega_k, amp, phase = waves.components()
         self._c = amp * np.exp(1j * phase)
@@ -283,7 +294,7 @@ class Simulator:
             self._b = np.zeros((5, 5))
         self._quadratic = settings.damping == "quadratic"
         self._drag = StripDrag(case)
-        self._lift = CurrentLift(case)
+        self._lift = CurrentLoads(case)
         self._orbital = settings.orbital_velocity and self._quadratic and self._omega_k.size > 0
         if self._orbital:
             self._setup_orbital(case)
@@ -396,30 +407,34 @@ class Simulator:
         return self._c * np.exp(-1j * self._omega_k * t)
 
     def _force(self, y: np.ndarray, zt: np.ndarray, rr: float, regime: int) -> tuple[np.ndarray, float]:
-        """Explicit generalised force (N, N m) at O and the elastic cable tension (N)."""
+        """Explicit generalised force (N, N m) at O and the elastic cable tension (N).
+
+        External input, current loads (:class:`~moored_body.loads.CurrentLoads`), quadratic
+        strip drag on the velocity relative to the water (current and, optionally, orbital
+        velocity), and the elastic cable's force beyond its linearisation.
+        """
         q, v = y[:5], y[5:]
         f = self._inputs[2:].copy()
         sp = self._inputs[0]
-        cur = (0.0, 0.0)
+        water = None
+        u_w = 0.0
         if sp:
-            dr = self._inputs[1]
-            cur = (sp * math.cos(dr), sp * math.sin(dr))
-            f += self._lift.force(q, v, cur)
-        if self._quadratic or sp:
-            water = None
-            u_w = 0.0
-            if sp:
-                # current cross-flow at the sections in body axes (yaw), uniform along the hull
-                c6, s6 = math.cos(q[4]), math.sin(q[4])
-                water = np.zeros(2 * self._drag.n)
-                water[:self._drag.n] = -cur[0] * s6 + cur[1] * c6
-                u_w = cur[0] * c6 + cur[1] * s6
+            cur = self._current_xy()
+            f += self._lift.static(q, cur)
+            f += self._lift.dynamic(q, v, cur)
+            water, u_w = self._lift.water_crossflow(q, cur, self._drag.n)
+            if self._quadratic:
+                f -= self._drag.force(_ZERO5, water, u_w)  # Table 4 holds the static drag
+        if self._quadratic:
             if self._orbital:
                 orb = self._orb_lag @ (self._orb_c @ zt).real * rr
                 water = orb if water is None else water + orb
                 u_w += float((self._orb_u @ zt).real) * rr
-            vd = v if self._quadratic else np.zeros(5)  # linear damping: drag of the current only
-            f += self._drag.force(vd, water, u_w)
+            f += self._drag.force(v, water, u_w)
+        if self._quadratic:
+            # pitch restoring of the cable (taut) and of the CG goes as sin(xi5), Eq. (14a); the
+            # linear part holds c55 xi5 (Eq. 6); "linear" keeps the report's linear model exactly
+            f[3] -= self._c55_sin * (math.sin(q[3]) - q[3])
         tension = self._ts
         if self._elastic:
             fc, tension, _ = self._cable.force(q)
@@ -428,6 +443,18 @@ class Simulator:
             if regime == 1:  # the linear part already holds the linearised cable
                 f += self._kc @ q
         return f, tension
+
+    def _current_xy(self) -> tuple[float, float]:
+        """Current velocity (m/s) in the axes at rest; components below 1e-14 U are zeroed so that
+        a current along an axis (direction pi: head current) does not seed the unstable yaw with
+        rounding noise of ``sin(pi)``."""
+        sp, dr = self._inputs[0], self._inputs[1]
+        cx, cy = sp * math.cos(dr), sp * math.sin(dr)
+        if abs(cx) < 1e-14 * sp:
+            cx = 0.0
+        if abs(cy) < 1e-14 * sp:
+            cy = 0.0
+        return cx, cy
 
     # -- stepping -------------------------------------------------------------------
     def step(self, dt: float, *, current_speed: float = 0.0, current_direction: float = 0.0,
@@ -464,7 +491,7 @@ class Simulator:
             if not np.array_equal(new, inputs):
                 self._inputs = new
                 self._f_valid = 0.0
-        n_sub = max(1, math.ceil(dt / self.settings.max_step - 1e-9))
+        n_sub = max(1, math.ceil(dt / self._max_step - 1e-9))
         h = dt / n_sub
         t0 = self.t
         for i in range(1, n_sub + 1):
