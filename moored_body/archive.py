@@ -5,8 +5,8 @@ An archive holds one group per study, and in each study group one group per anal
 analysis group is self-contained, netCDF-4 style: its coordinate variables are HDF5
 dimension scales (so ``xarray.open_dataset(path, group="<study>/<analysis>",
 engine="h5netcdf")`` gives named coordinates), every dataset has a ``units`` attribute
-(UDUNITS), complex amplitudes are two real datasets ``<name>_re`` and ``<name>_im``, and
-boolean flags are ``uint8`` datasets with ``flag_values``/``flag_meanings``.
+(UDUNITS), complex amplitudes are HDF5 compounds ``{r, i}`` (read as complex by h5py,
+h5netcdf and xarray), and boolean flags are ``uint8`` datasets with ``flag_values``/``flag_meanings``.
 
 Writes are atomic: the whole file is written to a temporary file in the target's folder,
 flushed and fsynced, then moved over the target with :func:`os.replace` and the folder is
@@ -35,10 +35,11 @@ log = logging.getLogger(__name__)
 FORMAT_NAME = "moored-body-archive"
 #: major.minor: readers accept any minor of their major, refuse a newer major.
 FORMAT_VERSION = "1.0"
-#: datasets with at least this many elements are chunked and compressed
+#: datasets with at least this many elements are chunked (and compressed, see ``write``)
 COMPRESS_MIN_SIZE = 1 << 16
-COMPRESSION = "gzip"
 COMPRESSION_LEVEL = 1
+#: ``compression`` choices of :func:`write`
+COMPRESSIONS = ("auto", "gzip", "lzf", "none")
 
 _TMP_RE = re.compile(r"^\.(?P<base>.+)\.(?P<pid>\d+)\.[A-Za-z0-9_]+\.tmp$")
 
@@ -48,7 +49,7 @@ _TMP_RE = re.compile(r"^\.(?P<base>.+)\.(?P<pid>\d+)\.[A-Za-z0-9_]+\.tmp$")
 class Variable:
     """An array with named dimensions and a UDUNITS unit.
 
-    ``data`` may be complex (stored as ``_re``/``_im`` pairs) or bool (stored as uint8).
+    ``data`` may be complex (stored as an HDF5 compound ``{r, i}``) or bool (stored as uint8).
     """
 
     data: np.ndarray
@@ -195,28 +196,36 @@ def atomic_write(path, write: Callable[[str], None]) -> None:
         raise
 
 
-def _write_var(g, name: str, var: Variable, scales: Mapping[str, Any], compress: bool):
+def _filters(data: np.ndarray, compression: str) -> dict[str, Any]:
+    """Chunking and compression of one dataset (only for large ones)."""
+    if data.size < COMPRESS_MIN_SIZE or not data.ndim:
+        return {}
+    if compression == "none":
+        return {"chunks": True}
+    method = compression
+    if compression == "auto":  # flags and counters compress > 10x for little time; float64 results do not
+        method = "gzip" if data.dtype.kind in "biu" else None
+    if method is None:
+        return {"chunks": True}
+    kw: dict[str, Any] = {"chunks": True, "compression": method, "shuffle": True}
+    if method == "gzip":
+        kw["compression_opts"] = COMPRESSION_LEVEL
+    return kw
+
+
+def _write_var(g, name: str, var: Variable, scales: Mapping[str, Any], compression: str):
     data = var.data
-    if np.iscomplexobj(data):
-        out = []
-        for part, arr in (("re", data.real), ("im", data.imag)):
-            ds = _write_var(g, f"{name}_{part}", Variable(np.ascontiguousarray(arr), var.dims, var.units,
-                                                          var.long_name), scales, compress)
-            ds.attrs["complex_part"] = "real" if part == "re" else "imaginary"
-            ds.attrs["complex_of"] = name
-            out.append(ds)
-        return out[0]
-    kw: dict[str, Any] = {}
     if data.dtype == np.bool_:
         data = data.astype(np.uint8)
     if data.dtype.kind in "US" or data.dtype == object:
         raise ArchiveError(f"archive: variable {name} has non-numeric dtype {data.dtype}")
-    if compress and data.size >= COMPRESS_MIN_SIZE and data.ndim:
-        kw = {"chunks": True, "compression": COMPRESSION, "compression_opts": COMPRESSION_LEVEL, "shuffle": True}
+    kw = _filters(data, compression)
     ds = g.create_dataset(name, data=data, **kw)
     ds.attrs["units"] = var.units
     if var.long_name:
         ds.attrs["long_name"] = var.long_name
+    if np.iscomplexobj(data):
+        ds.attrs["complex_storage"] = "HDF5 compound {r, i} (h5py and h5netcdf convention); time factor exp(-i omega t)"
     if var.data.dtype == np.bool_:
         ds.attrs["flag_values"] = np.array([0, 1], np.uint8)
         ds.attrs["flag_meanings"] = "false true"
@@ -226,7 +235,7 @@ def _write_var(g, name: str, var: Variable, scales: Mapping[str, Any], compress:
     return ds
 
 
-def _write_dataset(g, dset: Dataset, compress: bool) -> None:
+def _write_dataset(g, dset: Dataset, compression: str) -> None:
     scales = {}
     for name, c in dset.coords.items():
         if c.dims != (name,):
@@ -241,12 +250,10 @@ def _write_dataset(g, dset: Dataset, compress: bool) -> None:
         missing = [d for d in v.dims if d not in scales]
         if missing:
             raise ArchiveError(f"archive: variable {name} uses dimensions without coordinates: {missing}")
-        ds = _write_var(g, name, v, scales, compress)
+        ds = _write_var(g, name, v, scales, compression)
         aux = [c for c in dset.aux_coords if c != name and set(dset.data_vars[c].dims) <= set(v.dims)]
         if aux and name not in dset.aux_coords:
-            for n in ([name] if not np.iscomplexobj(v.data) else [f"{name}_re", f"{name}_im"]):
-                g[n].attrs["coordinates"] = " ".join(aux)
-        del ds
+            ds.attrs["coordinates"] = " ".join(aux)
     if dset.aux_coords:
         g.attrs["aux_coords"] = " ".join(dset.aux_coords)
     for k, v in dset.attrs.items():
@@ -258,7 +265,7 @@ def _now() -> str:
 
 
 def write(path, results: Iterable[StudyResult], *, title: str = "", definition: str = "",
-          append: bool = True, compress: bool = True, history: str = "") -> None:
+          append: bool = True, compression: str = "auto", history: str = "") -> None:
     """Write studies to an archive, atomically.
 
     Parameters
@@ -272,8 +279,12 @@ def write(path, results: Iterable[StudyResult], *, title: str = "", definition: 
     append : bool
         Keep the other studies of an existing archive at ``path`` (a study of the same name
         is replaced).  The existing file must be a valid archive.
-    compress : bool
-        Chunk and gzip datasets of at least :data:`COMPRESS_MIN_SIZE` elements.
+    compression : "auto" | "gzip" | "lzf" | "none"
+        Datasets of at least :data:`COMPRESS_MIN_SIZE` elements are chunked; "auto" gzips
+        (level 1, shuffle) the integer and flag datasets and leaves float and complex ones
+        uncompressed (float64 RAOs shrink by only ~1.5x for 3-4x the write time, measured
+        in ``tests/benchmarks/bench_study.py``); "gzip" and "lzf" compress every large
+        dataset (with shuffle).
     history : str
         One line appended to the root ``history`` attribute.
     """
@@ -281,6 +292,8 @@ def write(path, results: Iterable[StudyResult], *, title: str = "", definition: 
 
     from . import __version__
 
+    if compression not in COMPRESSIONS:
+        raise ArchiveError(f"compression: allowed {', '.join(COMPRESSIONS)}. Got: {compression!r}")
     results = list(results)
     old: list[StudyResult] = []
     old_attrs: dict[str, Any] = {}
@@ -311,7 +324,7 @@ def write(path, results: Iterable[StudyResult], *, title: str = "", definition: 
                 for k, v in r.attrs.items():
                     g.attrs[k] = v
                 for kind, dset in r.analyses.items():
-                    _write_dataset(g.create_group(kind, track_order=True), dset, compress)
+                    _write_dataset(g.create_group(kind, track_order=True), dset, compression)
             f.flush()
 
     atomic_write(path, _w)
@@ -407,28 +420,17 @@ def list_studies(path) -> list[StudySummary]:
 def _read_dataset(g) -> Dataset:
     coords: dict[str, Variable] = {}
     data_vars: dict[str, Variable] = {}
-    pending: dict[str, dict[str, Any]] = {}
     for name, ds in g.items():
         a = ds.attrs
         dims = tuple(_dim_name(ds, i) for i in range(ds.ndim))
         data = ds[()]
-        units = str(a.get("units", "1"))
-        long_name = str(a.get("long_name", ""))
         if a.get("moored_body_dtype") == "bool":
             data = data.astype(bool)
-        if "complex_of" in a:
-            part = pending.setdefault(str(a["complex_of"]), {"dims": dims, "units": units, "long_name": long_name})
-            part[str(a["complex_part"])] = data
-            continue
-        v = Variable(data, dims, units, long_name)
+        v = Variable(data, dims, str(a.get("units", "1")), str(a.get("long_name", "")))
         if dims == (name,) and a.get("CLASS") == b"DIMENSION_SCALE":
             coords[name] = v
         else:
             data_vars[name] = v
-    for name, p in pending.items():
-        if "real" not in p or "imaginary" not in p:
-            raise ArchiveError(f"archive: complex variable {name} lacks a part in {g.name}")
-        data_vars[name] = Variable(p["real"] + 1j * p["imaginary"], p["dims"], p["units"], p["long_name"])
     attrs = {k: _attr(v) for k, v in g.attrs.items() if k != "aux_coords"}
     aux = tuple(str(_attr(g.attrs.get("aux_coords", ""))).split())
     return Dataset(coords=coords, data_vars=data_vars, attrs=attrs, aux_coords=aux)

@@ -103,7 +103,7 @@ def compute_unit(study: Study, kind: str, start: int, stop: int) -> dict[str, np
             return x.reshape(n, nc, *x.shape[1:])
         out = {m: rs(getattr(r, m)) for m in MODES}
         out["converged"] = rs(r.converged)
-        out["iterations"] = rs(r.iterations).astype(np.int32)
+        out["iterations"] = rs(r.iterations).astype(np.uint16)
         out.update({f: rs(r.flags[f]) for f in FLAGS})
         other = "wavelength" if a.grid == "omega" else "omega"
         out[other] = getattr(r, other)[::nc]
@@ -161,12 +161,36 @@ class _Serial:
         pass
 
 
+#: BLAS/OpenMP thread variables set to 1 for worker processes (the workers are the parallelism;
+#: threaded OpenBLAS on the time-domain model's small matrices was measured 4x slower, see bench_study.py)
+_THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+class _SingleThreadedChildren:
+    """Set the thread variables (unless the user did) while workers are started; restore after."""
+
+    def __enter__(self):
+        self.saved = {k: os.environ.get(k) for k in _THREAD_VARS}
+        for k in _THREAD_VARS:
+            os.environ.setdefault(k, "1")
+        return self
+
+    def __exit__(self, *exc) -> None:
+        for k, v in self.saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+
+
 class _Processes:
     def __init__(self, workers: int) -> None:
         import multiprocessing
         from concurrent.futures import ProcessPoolExecutor
 
         self.pool = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"))
+        with _SingleThreadedChildren():  # start every worker now, with single-threaded BLAS
+            list(self.pool.map(_noop, range(workers)))
 
     def map_units(self, study: Study, todo: list[Unit]):
         from concurrent.futures import as_completed
@@ -192,8 +216,9 @@ class _Dask:
                                   "(pip install 'moored-body[dask]'). Got: distributed not importable") from None
         self.cluster = None
         if scheduler in (None, "", "local"):
-            self.cluster = LocalCluster(n_workers=max(1, workers), threads_per_worker=1, processes=True,
-                                        host="127.0.0.1", dashboard_address=None)
+            with _SingleThreadedChildren():
+                self.cluster = LocalCluster(n_workers=max(1, workers), threads_per_worker=1, processes=True,
+                                            host="127.0.0.1", dashboard_address=None)
             self.client = Client(self.cluster)
         else:
             try:
@@ -221,6 +246,10 @@ class _Dask:
         self.client.close()
         if self.cluster is not None:
             self.cluster.close()
+
+
+def _noop(i: int) -> int:
+    return i
 
 
 def make_executor(*, workers: int = 1, scheduler: str | None = None, kind: str | None = None):
@@ -513,7 +542,7 @@ __all__ = ["estimate", "run", "assemble", "units", "compute_unit", "make_executo
 
 def run_to_archive(studies, path, *, title: str = "", definition: str = "", workers: int = 1,
                    scheduler: str | None = None, progress: Progress | None = None, cancel=None,
-                   resume: bool = True, compress: bool = True) -> list[StudyResult]:
+                   resume: bool = True, compression: str = "auto") -> list[StudyResult]:
     """Run studies and write them (with any other studies already there) to one archive, atomically.
 
     Finished work units are checkpointed beside the archive (:func:`checkpoint_folder`)
@@ -535,7 +564,7 @@ def run_to_archive(studies, path, *, title: str = "", definition: str = "", work
         if ex is not None:
             ex.close()
     names = ", ".join(s.name for s in studies)
-    write(path, results, title=title, definition=definition or dumps(studies), compress=compress,
+    write(path, results, title=title, definition=definition or dumps(studies), compression=compression,
           history=f"ran {names}")
     for st in studies:
         Checkpoint(folder, st).remove()

@@ -82,13 +82,10 @@ def test_xarray_opens_every_group_with_named_coordinates(every):
             assert c in x.coords and x[c].attrs["units"] == ds.coords[c].units
             np.testing.assert_array_equal(x[c].values, ds.coords[c].data)
         for name, v in ds.data_vars.items():
-            if np.iscomplexobj(v.data):
-                got = x[f"{name}_re"].values + 1j * x[f"{name}_im"].values
-                assert x[f"{name}_re"].dims == v.dims
-            else:
-                got = x[name].values
-                assert x[name].dims == v.dims or name in ds.aux_coords
+            got = x[name].values
+            assert x[name].dims == v.dims and x[name].attrs.get("units", v.units) == v.units
             np.testing.assert_array_equal(got.astype(v.data.dtype), v.data)
+            assert np.iscomplexobj(got) == np.iscomplexobj(v.data)
         if kind != "spectrum":  # zip mode: the swept parameters are non-index coordinates
             assert "cable_length" in x.coords and x["cable_length"].dims == ("case",)
         x.close()
@@ -104,20 +101,25 @@ def test_grid_study_gives_one_dimension_per_axis_in_xarray(tmp_path):
                 analyses=(S.RAOAnalysis(values=(0.3, 0.5), cda=(FT,)),))
     ex.run_to_archive([s], tmp_path / "g.h5")
     x = xr.open_dataset(tmp_path / "g.h5", group="g/rao", engine="h5netcdf")
-    assert x["pitch_re"].dims == ("static_tension", "heading", "cda", "omega")
+    assert x["pitch"].dims == ("static_tension", "heading", "cda", "omega") and x["pitch"].dtype == complex
     np.testing.assert_allclose(x["static_tension"].values, [20 * LBF, 60 * LBF, 120 * LBF], rtol=1e-15)
     x.close()
 
 
-def test_large_datasets_are_chunked_and_compressed_and_exact(tmp_path):
+@pytest.mark.parametrize("compression, floats, flags", [("auto", None, "gzip"), ("gzip", "gzip", "gzip"),
+                                                         ("lzf", "lzf", "lzf"), ("none", None, None)])
+def test_large_datasets_are_chunked_and_compressed_and_exact(tmp_path, compression, floats, flags):
     s = S.Study(name="big", axes=(S.SweepAxis(name="zg", values=tuple(np.linspace(-0.25, -0.15, 64) * FT)),),
                 analyses=(S.RAOAnalysis(values=tuple(np.linspace(0.2, 1.4, 600)), cda=(0.5 * FT, FT)),))
-    res = ex.run_to_archive([s], tmp_path / "big.h5")[0]
+    res = ex.run_to_archive([s], tmp_path / "big.h5", compression=compression)[0]
     with h5py.File(tmp_path / "big.h5", "r") as f:
-        d = f["big/rao/pitch_re"]
-        assert d.size >= arc.COMPRESS_MIN_SIZE and d.chunks is not None and d.compression == "gzip"
+        d = f["big/rao/pitch"]
+        assert d.size >= arc.COMPRESS_MIN_SIZE and d.chunks is not None and d.compression == floats
+        assert f["big/rao/converged"].compression == flags
         assert f["big/rao/omega"].chunks is None
     assert arc.compare(arc.load(tmp_path / "big.h5", "big"), res) == []
+    with pytest.raises(ArchiveError, match="compression"):
+        arc.write(tmp_path / "x.h5", [res], compression="zip")
 
 
 def test_append_keeps_other_studies_and_replaces_same_name(tmp_path, every):

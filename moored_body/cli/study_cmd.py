@@ -91,7 +91,8 @@ def _study_run(args) -> int:
         return 0
     bar = ProgressBar(enabled=not args.quiet)
     results = run_to_archive(studies, args.output, title=args.title or studies[0].title, definition=text,
-                             workers=workers, scheduler=args.scheduler, progress=bar, resume=not args.no_resume)
+                             workers=workers, scheduler=args.scheduler, progress=bar, resume=not args.no_resume,
+                             compression=args.compression)
     for r in results:
         a = r.attrs
         print(f"{r.name}: {a['n_cases']} cases, {a['computed']} units computed, {a['resumed']} resumed, "
@@ -291,6 +292,8 @@ def register(subparsers) -> None:
     r.add_argument("--workers", type=int, help="local worker processes (default 1: in this process)")
     r.add_argument("--title", help="archive title (default: the first study's title)")
     r.add_argument("--no-resume", action="store_true", help="discard finished work of an interrupted run")
+    r.add_argument("--compression", choices=("auto", "gzip", "lzf", "none"), default="auto",
+                   help="compression of large datasets (auto: gzip the flags and counters, store floats as is)")
     r.add_argument("--dry-run", action="store_true", help="validate, print the case count and estimate, stop")
     r.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     r.set_defaults(func=_study_run)
