@@ -68,7 +68,7 @@ KINDS = ("none", "regular", "irregular")
 STATE_VERSION = 1.0
 #: Elastic cable: largest sub-step times the heave frequency on the cable (explicit
 #: geometric coupling stays stable and accurate; measured in bench_time_domain.py).
-CABLE_STEP_FACTOR = 0.5
+CABLE_STEP_FACTOR = 0.25
 #: Chebyshev points for the orbital velocity along the hull.
 ORBITAL_POINTS = 9
 
