@@ -126,3 +126,28 @@ def test_summary_table_and_cli(done, tmp_path, capsys):
     assert len(payload["rows"]) == len(s.rows)
     # a second run gives the same numbers bit for bit (compare looks at data, not run times)
     assert arc.compare(tmp_path / "r.h5", path) == []
+
+
+def test_figures_redrawn_from_the_archive(done, tmp_path):
+    pytest.importorskip("matplotlib")
+    from moored_body.figures import draw_all
+
+    path, _ = done
+    files = draw_all(path, tmp_path / "figs")
+    names = sorted(p.rsplit("/", 1)[-1] for p in files)
+    expected = [f"fig{n:02d}.png" for n in [*range(3, 20), *range(21, 33), 34, 35, 36]]
+    assert names == expected
+    for p in files:
+        with open(p, "rb") as fh:
+            assert fh.read(8) == b"\x89PNG\r\n\x1a\n"
+    assert not [n for n in (tmp_path / "figs").iterdir() if n.name.endswith(".tmp")]
+
+
+def test_plots_without_matplotlib_is_a_clear_error(tmp_path, monkeypatch, capsys):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "matplotlib", None)
+    assert main(["reproduce", "-o", str(tmp_path / "r.h5"), "-q", "--plots", str(tmp_path / "f")]) == 2
+    err = capsys.readouterr().err
+    assert "--plots" in err and "plot extra" in err and err.count("\n") == 1
+    assert not (tmp_path / "r.h5").exists()  # checked before any work
