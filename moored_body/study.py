@@ -227,15 +227,26 @@ class TimeDomainAnalysis:
         _range("analyses.time_domain.current_direction", self.current_direction, -2 * math.pi, 2 * math.pi, "rad")
         object.__setattr__(self, "waves", dict(self.waves))
         object.__setattr__(self, "settings", dict(self.settings))
+        self.build()  # validate the wave field and settings now, not when the runs start
 
     def build(self):
         """The :class:`WaveField` and :class:`TimeDomainSettings` (validates them)."""
-        from . import time_domain as td  # optional until the time-domain module lands
+        from . import time_domain as td
 
-        try:
-            return td.WaveField(**self.waves), td.TimeDomainSettings(**self.settings)
-        except TypeError as exc:
-            raise StudyError(f"analyses.time_domain: {exc}") from None
+        out = []
+        for key, cls, kw in (("waves", td.WaveField, self.waves), ("settings", td.TimeDomainSettings, self.settings)):
+            allowed = {f.name for f in dataclasses.fields(cls)}
+            unknown = sorted(set(kw) - allowed)
+            if unknown:
+                raise StudyError(f"analyses.time_domain.{key}.{unknown[0]}: allowed keys {', '.join(sorted(allowed))}. "
+                                 f"Got: {unknown[0]!r}")
+            try:
+                out.append(cls(**kw))
+            except ParameterError as exc:
+                raise StudyError(f"analyses.time_domain.{key}.{exc.name}: {_tail(exc)}") from None
+            except (TypeError, ValueError) as exc:
+                raise StudyError(f"analyses.time_domain.{key}: {exc}") from None
+        return tuple(out)
 
 
 @dataclass(frozen=True, kw_only=True)

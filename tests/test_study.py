@@ -100,6 +100,10 @@ def test_infinite_cable_implies_infinite_depth():
     ('name = "x"\ncolour = 3\n', ["colour", "allowed top-level keys"]),
     ('name = "x"\n[analyses.time_domain]\ndt = 0.0\n', ["analyses.time_domain.dt", "(0"]),
     ("name = 'x\n", ["valid TOML"]),
+    ('name = "x"\n[analyses.time_domain]\nwaves = { kind = "regular", amplitude = -1.0 }\n',
+     ["analyses.time_domain.waves.amplitude", "-1.0", "allowed"]),
+    ('name = "x"\n[analyses.time_domain]\nsettings = { colour = "red" }\n',
+     ["analyses.time_domain.settings.colour", "allowed keys"]),
 ])
 def test_invalid_definitions_name_key_value_and_range(text, words):
     with pytest.raises(S.StudyError) as e:
