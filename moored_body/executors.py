@@ -275,6 +275,14 @@ class Checkpoint:
         self.dir = os.path.join(folder, f"{study.name}-{self.digest}")
 
     def open(self) -> None:
+        # parts of an earlier definition of the same study can never be resumed: drop them
+        if os.path.isdir(self.folder):
+            prefix = os.path.basename(self.dir).rsplit("-", 1)[0] + "-"
+            for n in os.listdir(self.folder):
+                p = os.path.join(self.folder, n)
+                if n.startswith(prefix) and p != self.dir and len(n) == len(prefix) + len(self.digest):
+                    log.info("removing checkpoints of an earlier definition: %s", p)
+                    shutil.rmtree(p, ignore_errors=True)
         os.makedirs(self.dir, exist_ok=True)
         for n in os.listdir(self.dir):
             if n.endswith(".tmp"):
@@ -549,9 +557,11 @@ def run_to_archive(studies, path, *, title: str = "", definition: str = "", work
     and removed once the archive is written; a run that was killed or cancelled resumes
     from them (``resume=False`` discards them).
     """
-    from .archive import write
+    from .archive import list_studies, write
 
     studies = [studies] if isinstance(studies, Study) else list(studies)
+    if os.path.exists(path):
+        list_studies(path)  # an existing file must be a readable archive: fail before computing
     folder = checkpoint_folder(path)
     if not resume:
         shutil.rmtree(folder, ignore_errors=True)

@@ -357,3 +357,24 @@ def test_cli_study_run_and_dry_run(tmp_path, capsys):
     assert main(["study", "run", str(bad), "-o", str(tmp_path / "d.h5")]) == 2
     err = capsys.readouterr().err
     assert "analyses.seaway.hs" in err and "-1.0" in err and err.count("\n") == 1
+
+
+def test_study_run_onto_a_non_archive_fails_before_computing(tmp_path, capsys):
+    target = tmp_path / "notes.h5"
+    target.write_text("my notes")
+    spec = tmp_path / "s.toml"
+    spec.write_text('name = "c"\n[analyses.natural_frequencies]\n')
+    assert main(["study", "run", str(spec), "-o", str(target), "-q"]) == 2
+    assert "not HDF5" in capsys.readouterr().err
+    assert target.read_text() == "my notes"
+    assert not Path(ex.checkpoint_folder(target)).exists()
+
+
+def test_checkpoints_of_an_earlier_definition_are_dropped(tmp_path):
+    s1 = S.Study(name="c", analyses=(S.NaturalFrequencyAnalysis(),))
+    s2 = s1.replace(base={"zg": -0.2 * FT})
+    folder = str(tmp_path / "parts")
+    ex.run(s1, checkpoint=folder)
+    assert len(os.listdir(folder)) == 1
+    ex.run(s2, checkpoint=folder)
+    assert os.listdir(folder) == [os.path.basename(ex.Checkpoint(folder, s2).dir)]
