@@ -1,36 +1,53 @@
 """Time-domain model of the moored body: a stepping simulator shared by the FMU, studies and TUI.
 
 Equations.  The five degrees of freedom surge, sway, heave, pitch, yaw (roll excluded, as in
-the report) obey, about O,
+the report) obey, about O and in the axes at rest,
 
     (M + A) q'' + B q' + C q = F_w(t) + F_nl(q, q', t)
 
 with the rigid-body mass ``M`` and the constant strip added inertia ``A`` (B1-a..g, B2),
 the restoring ``C`` of Eqs. (5)-(8), the wave excitation ``F_w`` superposed from the
-frequency-domain exciting forces (A14) of every wave component, and the explicit forces
-``F_nl`` (quadratic drag, cable nonlinearity, current, external input).
+frequency-domain exciting forces (A14) of every wave component,
+``F_w(t) = Re sum_k A_k F_0(omega_k) exp(-i omega_k t + i phi_k)``, ramped in over
+``ramp_time``, and the explicit forces ``F_nl`` (drag, cable nonlinearity, current, input).
 
 * ``taut`` cable (the report): heave is restrained, the active degrees of freedom are
   surge, sway, pitch, yaw, and the cable tension follows from the vertical balance,
-  Eq. (10) generalised to any vertical force: ``T = T_s + F_3(t) - M_3j q''_j - F_3^drag``.
-  The cable goes slack when ``T <= 0``: flagged and counted, the motion is not changed
-  (the report's model does not apply there).
-* ``elastic`` cable (:mod:`moored_body.cable`): heave is free and the unilateral elastic
-  cable of axial stiffness ``EA`` carries the load; slack and snatch are simulated.
+  Eq. (10) generalised to any vertical force: ``T = T_s + F_3 - (-m x_G + A_35) xi5'' - B_35 xi5'``
+  with ``F_3`` the vertical wave, drag, current and external force.  When ``T <= 0`` the
+  cable would be slack: flagged and counted (Eq. 9), the motion is not changed.
+* ``elastic`` cable (:mod:`moored_body.cable`): heave is free and a unilateral elastic cable of
+  axial stiffness ``EA`` carries the load; slack and the snatch on re-tautening are simulated.
+  Its first harmonics approach the taut model's as ``1/EA`` (tests).
 
-Damping.  ``linear`` uses the frequency-domain equivalent coefficients ``B_ij`` (B3) of the
-converged RAO (``frequency_domain.rao``) at the wave frequency (regular waves) or at the
-spectral peak (irregular sea), so a regular-wave steady state reproduces the RAO.
-``quadratic`` integrates the strip-wise cross-flow drag ``1/2 rho C_D 2R |v| v`` of each
-section (:mod:`moored_body.drag`).
+Damping.  ``linear`` is the report's linear model: the frequency-domain equivalent coefficients
+``B_ij`` (B3) of the converged RAO (``frequency_domain.rao`` with ``cda``) at the wave frequency
+(regular waves) or at the P-M peak (irregular sea), linear restoring; a regular-wave steady
+state reproduces the RAO.  ``quadratic`` integrates the strip-wise cross-flow drag
+``1/2 rho C_D 2R |v| v`` of each section on the velocity relative to the water
+(:mod:`moored_body.loads`; 2-D cross-flow magnitude) and uses the ``sin`` pitch restoring of
+Eq. (14a).  In the time domain ``C_D A`` is not a parameter: ``C_D`` is the body's
+``drag_coefficient`` and ``A`` the actual motion; the report's equivalent linearisation at
+``C_D A = C_D x wave amplitude`` is within 0.2 % of the quadratic model's first harmonic at
+the pitch resonance (tests).
 
-Integrator (exponential, "ETD2RK").  The linear part ``y' = L y`` is integrated exactly
-with ``exp(L h)``; every wave component is integrated exactly too, with
-``W_k = integral_0^h exp(L (h-s)) b_k exp(-i omega_k s) ds`` from a Van Loan block
-exponential (so the regular-wave steady state has no time-step error at all); the explicit
-forces use the second-order exponential Runge-Kutta scheme of Cox & Matthews (2002),
-``y1 = e^{Lh} y + h phi1 N0 + h phi2 (N1 - N0)``.  A communication step ``dt`` is split
-into ``ceil(dt / max_step)`` equal sub-steps; the matrices are cached per sub-step size.
+Current (speed and direction may change every step): Table 4 static loads and Table 5 velocity
+derivatives, without counting added mass or the static drag twice (:mod:`moored_body.loads`).
+A current-only run settles at the heading equilibria of Eq. (15b) and at the pitch equilibria
+of Eq. (15a) plus the keel moment of the horizontal cable force, which (15a) leaves out
+(about 5 % of the restoring near 10 deg; it makes the two pitch equilibria unequal).
+
+Integrator (exponential, "ETD2RK", :mod:`moored_body.integrator`).  The linear part is
+integrated exactly with ``exp(L h)``; every wave component is integrated exactly too (Van
+Loan block exponential), so the regular-wave steady state has no time-step error; the
+explicit forces use the second-order exponential Runge-Kutta scheme of Cox & Matthews (2002).
+A communication step ``dt`` is split into ``ceil(dt / max_step)`` equal sub-steps (matrices
+cached per sub-step size).  The elastic cable's linearisation at rest is in the exact part,
+its geometric coupling (axial stiffness times the cable slope) is explicit, so its sub-step
+is held to ``omega_c h <= 0.25`` (``omega_c`` the heave frequency on the cable).  Measured
+(``tests/benchmarks/bench_time_domain.py``, error / motion range over 200 s of a 10 ft sea):
+taut 5e-6 at h = 0.05 s (second order), elastic 6e-4 (EA = 3e6 N) and 8e-4 (1e8 N); a
+default step costs ~25-40 us (over 1000 x real time for a 200-component sea at 0.05 s).
 """
 
 from __future__ import annotations
@@ -494,8 +511,9 @@ class Simulator:
         n_sub = max(1, math.ceil(dt / self._max_step - 1e-9))
         h = dt / n_sub
         t0 = self.t
-        for i in range(1, n_sub + 1):
-            self._substep(h, t0 + i * h if i < n_sub else t0 + dt)
+        with np.errstate(all="ignore"):  # a diverging run is reported below, not as numpy warnings
+            for i in range(1, n_sub + 1):
+                self._substep(h, t0 + i * h if i < n_sub else t0 + dt)
         if not math.isfinite(self._tension + float(self._y.sum())):
             raise SimulationError(f"the state became non-finite at t={self.t:g} s (step dt={dt:g} s): "
                                   "the motion diverged (an input or parameter outside the model's range)")

@@ -104,30 +104,36 @@ def test_quadratic_drag_first_harmonic_near_pitch_resonance():
 
 # -- irregular sea: three hours against the seaway statistics -------------------------------
 def test_irregular_three_hours_matches_stochastic_seaway():
-    """Significant amplitudes ``2 sigma`` of a 3 h quadratic-drag record (after a 600 s start)
-    against ``seaway.significant(damping="stochastic")``, the Gaussian equivalent linearisation of
-    the same drag over the same band (0.25-1.4 rad/s).  Uncertainty: the standard error of the
-    record's variance from 12 batches of 15 min (longer than the correlation time of the
-    lightly damped pitch, ~60 s), i.e. of ``2 sigma``, half its relative error; bound 3 of them
-    plus 2 % for the Gaussian linearisation of the drag (its error for a nearly Gaussian
-    response is of that order)."""
-    hs = 10.0 * FT
+    """Significant amplitudes ``2 sigma`` of a 3 h quadratic-drag record (after a 600 s start) in
+    a 20 ft sea against ``seaway.significant(damping="stochastic")``, the Gaussian equivalent
+    linearisation of the same drag over the same band (0.25-1.4 rad/s).
+
+    Uncertainty: the standard error of the record's variance from 12 batches of 15 min (longer
+    than the correlation time of the lightly damped pitch, ~60 s), halved for ``2 sigma``; it is
+    about 1 %.  Bound: 3 standard errors plus 2 % for the Gaussian linearisation of the drag
+    (measured: surge +0.3 %, pitch +1.9 %, tension +0.2 %).  The report's regular-wave
+    ``C_D A = 1 ft`` pitch is 14 % higher: the bound discriminates."""
+    hs = 20.0 * FT
     wf = WaveField(kind="irregular", hs=hs, n_components=200, seed=7, omega_min=0.25, omega_max=1.4)
     start, dur = 600.0, 3 * 3600.0
     ts = simulate(HEAD, wf, TimeDomainSettings(ramp_time=300.0, max_step=0.1), duration=start + dur, dt=0.1,
                   record_every=5)
     sel = ts.t > start
-    sea = significant(HEAD, [hs], damping="stochastic", omega=np.linspace(0.25, 1.4, 400))
-    for m, key in (("pitch", "pitch"), ("tension", "tension_oscillatory")):
+    grid = np.linspace(0.25, 1.4, 400)
+    sea = significant(HEAD, [hs], damping="stochastic", omega=grid)
+    report = significant(HEAD, [hs], cda=1.0 * FT, omega=grid)
+    for m, key in (("surge", "surge"), ("pitch", "pitch"), ("tension", "tension_oscillatory")):
         x = ts[key][sel]
         x = x - x.mean()
         got = 2 * x.std()
-        blocks = np.array_split(x, 12)
-        var = np.array([np.mean(b**2) for b in blocks])
+        var = np.array([np.mean(b**2) for b in np.array_split(x, 12)])
         rel_se = var.std(ddof=1) / math.sqrt(len(var)) / var.mean() / 2.0  # of 2 sigma
+        assert rel_se < 0.03
         want = float(sea.significant[m][0, 0, 0])
         assert abs(got / want - 1) < 3 * rel_se + 0.02, (m, got, want, rel_se)
-    # the wave record itself: 2 sigma of the elevation = Hs/2 of the band's P-M energy
+        if m == "pitch":
+            assert abs(got / float(report.significant[m][0, 0, 0]) - 1) > 3 * rel_se + 0.02
+    # the wave record itself: sigma of the elevation = sqrt(m0) of the band's P-M energy
     eta = ts["wave_elevation"][sel]
     w = np.linspace(0.25, 1.4, 4000)
     m0 = np.trapezoid(pm_spectrum(w, hs), w)
