@@ -326,6 +326,7 @@ class Simulator:
         self._over = 0.0
         self._tension = self._ts
         self._inputs = np.zeros(7)  # current speed, direction, external force (5)
+        self._in = (0.0,) * 7
         self._f_end = np.zeros(5)
         self._f_valid = 0.0
         self._z = self._c.copy()  # wave phasors c_k exp(-i omega_k t), m
@@ -488,26 +489,32 @@ class Simulator:
         external_force : 5 floats, N and N m
             Surge, sway, heave force and pitch, yaw moment at O.
         """
-        if not (dt > 0.0 and dt < 1.0e6):
+        try:
+            dt, sp, dr = float(dt), float(current_speed), float(current_direction)
+        except (TypeError, ValueError):
+            raise ParameterError("dt/current_speed/current_direction", (dt, current_speed, current_direction),
+                                 "real numbers", "s, m/s, rad") from None
+        if not (0.0 < dt < 1.0e6):
             raise ParameterError("dt", dt, "(0, 1e+06)", "s")
-        if not (0.0 <= current_speed <= 20.0):
-            raise ParameterError("current_speed", current_speed, "[0, 20]", "m/s")
-        if not (-1.0e3 <= current_direction <= 1.0e3):
-            raise ParameterError("current_direction", current_direction, "[-1000, 1000]", "rad")
-        inputs = self._inputs
-        if external_force is not _NO_FORCE or current_speed != inputs[0] or current_direction != inputs[1]:
-            new = np.empty(7)
-            new[0], new[1] = current_speed, current_direction
+        if not (0.0 <= sp <= 20.0):
+            raise ParameterError("current_speed", sp, "[0, 20]", "m/s")
+        if not (-1.0e3 <= dr <= 1.0e3):
+            raise ParameterError("current_direction", dr, "[-1000, 1000]", "rad")
+        if external_force is _NO_FORCE:
+            new = (sp, dr, 0.0, 0.0, 0.0, 0.0, 0.0)
+        else:
             try:
-                new[2:] = external_force
+                e0, e1, e2, e3, e4 = (float(x) for x in external_force)
             except (TypeError, ValueError):
-                new[2:] = np.nan
-            if not np.all(np.isfinite(new[2:])):
-                raise ParameterError("external_force", tuple(np.ravel(np.asarray(external_force, dtype=object))),
+                e0 = math.nan
+            if e0 != e0 or not all(map(math.isfinite, (e0, e1, e2, e3, e4))):
+                raise ParameterError("external_force", repr(external_force),
                                      "5 finite values (surge, sway, heave force; pitch, yaw moment)", "N, N m")
-            if not np.array_equal(new, inputs):
-                self._inputs = new
-                self._f_valid = 0.0
+            new = (sp, dr, e0, e1, e2, e3, e4)
+        if new != self._in:
+            self._in = new
+            self._inputs = np.array(new)
+            self._f_valid = 0.0
         n_sub = max(1, math.ceil(dt / self._max_step - 1e-9))
         h = dt / n_sub
         t0 = self.t
@@ -640,6 +647,7 @@ class Simulator:
         self._counts = s[13:16].copy()
         self._over, self._tension = float(s[16]), float(s[17])
         self._inputs = s[18:25].copy()
+        self._in = tuple(float(x) for x in self._inputs)
         self._f_end, self._f_valid = s[25:30].copy(), float(s[30])
         k = self._c.size
         self._z = s[31:31 + k] + 1j * s[31 + k:]
