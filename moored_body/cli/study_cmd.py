@@ -25,6 +25,7 @@ class ProgressBar:
         self.width = width
         self.t0 = time.perf_counter()
         self.first: tuple[float, int] | None = None
+        self.total = self.done = 0
         self.tty = hasattr(self.stream, "isatty") and self.stream.isatty()
         self.last = 0.0
 
@@ -32,9 +33,10 @@ class ProgressBar:
         if not self.enabled:
             return
         now = time.perf_counter()
-        if self.first is None:
-            self.first = (now, done)  # resumed work does not count toward the rate
+        if self.first is None or total != self.total or done < self.done:
+            self.first = (now, done)  # a new study; resumed work does not count toward the rate
             self.t0 = now
+        self.total, self.done = total, done
         t1, d1 = self.first
         rate = (done - d1) / (now - t1) if now > t1 and done > d1 else 0.0
         eta = (total - done) / rate if rate > 0 else math.nan
