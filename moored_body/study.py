@@ -229,6 +229,10 @@ class TimeDomainAnalysis:
         object.__setattr__(self, "settings", dict(self.settings))
         self.build()  # validate the wave field and settings now, not when the runs start
 
+    def __hash__(self) -> int:
+        return hash((repr(sorted(self.waves.items())), repr(sorted(self.settings.items())), self.duration, self.dt,
+                     self.record_every, self.current_speed, self.current_direction))
+
     def build(self):
         """The :class:`WaveField` and :class:`TimeDomainSettings` (validates them)."""
         from . import time_domain as td
@@ -409,6 +413,9 @@ class Study:
             return {a.name: np.asarray(a.values) for a in self.axes}
         grids = np.meshgrid(*[np.asarray(a.values) for a in self.axes], indexing="ij")
         return {a.name: g.ravel() for a, g in zip(self.axes, grids)}
+
+    def __hash__(self) -> int:  # base (a dict) is not hashable; the canonical text is
+        return hash(dumps(self))
 
     def __getstate__(self) -> dict:
         # the case cache is rebuilt where needed (workers build only their batch)

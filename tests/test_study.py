@@ -221,5 +221,12 @@ def test_time_domain_study_runs_and_round_trips(tmp_path):
     assert arc.compare(arc.load(tmp_path / "td.h5", "td"), res) == []
 
 
+def test_studies_are_hashable_and_equal_studies_hash_equal():
+    a, b = small_study(), small_study()
+    assert a == b and hash(a) == hash(b) and len({a, b, a.replace(name="c")}) == 2
+    td = S.TimeDomainAnalysis(waves={"kind": "none"})
+    assert hash(td) == hash(S.TimeDomainAnalysis(waves={"kind": "none"}))
+
+
 def test_scheme_a_base_is_the_default():
     assert S.Study(name="n").cases()[0] == scheme_a()
