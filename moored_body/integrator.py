@@ -11,7 +11,10 @@ with ``E = exp(L h)``, ``P1 = h phi1(L h)`` and ``P2 = h^2 phi2(L h)``, all from
 block exponential (Van Loan, IEEE TAC 23, 1978): the top row of
 ``exp([[L, I, 0], [0, 0, I], [0, 0, 0]] h)`` is ``[E, P1, P2]``.  The harmonic part uses
 ``W_k = integral_0^h exp(L (h - s)) b_k exp(-i omega_k s) ds``, the top-right block of
-``exp([[L, b_k], [0, -i omega_k]] h)`` (batched over the components).  Both are exact
+``exp([[L, b_k], [0, -i omega_k]] h)``, computed by the resolvent
+``(L + i omega_k)^-1 (exp(L h) - exp(-i omega_k h)) b_k`` (one batched solve, so a new step
+size costs about a millisecond, not the 0.1 s of 200 block exponentials) except next to an
+undamped resonance, where the block exponential is used.  Both are exact
 for any ``L`` (defective or singular included: the yaw has no restoring), so the step
 size is limited by the explicit force only; a stiff elastic cable in ``L`` costs nothing.
 """
@@ -25,6 +28,9 @@ from scipy.linalg import expm
 
 #: Sub-step sizes whose matrices are kept (an FMU uses one or two).
 CACHE_SIZE = 8
+#: Relative distance of ``-i omega_k`` to an eigenvalue of ``L`` below which a component's
+#: harmonic integral uses the Van Loan exponential rather than the resolvent solve.
+NEAR = 1e-3
 
 
 class ExponentialIntegrator:
@@ -44,6 +50,7 @@ class ExponentialIntegrator:
         self.b = np.asarray(b, dtype=complex)
         self.omega = np.asarray(omega, dtype=float)
         self._cache: OrderedDict = OrderedDict()
+        self._eig = np.linalg.eigvals(self.lin)
 
     def phi(self, h: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``E, P1, P2 / h`` for step ``h`` (s), uncached."""
@@ -55,22 +62,45 @@ class ExponentialIntegrator:
         ez = expm(z)
         return ez[:n, :n].copy(), ez[:n, n:2 * n].copy(), ez[:n, 2 * n:] / h
 
-    def harmonic(self, h: float) -> np.ndarray:
-        """``W`` of shape (n, K), complex, for step ``h`` (s)."""
+    def harmonic(self, h: float, e: np.ndarray | None = None) -> np.ndarray:
+        """``W`` of shape (n, K), complex, for step ``h`` (s).
+
+        ``W_k = (L + i omega_k)^-1 (exp(L h) - exp(-i omega_k h)) b_k`` (``L`` and ``exp(L h)``
+        commute), one batched solve; components within ``NEAR`` (relative) of an undamped
+        eigenvalue ``-i omega_k`` of ``L``, where that solve loses accuracy, use the Van Loan
+        block exponential instead (exact there too).  ``e`` is ``exp(L h)`` if known.
+        """
         n, k = self.b.shape
         if k == 0:
             return np.zeros((n, 0), complex)
-        z = np.zeros((k, n + 1, n + 1), complex)
+        if e is None:
+            e = expm(self.lin * h)
+        shift = self.lin[None, :, :] + 1j * self.omega[:, None, None] * np.eye(n)[None]
+        rhs = (e[None, :, :] - np.exp(-1j * self.omega * h)[:, None, None] * np.eye(n)[None]) @ self.b.T[:, :, None]
+        gap = np.min(np.abs(self._eig[None, :] + 1j * self.omega[:, None]), axis=1)
+        near = gap <= NEAR * np.maximum(1.0, self.omega)
+        w = np.empty((k, n), complex)
+        far = ~near
+        if far.any():
+            w[far] = np.linalg.solve(shift[far], rhs[far])[:, :, 0]
+        if near.any():
+            w[near] = self._van_loan(h, np.flatnonzero(near))
+        return np.ascontiguousarray(w.T)
+
+    def _van_loan(self, h: float, idx: np.ndarray) -> np.ndarray:
+        n = self.lin.shape[0]
+        z = np.zeros((idx.size, n + 1, n + 1), complex)
         z[:, :n, :n] = self.lin * h
-        z[:, :n, n] = self.b.T * h
-        z[:, n, n] = -1j * self.omega * h
-        return np.ascontiguousarray(expm(z)[:, :n, n].T)
+        z[:, :n, n] = self.b[:, idx].T * h
+        z[:, n, n] = -1j * self.omega[idx] * h
+        return expm(z)[:, :n, n]
 
     def matrices(self, h: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Cached ``E, P1, P2 / h, W`` for step ``h`` (s)."""
         m = self._cache.get(h)
         if m is None:
-            m = (*self.phi(h), self.harmonic(h))
+            e, p1, p2h = self.phi(h)
+            m = (e, p1, p2h, self.harmonic(h, e))
             self._cache[h] = m
             if len(self._cache) > CACHE_SIZE:
                 self._cache.popitem(last=False)

@@ -385,3 +385,48 @@ def test_orbital_velocity_interpolation_matches_direct_formula():
     vz = (ph * (-1j * G * k / w * dlt) @ z).real
     want = np.concatenate([vy, vz])
     assert np.max(np.abs(got - want)) < 1e-6 * np.max(np.abs(want))
+
+
+def test_harmonic_integral_exact_far_from_and_at_resonance():
+    """``W = integral_0^h exp(L (h - s)) b exp(-i omega s) ds`` by the resolvent (far) and by the
+    Van Loan exponential (at an undamped resonance, where the resolvent is singular), against
+    adaptive quadrature."""
+    from scipy.integrate import quad_vec
+    from scipy.linalg import expm
+
+    from moored_body.integrator import ExponentialIntegrator
+
+    w0 = 0.7
+    lin = np.array([[0.0, 1.0], [-w0**2, 0.0]])
+    b = np.array([[0.0, 0.0, 0.0], [1.0, 2.0, -1.0]], dtype=complex)
+    omega = np.array([0.3, w0, 1.9])  # the middle one exactly at the undamped resonance
+    it = ExponentialIntegrator(lin, b, omega)
+    h = 0.8
+    got = it.harmonic(h)
+    for k in range(3):
+        want = quad_vec(lambda s: expm(lin * (h - s)) @ b[:, k] * np.exp(-1j * omega[k] * s), 0.0, h,
+                        epsabs=1e-14)[0]
+        assert np.allclose(got[:, k], want, rtol=1e-10, atol=1e-13)
+    e, p1, p2h = it.phi(h)
+    assert np.allclose(e, expm(lin * h))
+    assert np.allclose(p1, quad_vec(lambda s: expm(lin * s), 0.0, h, epsabs=1e-14)[0])
+    assert np.allclose(p2h * h, quad_vec(lambda s: expm(lin * (h - s)) * s, 0.0, h, epsabs=1e-14)[0])
+
+
+def test_any_step_size_sequence():
+    """Steps of varying size (a variable-step host) follow the same trajectory as fixed steps,
+    within the integrator tolerance, and every new sub-step size is handled."""
+    wf = WaveField(kind="irregular", hs=10 * FT, seed=4)
+    st = TimeDomainSettings()
+    ref = Simulator(HEAD, wf, st)
+    var = Simulator(HEAD, wf, st)
+    rng = np.random.default_rng(0)
+    t_end = 60.0
+    while ref.t < t_end - 1e-9:
+        ref.step(0.05)
+    while var.t < t_end - 1e-9:
+        var.step(min(float(rng.uniform(0.001, 0.3)), t_end - var.t))
+    assert var.t == pytest.approx(t_end, abs=1e-9)
+    a, b = ref.outputs(), var.outputs()
+    for k in ("surge", "pitch", "tension"):
+        assert a[k] == pytest.approx(b[k], rel=1e-4, abs=1e-6 * abs(a[k]) + 1e-9), k
