@@ -404,7 +404,7 @@ def test_harmonic_integral_exact_far_from_and_at_resonance():
     h = 0.8
     got = it.harmonic(h)
     for k in range(3):
-        want = quad_vec(lambda s: expm(lin * (h - s)) @ b[:, k] * np.exp(-1j * omega[k] * s), 0.0, h,
+        want = quad_vec(lambda s, k=k: expm(lin * (h - s)) @ b[:, k] * np.exp(-1j * omega[k] * s), 0.0, h,
                         epsabs=1e-14)[0]
         assert np.allclose(got[:, k], want, rtol=1e-10, atol=1e-13)
     e, p1, p2h = it.phi(h)
