@@ -20,6 +20,7 @@ from .frequency_domain import RAO, NaturalFrequencies, natural_frequencies, rao
 from .geometry import HullProfile, scheme_a_hull
 from .hydrodynamics import Coefficients, coefficients, excitation
 from .stability import horizontal_stability, steady_attitude, vertical_stability
+from .time_domain import SimulationError, Simulator, TimeDomainSettings, TimeSeries, WaveField, simulate
 from .waves import (
     omega_from_wavelength,
     pm_characteristics,
@@ -38,4 +39,5 @@ __all__ = [
     "omega_from_wavelength", "wavelength_from_omega", "wavenumber", "pm_characteristics", "pm_spectrum",
     "StaticCoefficients", "StabilityDerivatives", "TABLE_4", "TABLE_5", "pitch_equilibria", "heading_equilibria",
     "cable_state", "classify_regime", "vertical_stability", "horizontal_stability", "steady_attitude",
+    "Simulator", "WaveField", "TimeDomainSettings", "TimeSeries", "simulate", "SimulationError",
 ]
