@@ -430,3 +430,25 @@ def test_any_step_size_sequence():
     a, b = ref.outputs(), var.outputs()
     for k in ("surge", "pitch", "tension"):
         assert a[k] == pytest.approx(b[k], rel=1e-4, abs=1e-6 * abs(a[k]) + 1e-9), k
+
+
+def test_elastic_cable_in_current_matches_cable_orientation():
+    """Elastic cable, 1 knot head current: the body turns to the Eq. (15b) heading and the cable
+    deflection and tension follow the report's force balance ("Cable orientation",
+    ``theta = atan(Y/(B-W))``, ``T = sqrt((B-W)^2 + Y^2)``, :func:`current.cable_state`), within
+    0.1 deg and 0.5 % (the time domain also carries the small pitch and Table 4 heave force)."""
+    speed = 1.0 * KNOT
+    sim = Simulator(CASE, WaveField(kind="none"), TimeDomainSettings(cable="elastic"))
+    s = sim.get_state()
+    s[2 + 4] = 1 * DEG
+    sim.set_state(s)
+    for _ in range(7500):
+        sim.step(0.2, current_speed=speed, current_direction=math.pi)
+    out = sim.outputs()
+    eq = cur.heading_equilibria(CASE)
+    eq = eq[eq > 0][0]
+    cs = cur.cable_state(CASE, speed, heading=eq)
+    assert out["yaw"] == pytest.approx(eq, abs=0.1 * DEG)
+    assert out["cable_angle"] == pytest.approx(float(cs.deflection), abs=0.1 * DEG)
+    assert out["tension"] == pytest.approx(float(cs.tension), rel=0.005)
+    assert out["slack"] == 0.0 and out["angle_limit"] == 0.0
