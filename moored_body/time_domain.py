@@ -20,16 +20,17 @@ frequency-domain exciting forces (A14) of every wave component,
   axial stiffness ``EA`` carries the load; slack and the snatch on re-tautening are simulated.
   Its first harmonics approach the taut model's as ``1/EA`` (tests).
 
-Damping.  ``linear`` is the report's linear model: the frequency-domain equivalent coefficients
+Damping. ``linear`` is the report's linear model: the frequency-domain equivalent coefficients
 ``B_ij`` (B3) of the converged RAO (``frequency_domain.rao`` with ``cda``) at the wave frequency
-(regular waves) or at the P-M peak (irregular sea), linear restoring; a regular-wave steady
-state reproduces the RAO.  ``quadratic`` integrates the strip-wise cross-flow drag
-``1/2 rho C_D 2R |v| v`` of each section on the velocity relative to the water
-(:mod:`moored_body.loads`; 2-D cross-flow magnitude) and uses the ``sin`` pitch restoring of
-Eq. (14a).  In the time domain ``C_D A`` is not a parameter: ``C_D`` is the body's
-``drag_coefficient`` and ``A`` the actual motion; the report's equivalent linearisation at
-``C_D A = C_D x wave amplitude`` is within 0.2 % of the quadratic model's first harmonic at
-the pitch resonance (tests).
+(regular waves), or the Gaussian equivalent linearisation of ``seaway.significant(damping=
+"stochastic")`` (irregular sea; ``cda`` is not used), with linear restoring: a regular-wave steady
+state reproduces the RAO and an irregular record the seaway's stochastic statistics. ``quadratic``
+integrates the strip-wise cross-flow drag ``1/2 rho C_D 2R |v| v`` of each section on the velocity
+relative to the water (:mod:`moored_body.loads`; 2-D cross-flow magnitude) and uses the ``sin``
+pitch restoring of Eq. (14a). In the time domain ``C_D A`` is not a parameter: ``C_D`` is the
+body's ``drag_coefficient`` and ``A`` the actual motion; the report's equivalent linearisation at
+``C_D A = C_D x wave amplitude`` is within 0.2 % of the quadratic model's first harmonic at the
+pitch resonance (tests).
 
 Current (speed and direction may change every step): Table 4 static loads and Table 5 velocity
 derivatives, without counting added mass or the static drag twice (:mod:`moored_body.loads`).
@@ -66,8 +67,9 @@ from .frequency_domain import ANGLE_LIMIT, CDA_A, rao
 from .hydrodynamics import EQ_LIN, coefficients, excitation
 from .integrator import ExponentialIntegrator
 from .loads import CurrentLoads, StripDrag
+from .seaway import GAUSS_LIN, significant
 from .units import FT, RHO_SEA, G
-from .waves import depth_factors, pm_b0, pm_spectrum, wavenumber
+from .waves import depth_factors, pm_spectrum, wavenumber
 
 log = logging.getLogger(__name__)
 
@@ -160,13 +162,6 @@ class WaveField:
         phase = rng.uniform(0.0, 2 * np.pi, n)
         return w, amp, phase
 
-    @property
-    def peak_omega(self) -> float:
-        """Reference frequency for the linear damping: ``omega`` or the P-M peak (rad/s)."""
-        if self.kind == "irregular":
-            return float((0.8 * pm_b0(self.hs)) ** 0.25)
-        return float(self.omega)
-
 
 @dataclass(frozen=True, kw_only=True)
 class TimeDomainSettings:
@@ -176,7 +171,8 @@ class TimeDomainSettings:
     ----------
     damping : "linear" | "quadratic"
     cda : float, m
-        Damping factor ``C_D A`` for ``damping="linear"`` (as in ``frequency_domain.rao``).
+        Damping factor ``C_D A`` for ``damping="linear"`` in regular waves (as in
+        ``frequency_domain.rao``); an irregular sea uses the stochastic linearisation instead.
     cable : "taut" | "elastic"
     axial_stiffness : float, N
         ``EA`` of the elastic cable.
@@ -238,6 +234,40 @@ def linear_damping(case: Case, omega: float, cda: float) -> np.ndarray:
     b[1, 4] = kap * x6 * float(c.g26[0])  # (B3-g), corrected
     b[2, 3] = kap * x5 * float(c.g35[0])  # (B3-h), corrected
     b[4, 4] = kap * x6 * float(c.g55[0])  # (B3-i)
+    return b
+
+
+
+def stochastic_damping(case: Case, waves: WaveField, fk: np.ndarray | None = None) -> np.ndarray:
+    """Equivalent-linear damping of an irregular sea, 5 x 5 (SI): the Gaussian linearisation.
+
+    ``B_ij = sqrt(8/pi) rho C_D sigma_j G_ij`` (and ``sqrt(8/pi) X_uu sigma_1``) with the velocity
+    standard deviations ``sigma_j`` of ``seaway.significant(damping="stochastic")`` for this P-M sea
+    over the wave field's band: the frequency-domain equivalent of the quadratic drag in an
+    irregular sea (App. B's ``8/(3 pi) omega |xi_0|`` is its regular-wave counterpart; the report's
+    fixed ``C_D A`` at every frequency has no time-domain equivalent).  Modes the sea does not
+    excite (``fk``, the excitation per component, zero) get no damping.
+    """
+    sea = significant(case, [waves.hs], damping="stochastic",
+                      omega=np.linspace(waves.omega_min, waves.omega_max, 400))
+    if not bool(np.all(sea.converged)):
+        raise SimulationError("linear damping: the stochastic linearisation of the seaway did not converge")
+    sig = {m: float(v.reshape(-1)[0]) for m, v in sea.damping_velocity_std.items()}
+    if fk is not None:
+        if not np.any(fk[[1, 4]]):
+            sig["sway"] = sig["yaw"] = 0.0
+        if not np.any(fk[[0, 2, 3]]):
+            sig["surge"] = sig["pitch"] = 0.0
+    c = coefficients(case)
+    kap = GAUSS_LIN * RHO_SEA * case.body.drag_coefficient
+    b = np.zeros((5, 5))
+    b[0, 0] = GAUSS_LIN * case.body.surge_drag * sig["surge"]  # (B3-a), Gaussian
+    b[1, 1] = kap * sig["sway"] * float(c.g22[0])  # (B3-b)
+    b[4, 1] = kap * sig["sway"] * float(c.g62[0])  # (B3-c)
+    b[3, 3] = kap * sig["pitch"] * float(c.g55[0])  # (B3-e)
+    b[1, 4] = kap * sig["yaw"] * float(c.g26[0])  # (B3-g), corrected
+    b[2, 3] = kap * sig["pitch"] * float(c.g35[0])  # (B3-h), corrected
+    b[4, 4] = kap * sig["yaw"] * float(c.g55[0])  # (B3-i)
     return b
 
 
@@ -305,8 +335,10 @@ class Simulator:
         self._fk = (excitation(case, self._omega_k)[0].T.copy() if self._omega_k.size
                     else np.zeros((5, 0), complex))
         self._ramp_t = settings.ramp_time
-        if settings.damping == "linear" and waves.kind != "none" and settings.cda > 0:
-            self._b = linear_damping(case, waves.peak_omega, settings.cda)
+        if settings.damping == "linear" and waves.kind == "regular" and settings.cda > 0:
+            self._b = linear_damping(case, waves.omega, settings.cda)
+        elif settings.damping == "linear" and waves.kind == "irregular":
+            self._b = stochastic_damping(case, waves, self._fk)
         else:
             self._b = np.zeros((5, 5))
         self._quadratic = settings.damping == "quadratic"

@@ -452,3 +452,24 @@ def test_elastic_cable_in_current_matches_cable_orientation():
     assert out["cable_angle"] == pytest.approx(float(cs.deflection), abs=0.1 * DEG)
     assert out["tension"] == pytest.approx(float(cs.tension), rel=0.005)
     assert out["slack"] == 0.0 and out["angle_limit"] == 0.0
+
+
+def test_linear_irregular_matches_seaway_with_the_same_damping():
+    """``linear`` damping in an irregular sea uses the seaway's Gaussian equivalent coefficients,
+    so time and frequency domain solve the same linear system: the 3 h significant amplitudes
+    agree within 3 batch-means standard errors (no linearisation allowance needed)."""
+    hs = 20.0 * FT
+    wf = WaveField(kind="irregular", hs=hs, seed=9, omega_min=0.25, omega_max=1.4)
+    start = 600.0
+    for case, modes in ((HEAD, ("surge", "pitch", "tension")), (BEAM, ("sway", "yaw"))):
+        ts = simulate(case, wf, TimeDomainSettings(damping="linear", ramp_time=300.0, max_step=0.1),
+                      duration=start + 3 * 3600.0, dt=0.1, record_every=5)
+        sea = significant(case, [hs], damping="stochastic", omega=np.linspace(0.25, 1.4, 400))
+        sel = ts.t > start
+        for m in modes:
+            x = ts["tension_oscillatory" if m == "tension" else m][sel]
+            x = x - x.mean()
+            var = np.array([np.mean(b**2) for b in np.array_split(x, 12)])
+            rel_se = var.std(ddof=1) / math.sqrt(len(var)) / var.mean() / 2.0
+            want = float(sea.significant[m][0, 0, 0])
+            assert abs(2 * x.std() / want - 1) < 3 * rel_se, (m, 2 * x.std(), want, rel_se)
