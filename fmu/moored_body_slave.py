@@ -309,8 +309,10 @@ class MooredBody(Fmi2Slave):
             self._sim_params = dict(self._p)
             self._y = None
             self._error = None
-        except _errors.MooredBodyError as exc:
+        except _errors.ParameterError as exc:
             self._fail(f"invalid parameter: {exc}")
+        except _errors.MooredBodyError as exc:  # e.g. the linear damping's fixed point did not converge
+            self._fail(f"could not build the simulator: {exc}")
         except Exception as exc:  # any other failure must not become fmi2Fatal
             self._fail(f"could not build the simulator: {type(exc).__name__}: {exc}")
             logger.debug("%s", traceback.format_exc())
