@@ -31,6 +31,7 @@ from scipy.optimize import brentq
 
 from .body import Case
 from .errors import ParameterError
+from .frequency_domain import rao
 from .units import RHO_SEA, G
 
 log = logging.getLogger(__name__)
@@ -603,8 +604,6 @@ def oscillation_velocity(case: Case, *, omega, amplitude: float, cda: float | No
     -------
     dict with ``surge``, ``sway``, ``pitch``, ``yaw`` and ``max`` arrays over ``omega`` (m/s).
     """
-    from .frequency_domain import rao  # local: the frequency-domain solver is only needed here
-
     a = float(amplitude)
     if not (a >= 0) or math.isinf(a):
         raise ParameterError("amplitude", amplitude, "[0, inf)", "m")

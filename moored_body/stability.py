@@ -71,6 +71,7 @@ from .current import (
     pitch_equilibria,
 )
 from .errors import ConvergenceError, ParameterError
+from .hydrodynamics import coefficients
 from .units import RHO_SEA, G
 
 log = logging.getLogger(__name__)
@@ -151,10 +152,8 @@ def stiffness_parameters(case: Case, speed) -> tuple[np.ndarray, np.ndarray]:
 
 def _surge_terms(case: Case, derivatives: StabilityDerivatives, alpha0: float) -> tuple[float, float]:
     """``(-X'_udot, c_x)``: surge added mass (Eq. B1-a strip value) and linearised axial drag."""
-    from .hydrodynamics import coefficients  # strip added mass a11, Eq. (B1-a)
-
     q, length = 0.5 * RHO_SEA, case.body.hull.length
-    a11 = float(coefficients(case).a11[0])
+    a11 = float(coefficients(case).a11[0])  # strip added mass, Eq. (B1-a)
     cx = 2.0 * case.body.surge_drag * math.cos(alpha0) / (q * length**2)  # d(X_uu u|u|)/du at U cos(alpha0)
     return a11 / (q * length**3), cx
 
