@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from moored_body import scheme_a
@@ -239,6 +239,8 @@ def test_classify_regime_conditions():
 @settings(max_examples=50, deadline=None)
 @given(u=st.floats(1e-3, 10.0), ratio=st.floats(0.0, 10.0), k=st.floats(0.1, 10.0))
 def test_classify_regime_depends_on_the_ratio_only(u, ratio, k):
+    th = RegimeThresholds()
+    assume(min(abs(ratio - th.small), abs(ratio - th.same_order)) > 1e-9)  # rounding of V/U at a threshold
     assert classify_regime(u, ratio * u) == classify_regime(k * u, ratio * k * u)
 
 
