@@ -26,7 +26,10 @@ Table 5: we use the strip added mass ``a11`` of :mod:`moored_body.hydrodynamics`
 The determinant is the quartic of the text.  The simplified criterion decouples pitch:
 ``(M'_qdot - I'_y) s^2 + (M'_q + M'_wdot) s + M'_w - lambda c = 0`` (C5 with the restoring of
 C7), stable when all three coefficients share a sign, i.e. Eq. (16)/(C7)
-``rho/2 L^3 U^2 M'_w <= (T_s R0 - m g z_G) cos(alpha_0)`` for Table 5's signs.
+``rho/2 L^3 U^2 M'_w <= (T_s R0 - m g z_G) cos(alpha_0)`` for Table 5's signs.  The quartic's
+constant term is ``kappa c (lambda c - M'_w)``: the ``R0/h_B`` part of (C4) cancels against the
+surge coupling, so for Table 5 (no flutter first) the quartic's limit equals Eq. (16)'s for every
+cable length, and for an infinite cable the quartic is ``s'^2`` times the pitch quadratic.
 
 Horizontal plane, (C8)-(C13)
 ----------------------------
@@ -44,8 +47,8 @@ restoring the zero heading then diverges at every speed.  ``kinematics="earth"``
 variant; the default ``"report"`` reproduces (C10)-(C13).
 
 Mass properties.  Table 5 tabulates ``m' = 0.01075``, ``I' = 0.00086`` and ``x'_G = -0.09948``;
-the 60 lbf case has ``m' = 0.010453`` and ``I'_z = 0.000855``.  ``mass_properties="table"``
-(default) uses Table 5's, the set the report used with its derivatives (it gives 1.73 and 1.09
+the 60 lbf case has ``m' = 0.010453`` and ``I'_z = 0.000855``.  ``source="table"`` (default)
+uses Table 5's, presumably the set the report used with its derivatives (it gives 1.73 and 1.09
 knots for the 20 ft and 50 ft cables, report 1.75 and 1.10); ``"case"`` uses the case's (1.78 and
 1.13 knots).  The restoring moment ``m g z_G`` always uses the case's weight ``W = B - T_s``.
 """
