@@ -18,6 +18,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as hst
 
 from moored_body import current as cur
 from moored_body import rao, scheme_a
@@ -473,3 +475,29 @@ def test_linear_irregular_matches_seaway_with_the_same_damping():
             rel_se = var.std(ddof=1) / math.sqrt(len(var)) / var.mean() / 2.0
             want = float(sea.significant[m][0, 0, 0])
             assert abs(2 * x.std() / want - 1) < 3 * rel_se, (m, 2 * x.std(), want, rel_se)
+
+
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(cable=hst.sampled_from(["taut", "elastic"]), damping=hst.sampled_from(["linear", "quadratic"]),
+       kind=hst.sampled_from(["none", "regular", "irregular"]),
+       dts=hst.lists(hst.floats(0.005, 0.4), min_size=4, max_size=12),
+       speed=hst.floats(0.0, 1.0), direction=hst.floats(-4.0, 4.0), force=hst.floats(-200.0, 200.0))
+def test_property_restore_reproduces_any_run(cable, damping, kind, dts, speed, direction, force):
+    """For any model variant, step sequence and inputs, a run restored from ``get_state`` into a
+    fresh simulator continues bit for bit, and the state holds only finite numbers."""
+    wf = WaveField(kind=kind, hs=12 * FT, n_components=40, seed=3)
+    st = TimeDomainSettings(cable=cable, damping=damping, axial_stiffness=5e5)
+    a = Simulator(HEAD, wf, st)
+    ext = (force, -force, 0.5 * force, 0.1 * force, -0.1 * force)
+    half = len(dts) // 2
+    for dt in dts[:half]:
+        a.step(dt, current_speed=speed, current_direction=direction, external_force=ext)
+    saved = a.get_state()
+    assert np.all(np.isfinite(saved))
+    b = Simulator(HEAD, wf, st)
+    b.set_state(saved)
+    for dt in dts[half:]:
+        a.step(dt, current_speed=speed, current_direction=direction, external_force=ext)
+        b.step(dt, current_speed=speed, current_direction=direction, external_force=ext)
+        assert np.array_equal(a.get_state(), b.get_state())
+        assert a.outputs() == b.outputs()
