@@ -338,6 +338,33 @@ def test_two_instances_in_one_process_are_independent(body_md, body_dir, body_fm
                                                             settings=TimeDomainSettings(damping="linear")))
 
 
+def test_two_different_builds_in_one_process_each_run_their_own_sources(body_fmu, body_md, body_dir, tmp_path):
+    """pythonfmu imports slaves by module name: without the hashed names the second build would
+    silently run the first one's code.  Build a variant whose body.py has another nominal tension."""
+    import moored_body
+    src = Path(moored_body.__file__).parent
+    variant = tmp_path / "variant" / "moored_body"
+    variant.mkdir(parents=True)
+    for f in src.glob("*.py"):
+        (variant / f.name).write_bytes(f.read_bytes())
+    body_py = (variant / "body.py").read_text()
+    assert body_py.count("TENSION_A = 60.0 * LBF") == 1
+    (variant / "body.py").write_text(body_py.replace("TENSION_A = 60.0 * LBF", "TENSION_A = 61.0 * LBF"))
+    other = build.build_fmu(tmp_path / "out", package_dir=variant)
+    other_md = read_model_description(str(other))
+    assert float({v.name: v for v in other_md.modelVariables}["case.static_tension"].start) == pytest.approx(61 * LBF)
+    a = Instance(body_md, body_dir, "original")
+    b = Instance(other_md, extract(str(other), unzipdir=str(tmp_path / "variant_x")), "variant")
+    assert a.get("case.static_tension") == pytest.approx(60 * LBF)
+    assert b.get("case.static_tension") == pytest.approx(61 * LBF)
+    a.step(0.05)
+    b.step(0.05)
+    assert a.get("cable.tension") == pytest.approx(60 * LBF, rel=1e-3)  # at rest after one step of the ramp
+    assert b.get("cable.tension") == pytest.approx(61 * LBF, rel=1e-3)
+    a.close()
+    b.close()
+
+
 def test_body_and_tidal_current_fmus_in_one_process(body_md, body_dir, tide_fmu, tmp_path):
     """Two different pythonfmu FMUs side by side: their slaves must not clash by module name."""
     md = read_model_description(str(tide_fmu))
