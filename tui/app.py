@@ -91,6 +91,9 @@ class MooredBodyApp(App[None]):
         yield Footer()
 
     def on_mount(self) -> None:
+        for v in (self.query_one(TimeView), self.query_one(StudyView), self.query_one(ArchiveView),
+                  self.query_one(CurrentView)):
+            v.set_units(self.system)  # views start in US units
         self.query_one(CasePanel).apply()  # the nominal case, results shown on start
         if self.initial_archive:
             self.query_one(ArchiveView).open_path(self.initial_archive)

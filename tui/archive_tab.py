@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+from rich.text import Text
 from textual import on, work
 from textual.app import ComposeResult
 from textual.containers import Horizontal, Vertical
@@ -37,12 +38,12 @@ class ArchiveView(Vertical):
             yield Button("Mark for compare", id="ar-mark", disabled=True)
             yield Button("Compare", id="ar-compare", disabled=True)
         with Horizontal(classes="toolbar"):
-            yield Label("export to")
+            yield Label("export to", markup=False)
             yield Input("", placeholder="export path (.h5, or .csv for the table)", id="ar-export-path",
                         classes="st-path")
             yield Button("Export", id="ar-export", disabled=True)
         yield DataTable(id="ar-studies", cursor_type="row", zebra_stripes=True)
-        yield Static("Open an archive (Ctrl+O) to list its studies.", id="ar-status", classes="tab-note")
+        yield Static("Open an archive (Ctrl+O) to list its studies.", id="ar-status", classes="tab-note", markup=False)
         with Horizontal(id="ar-results"):
             yield DataTable(id="ar-table", zebra_stripes=True, cursor_type="row")
             yield StudyPlot(id="ar-plot")
@@ -165,7 +166,7 @@ class ArchiveView(Vertical):
             t = self.query_one("#ar-studies", DataTable)
             t.clear()
             for s in self.studies:
-                t.add_row(s.name, s.title[:40], f"{s.n_cases:,}", " x ".join(s.dims), ", ".join(s.analyses),
+                t.add_row(Text(s.name), Text(s.title[:40]), f"{s.n_cases:,}", " x ".join(s.dims), ", ".join(s.analyses),
                           f"{s.elapsed:.2f}" if np.isfinite(s.elapsed) else "-")
             self.marked = []
             for b in ("#ar-load", "#ar-mark"):

@@ -17,6 +17,7 @@ from .model import (
     PRESETS,
     FormError,
     case_from_texts,
+    case_values,
     cda_from_text,
     cda_text,
     family,
@@ -38,29 +39,33 @@ class CasePanel(VerticalScroll):
         self.system = system
         self.preset = PRESET_BY_KEY["nominal"]
         self.cda: tuple[float, ...] = CDA_REPORT
+        #: field -> (text shown, exact SI value it stands for), for lossless unit switches
+        self._shown: dict[str, tuple[str, float | None]] = {}
 
     # -- layout ----------------------------------------------------------------------------
     def compose(self) -> ComposeResult:
-        yield Static("Case", classes="panel-title")
+        yield Static("Case", classes="panel-title", markup=False)
         with RadioSet(id="units"):
             yield RadioButton("SI (m, N, rad)", value=self.system == "si", id="units-si")
             yield RadioButton("US (ft, lbf, deg)", value=self.system == "us", id="units-us")
-        yield Label("Preset (report case family)")
+        yield Label("Preset (report case family)", markup=False)
         yield Select([(p.title, p.key) for p in PRESETS], value=self.preset.key, allow_blank=False, id="preset")
         texts = form_texts(self.case, self.system)
+        vals = case_values(self.case)
+        self._shown = {k: (texts[k], vals[k]) for k in texts}
         for f in FIELDS:
             with Horizontal(classes="field-row"):
-                yield Label(f.label, classes="field-label")
+                yield Label(f.label, classes="field-label", markup=False)
                 yield Input(texts[f.name], id=f"f-{f.name}", classes="field-input", tooltip=f.help,
                             placeholder="default" if f.optional else "")
-                yield Label(f.quantity.unit(self.system), id=f"u-{f.name}", classes="field-unit")
+                yield Label(f.quantity.unit(self.system), id=f"u-{f.name}", classes="field-unit", markup=False)
         with Horizontal(classes="field-row"):
-            yield Label("Damping C_D A", classes="field-label")
+            yield Label("Damping C_D A", classes="field-label", markup=False)
             yield Input(cda_text(self.cda, self.system), id="f-cda", classes="field-input",
                         tooltip="comma-separated damping factors, overlaid in the RAO plots")
-            yield Label("ft" if self.system == "us" else "m", id="u-cda", classes="field-unit")
+            yield Label("ft" if self.system == "us" else "m", id="u-cda", classes="field-unit", markup=False)
         yield Button("Apply", id="apply", variant="primary")
-        yield Static("", id="case-error")
+        yield Static("", id="case-error", markup=False)
 
     # -- reading the form ---------------------------------------------------------------
     def texts(self) -> dict[str, str]:
@@ -95,8 +100,10 @@ class CasePanel(VerticalScroll):
 
     def set_case(self, case: Case) -> None:
         """Show ``case`` in the form (in the current units)."""
+        vals = case_values(case)
         for name, text in form_texts(case, self.system).items():
             self.set_field(name, text)
+            self._shown[name] = (text, vals[name])
 
     def set_units(self, system: str) -> None:
         """Switch the form to ``system``, converting every parseable field in place."""
@@ -105,12 +112,17 @@ class CasePanel(VerticalScroll):
         old = self.system
         for f in FIELDS:
             inp = self.query_one(f"#f-{f.name}", Input)
-            try:
-                v = float(inp.value)
-            except ValueError:
-                pass  # leave text that is not a number for the user to fix
+            shown = self._shown.get(f.name)
+            if shown is not None and shown[0] == inp.value and shown[1] is not None:
+                si = shown[1]  # untouched since shown: convert the exact value, not its rounded text
             else:
-                inp.value = fmt(f.quantity.from_si(f.quantity.to_si(v, old), system))
+                try:
+                    si = f.quantity.to_si(float(inp.value), old)
+                except ValueError:
+                    si = None  # leave text that is not a number for the user to fix
+            if si is not None:
+                inp.value = fmt(f.quantity.from_si(si, system))
+                self._shown[f.name] = (inp.value, si)
             self.query_one(f"#u-{f.name}", Label).update(f.quantity.unit(system))
         cda_inp = self.query_one("#f-cda", Input)
         try:

@@ -84,9 +84,10 @@ class CurrentView(Vertical):
         self.system = "us"
 
     def compose(self) -> ComposeResult:
-        yield Static("Steady current and stability (Eqs. 14-17, Tables 4-5, Figures 34-36)", classes="tab-note")
+        yield Static("Steady current and stability (Eqs. 14-17, Tables 4-5, Figures 34-36)", classes="tab-note",
+                     markup=False)
         yield DataTable(id="cur-table", zebra_stripes=True)
-        yield Static("", id="cur-note", classes="tab-note")
+        yield Static("", id="cur-note", classes="tab-note", markup=False)
 
     def on_mount(self) -> None:
         self.query_one(DataTable).add_columns("section", "quantity", "value")

@@ -33,7 +33,7 @@ class FilePicker(ModalScreen[Path | None]):
 
     def compose(self) -> ComposeResult:
         with Vertical(id="picker-box"):
-            yield Label(self.title_text, classes="panel-title")
+            yield Label(self.title_text, classes="panel-title", markup=False)
             yield ArchiveTree(self.start if self.start.is_dir() else self.start.parent, id="picker-tree")
             yield Input(str(self.start) if self.start.is_file() else "", placeholder="path to an archive (.h5)",
                         id="picker-path")

@@ -66,8 +66,9 @@ class FormError(MooredBodyError):
         super().__init__(message)
 
 
-def fmt(value: float | None, digits: int = 6) -> str:
-    """A number as the form shows it ("" for None, "inf" for infinity)."""
+def fmt(value: float | None, digits: int = 7) -> str:
+    """A number as the form shows it ("" for None, "inf" for infinity), ``digits`` significant
+    digits (relative rounding at most 5e-7 by default)."""
     if value is None:
         return ""
     if math.isinf(value):

@@ -27,9 +27,9 @@ class NaturalView(Vertical):
 
     def compose(self) -> ComposeResult:
         yield Static("Resonant frequencies (Table 2 formulas; coupled = undamped eigenfrequencies of "
-                     "Eqs. 5-8)", classes="tab-note")
+                     "Eqs. 5-8)", classes="tab-note", markup=False)
         yield DataTable(id="natural-table", zebra_stripes=True, cursor_type="row")
-        yield Static("", id="natural-note", classes="tab-note")
+        yield Static("", id="natural-note", classes="tab-note", markup=False)
 
     def on_mount(self) -> None:
         t = self.query_one(DataTable)

@@ -27,13 +27,13 @@ class RaoView(Vertical):
 
     def compose(self) -> ComposeResult:
         with Horizontal(classes="toolbar"):
-            yield Label("Mode")
+            yield Label("Mode", markup=False)
             yield Select([(m, m) for m in MODES], value=self.mode, allow_blank=False, id="rao-mode")
             with RadioSet(id="rao-axis"):
                 yield RadioButton("wavelength", value=True, id="axis-wavelength")
                 yield RadioButton("frequency", id="axis-frequency")
         yield RaoPlot(id="rao-plot")
-        yield Static("", id="rao-warnings", classes="warnings")
+        yield Static("", id="rao-warnings", classes="warnings", markup=False)
 
     def show(self, results: Results | None = None, system: str | None = None) -> None:
         if results is not None:

@@ -26,10 +26,10 @@ class SeawayView(Vertical):
 
     def compose(self) -> ComposeResult:
         with Horizontal(classes="toolbar"):
-            yield Label("Mode")
+            yield Label("Mode", markup=False)
             yield Select([(m, m) for m in MODES], value=self.mode, allow_blank=False, id="seaway-mode")
         yield SeawayPlot(id="seaway-plot")
-        yield Static("", id="seaway-note", classes="tab-note")
+        yield Static("", id="seaway-note", classes="tab-note", markup=False)
 
     def show(self, results: Results | None = None, system: str | None = None) -> None:
         if results is not None:

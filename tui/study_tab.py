@@ -8,6 +8,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from rich.text import Text
 from textual import on, work
 from textual.app import ComposeResult
 from textual.containers import Horizontal, Vertical
@@ -52,26 +53,26 @@ class StudyView(Vertical):
         opts = [(k, k) for k in self.params]
         for i, (name, values) in enumerate(DEFAULT_AXES):
             with Horizontal(classes="toolbar axis-row"):
-                yield Label(f"Axis {i + 1}")
+                yield Label(f"Axis {i + 1}", markup=False)
                 yield Select(opts, value=name if name else Select.NULL, prompt="(none)", id=f"st-axis-{i}",
                              classes="st-axis")
                 yield Input(values, id=f"st-values-{i}", classes="st-values",
                             placeholder="a, b, c  or  start:stop:num")
-                yield Label(self._unit(name), id=f"st-unit-{i}", classes="field-unit")
+                yield Label(self._unit(name), id=f"st-unit-{i}", classes="field-unit", markup=False)
         with Horizontal(classes="toolbar"):
             yield Checkbox("natural freq.", True, id="st-an-natural")
             yield Checkbox("RAO", True, id="st-an-rao")
             yield Checkbox("seaway", False, id="st-an-seaway")
-            yield Label("name")
+            yield Label("name", markup=False)
             yield Input("study", id="st-name", classes="st-short")
-            yield Label("", id="st-count")
+            yield Label("", id="st-count", markup=False)
         with Horizontal(classes="toolbar"):
             yield Button("Run (F6)", id="st-run", variant="primary")
             yield Button("Cancel", id="st-cancel", variant="error", disabled=True)
             yield ProgressBar(total=100, show_eta=True, id="st-progress")
-            yield Static("", id="st-status")
+            yield Static("", id="st-status", markup=False)
         with Horizontal(classes="toolbar"):
-            yield Label("archive")
+            yield Label("archive", markup=False)
             yield Input("moored-body-tui.h5", id="st-archive", classes="st-path")
             yield Button("Save", id="st-save", disabled=True)
             yield Select([(m, m) for m in MODES], value="pitch", allow_blank=False, id="st-mode")
@@ -328,7 +329,7 @@ def show_result(result, table: DataTable, plot: StudyPlot, system: str, mode: st
     q = RAO_QUANTITY[mode]
     if rao_ds is not None:
         cols += [f"max |{mode}|/A [{unit_label(q, system, mode)}]"]
-    table.add_columns(*cols)
+    table.add_columns(*[Text(c) for c in cols])  # Text: no markup in '[unit]'
     n = int(result.attrs.get("n_cases", len(params[0][1]) if params else 1))
     peak = None
     if rao_ds is not None and mode in rao_ds.data_vars:

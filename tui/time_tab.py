@@ -86,7 +86,7 @@ class TimeView(Vertical):
             yield Select([("regular", "regular"), ("irregular", "irregular"), ("none", "none")], value="regular",
                          allow_blank=False, id="td-kind")
             for name, (label, q, default) in TIME_FIELDS.items():
-                yield Label(f"{label} [{q.unit(self.system)}]" if q else label, id=f"td-l-{name}")
+                yield Label(f"{label} [{q.unit(self.system)}]" if q else label, id=f"td-l-{name}", markup=False)
                 yield Input(fmt(q.from_si(default, self.system) if q else default), id=f"td-{name}",
                             classes="td-input")
         with Horizontal(classes="toolbar"):
@@ -98,11 +98,11 @@ class TimeView(Vertical):
             yield Button("Cancel", id="td-cancel", variant="error", disabled=True)
             yield ProgressBar(total=100, show_eta=False, id="td-progress")
         with Horizontal(classes="toolbar"):
-            yield Label("Plot")
+            yield Label("Plot", markup=False)
             yield Select([(o, o) for o in OUTPUTS], value=self.output, allow_blank=False, id="td-output")
         yield TimePlot(id="td-plot")
         yield Static("Press F7 to run the time-domain model for this sea state.", id="td-summary",
-                     classes="tab-note")
+                     classes="tab-note", markup=False)
 
     def set_case(self, case: Case) -> None:
         self.case = case

@@ -1,0 +1,372 @@
+"""Pilot tests of the Textual app: every flow of issue 6 driven through ``App.run_test``.
+
+The numbers the app shows are cross-checked against direct calls of the library (the TUI
+must hold no physics of its own, so they must agree exactly).
+"""
+
+from __future__ import annotations
+
+import asyncio
+import math
+
+import numpy as np
+import pytest
+
+pytest.importorskip("textual")
+pytest.importorskip("textual_plotext")
+
+from moored_body.tui.app import MooredBodyApp  # noqa: E402
+from moored_body.tui.archive_tab import ArchiveView  # noqa: E402
+from moored_body.tui.case_panel import CasePanel  # noqa: E402
+from moored_body.tui.file_picker import FilePicker  # noqa: E402
+from moored_body.tui.help_screen import HelpScreen  # noqa: E402
+from moored_body.tui.jobs import WAVELENGTH_RANGE  # noqa: E402
+from moored_body.tui.rao_tab import RaoView  # noqa: E402
+from moored_body.tui.study_tab import StudyView  # noqa: E402
+from moored_body.tui.time_tab import TimeView  # noqa: E402
+from textual.widgets import Checkbox, DataTable, DirectoryTree, Input, Select, Static  # noqa: E402
+from textual.worker import WorkerCancelled  # noqa: E402
+
+from moored_body import archive, natural_frequencies, rao, scheme_a  # noqa: E402
+from moored_body.units import FT, LBF  # noqa: E402
+
+SIZE = (160, 50)
+
+
+async def settle(pilot, rounds: int = 3) -> None:
+    """Let the app's workers finish and their messages be handled (a DirectoryTree's
+    loader worker never finishes by design, so it is not waited for)."""
+    for _ in range(rounds):
+        await pilot.pause()
+        for w in [w for w in pilot.app.workers if not isinstance(w.node, DirectoryTree)]:
+            try:
+                await w.wait()
+            except WorkerCancelled:
+                pass
+    await pilot.pause()
+
+
+def drive(body, **app_kw):
+    """Run ``body(app, pilot)`` inside a headless app of fixed size."""
+    async def main():
+        app = MooredBodyApp(**app_kw)
+        async with app.run_test(size=SIZE) as pilot:
+            await settle(pilot)
+            await body(app, pilot)
+    asyncio.run(main())
+
+
+async def type_into(pilot, selector: str, text: str, submit: bool = True) -> None:
+    inp = pilot.app.query_one(selector, Input)
+    inp.focus()
+    inp.value = text
+    await pilot.pause()
+    if submit:
+        await pilot.press("enter")
+    await settle(pilot)
+
+
+async def wait_until(pilot, cond, timeout: float = 60.0) -> None:
+    loop = asyncio.get_running_loop()
+    t_end = loop.time() + timeout
+    while not cond():
+        if loop.time() > t_end:
+            raise AssertionError("condition not reached in time")
+        await pilot.pause(0.02)
+
+
+# -- opening and the case form ------------------------------------------------------------------
+def test_opens_on_nominal_case_with_results_shown():
+    async def body(app, pilot):
+        res = app.results
+        assert res is not None and len(res.members) == 1
+        case = res.members[0][1]
+        assert case.mooring.depth == pytest.approx(120 * FT) and case.mooring.cable_length == pytest.approx(20 * FT)
+        assert case.body.static_tension == pytest.approx(60 * LBF) and case.heading == pytest.approx(math.pi)
+        # the curves are the library's RAOs: the form's case differs from scheme_a() only by the
+        # printed digits of z_G (-0.1917 ft vs 0.6833 - 0.875 ft, 1e-16 relative), hence rtol 1e-12
+        lam = np.linspace(*WAVELENGTH_RANGE, res.rao_lambda.wavelength.shape[1])
+        direct = rao([scheme_a()] * 3, wavelength=lam, cda=np.array([0.2, 1.0, 2.0]) * FT)
+        np.testing.assert_allclose(np.abs(res.rao_lambda.pitch), np.abs(direct.pitch), rtol=1e-12)
+        # natural frequencies tab: Table 2 row (60 lbf, 20 ft): pitch 0.325, surge 0.188, sway-yaw 0.132
+        t = app.query_one("#natural-table", DataTable)
+        row = t.get_row_at(0)
+        nf = natural_frequencies(scheme_a())
+        assert row[1] == f"{nf.pitch[0]:.3f}" and row[2] == f"{nf.surge[0]:.3f}"
+        assert abs(float(row[1]) - 0.325) < 0.01 and abs(float(row[2]) - 0.188) < 0.005
+        assert abs(float(row[3]) - 0.132) < 0.005
+        assert "case" in str(app.sub_title)
+    drive(body)
+
+
+def test_edit_case_valid_recomputes():
+    async def body(app, pilot):
+        before = app.results
+        await type_into(pilot, "#f-cable_length", "50")
+        assert app.results is not before
+        nf = natural_frequencies(scheme_a(cable_length=50 * FT))
+        assert app.results.natural.surge[0] == pytest.approx(nf.surge[0], rel=1e-12)
+        assert abs(nf.surge[0] - 0.119) < 0.005  # Table 2, 60 lbf, 50 ft
+        assert not app.query_one("#f-cable_length").has_class("-invalid-field")
+    drive(body)
+
+
+def test_edit_case_invalid_names_range_and_unit():
+    async def body(app, pilot):
+        before = app.results
+        await type_into(pilot, "#f-static_tension", "-5")
+        err = str(app.query_one("#case-error", Static).render())
+        assert "Static tension" in err and "allowed (0," in err and "lbf" in err and "Got: -5 lbf" in err
+        assert app.query_one("#f-static_tension").has_class("-invalid-field")
+        assert app.results is before  # nothing recomputed from a rejected case
+        assert any("allowed" in n.message for n in app._notifications)
+        await type_into(pilot, "#f-static_tension", "not a number")
+        assert "a number" in str(app.query_one("#case-error", Static).render())
+        await type_into(pilot, "#f-static_tension", "120")
+        assert app.results is not before
+        assert app.results.members[0][1].body.static_tension == pytest.approx(120 * LBF)
+        assert not app.query_one("#f-static_tension").has_class("-invalid-field")
+        assert str(app.query_one("#case-error", Static).render()) == ""
+    drive(body)
+
+
+def test_switch_units_converts_and_round_trips():
+    async def body(app, pilot):
+        panel = app.query_one(CasePanel)
+        assert panel.system == "us"
+        await pilot.press("f2")
+        await settle(pilot)
+        assert panel.system == "si" and app.system == "si"
+        texts = panel.texts()
+        assert float(texts["depth"]) == pytest.approx(36.576) and float(texts["cable_length"]) == pytest.approx(6.096)
+        assert float(texts["static_tension"]) == pytest.approx(60 * LBF, rel=1e-6)
+        assert float(texts["heading"]) == pytest.approx(math.pi, rel=1e-6)
+        assert str(app.query_one("#u-depth").render()) == "m"
+        await pilot.press("f5")  # the SI form gives the same case
+        await settle(pilot)
+        case = app.results.members[0][1]
+        assert case.mooring.depth == pytest.approx(120 * FT)
+        assert case.body.static_tension == pytest.approx(60 * LBF, rel=1e-6)
+        await pilot.press("f2")
+        await settle(pilot)
+        texts = panel.texts()
+        assert (texts["depth"], texts["static_tension"], texts["heading"]) == ("120", "60", "180")  # lossless
+    drive(body)
+
+
+def test_preset_overlays_the_family():
+    async def body(app, pilot):
+        app.query_one("#preset", Select).value = "depth"
+        await settle(pilot)
+        res = app.results
+        assert [lab for lab, _ in res.members] == ["h=120 ft", "h=200 ft", "h=400 ft"]
+        assert len(res.labels) == 9  # 3 depths x 3 damping factors
+        view = app.query_one(RaoView)
+        view.set_mode("tension")
+        await settle(pilot)
+        assert view.mode == "tension"
+        app.query_one("#axis-frequency").value = True
+        await settle(pilot)
+        assert view.axis == "frequency"
+        # the report, through the app: "Figure 10 for the 400-foot water depth and wavelength of
+        # about 600 feet ... about 17 pounds/foot" (C_D A = 1 ft); read off a figure, so +-10 %;
+        # and the 400 ft depth is the worst case for tension, 120 ft the mildest
+        r = res.rao_lambda
+        j = int(np.argmin(np.abs(r.wavelength[0] - 600 * FT)))
+        t600 = np.abs(r.tension[:, j]).reshape(3, 3)[:, 1] / (LBF / FT)
+        assert t600[2] == pytest.approx(17.0, rel=0.10)
+        assert t600[0] < t600[1] < t600[2]
+    drive(body)
+
+
+# -- studies ---------------------------------------------------------------------------------------
+def test_run_study_shows_table_and_curves():
+    async def body(app, pilot):
+        view = app.query_one(StudyView)
+        assert "9 cases" in str(app.query_one("#st-count").render())
+        await pilot.press("f6")
+        await wait_until(pilot, lambda: view.result is not None)
+        await settle(pilot)
+        r = view.result
+        assert int(r.attrs["n_cases"]) == 9
+        table = app.query_one("#st-table", DataTable)
+        assert table.row_count == 9
+        # natural pitch frequency in the table is the library's for that case
+        nf = natural_frequencies(scheme_a(cable_length=10 * FT, static_tension=20 * LBF))
+        assert table.get_row_at(0)[2] == f"{nf.pitch[0]:.3f}"
+        assert any("finished" in n.message for n in app._notifications)
+    drive(body)
+
+
+def test_cancel_a_running_study():
+    async def body(app, pilot):
+        view = app.query_one(StudyView)
+        app.query_one("#st-values-0", Input).value = "10:50:100"
+        app.query_one("#st-values-1", Input).value = "20:120:100"
+        app.query_one("#st-an-seaway", Checkbox).value = True
+        await pilot.pause()
+        assert "10,000 cases" in str(app.query_one("#st-count").render())
+        await pilot.press("f6")
+        await wait_until(pilot, lambda: "cases" in str(app.query_one("#st-status").render())
+                         and "/" in str(app.query_one("#st-status").render()))
+        await pilot.press("escape")
+        await wait_until(pilot, lambda: str(app.query_one("#st-status").render()) == "cancelled")
+        assert view.result is None
+        assert not app.query_one("#st-run").disabled
+    drive(body)
+
+
+def test_invalid_study_axis_is_reported():
+    async def body(app, pilot):
+        app.query_one("#st-values-0", Input).value = "10:x:3"
+        await pilot.pause()
+        assert "allowed" in str(app.query_one("#st-count").render())
+        await pilot.press("f6")
+        await settle(pilot)
+        assert app.query_one(StudyView).result is None
+        assert any("axis 1" in n.message for n in app._notifications)
+        app.query_one("#st-values-0", Input).value = "-10, 20"  # the study layer rejects the case
+        await pilot.pause()
+        await pilot.press("f6")
+        await wait_until(pilot, lambda: not app.query_one("#st-run").disabled)
+        await settle(pilot)
+        assert app.query_one(StudyView).result is None
+        assert any("cable_length" in n.message and "allowed" in n.message for n in app._notifications)
+    drive(body)
+
+
+# -- archives -----------------------------------------------------------------------------------
+def test_save_reopen_compare_export(tmp_path):
+    path = tmp_path / "tui.h5"
+
+    async def body(app, pilot):
+        view = app.query_one(StudyView)
+        app.query_one("#st-archive", Input).value = str(path)
+        app.query_one("#st-name", Input).value = "a"
+        await pilot.press("f6")
+        await wait_until(pilot, lambda: view.result is not None)
+        assert view.save()
+        app.query_one("#st-name", Input).value = "b"
+        app.query_one("#st-values-0", Input).value = "10, 20, 40"
+        view.result = None
+        await pilot.press("f6")
+        await wait_until(pilot, lambda: view.result is not None)
+        assert view.save()
+        assert [s.name for s in archive.list_studies(path)] == ["a", "b"]
+
+        av = app.query_one(ArchiveView)
+        av.open_path(path)
+        await settle(pilot)
+        assert [s.name for s in av.studies] == ["a", "b"]
+        assert app.query_one("#ar-studies", DataTable).row_count == 2
+        av.load_selected()
+        await settle(pilot)
+        assert av.loaded is not None and av.loaded.name == "a"
+        assert app.query_one("#ar-table", DataTable).row_count == 9
+        av.mark_selected()
+        app.query_one("#ar-studies", DataTable).move_cursor(row=1)
+        await pilot.pause()
+        av.mark_selected()
+        av.compare_marked()
+        await settle(pilot)
+        text = str(app.query_one("#ar-status", Static).render())
+        assert "a vs b" in text and "differences" in text and "cable_length" in text  # 50 ft vs 40 ft
+        # export the loaded study: HDF5 (a valid archive) and CSV
+        assert av.export(str(tmp_path / "export.h5"))
+        assert [s.name for s in archive.validate(tmp_path / "export.h5")] == ["a"]
+        assert archive.compare(tmp_path / "export.h5", path, study="a") == []
+        assert av.export(str(tmp_path / "export.csv"))
+        head = (tmp_path / "export.csv").read_text().splitlines()[0]
+        assert head == "analysis,variable,units,dims,index,value"
+    drive(body)
+
+
+def test_file_picker_opens_archive(tmp_path):
+    path = tmp_path / "picked.h5"
+
+    async def body(app, pilot):
+        view = app.query_one(StudyView)
+        await pilot.press("f6")
+        await wait_until(pilot, lambda: view.result is not None)
+        assert view.save(str(path))
+        await pilot.press("ctrl+o")
+        await settle(pilot)
+        assert isinstance(app.screen, FilePicker)
+        app.screen.query_one("#picker-path", Input).value = str(path)
+        app.screen.query_one("#picker-path", Input).focus()
+        await pilot.press("enter")
+        await settle(pilot)
+        assert not isinstance(app.screen, FilePicker)
+        assert [s.name for s in app.query_one(ArchiveView).studies] == ["study"]
+        assert app.query_one("#tabs").active == "tab-archive"
+    drive(body)
+
+
+def test_bad_archive_is_an_error_not_a_crash(tmp_path):
+    bad = tmp_path / "bad.h5"
+    bad.write_text("not hdf5")
+
+    async def body(app, pilot):
+        app.query_one(ArchiveView).open_path(bad)
+        await settle(pilot)
+        assert "!" in str(app.query_one("#ar-status", Static).render())
+        assert any(n.severity == "error" for n in app._notifications)
+    drive(body)
+
+
+# -- time domain -----------------------------------------------------------------------------------
+def test_time_domain_run_shows_series_and_slack_summary():
+    async def body(app, pilot):
+        view = app.query_one(TimeView)
+        app.query_one("#td-duration", Input).value = "60"
+        app.query_one("#td-dt", Input).value = "0.5"
+        await pilot.press("f7")
+        await wait_until(pilot, lambda: view.series is not None, timeout=120)
+        await settle(pilot)
+        t = np.asarray(view.series.t)
+        assert t[0] == 0.0 and t[-1] == pytest.approx(60.0)
+        summary = str(app.query_one("#td-summary", Static).render())
+        assert "slack events: 0" in summary and "tension" in summary
+        # a regular 1 ft wave: the oscillatory tension stays within Eq. (11)'s 60 lbf margin
+        assert np.max(np.abs(view.series["tension_oscillatory"])) < 60 * LBF
+    drive(body)
+
+
+def test_time_domain_bad_input():
+    async def body(app, pilot):
+        app.query_one("#td-dt", Input).value = "0"
+        await pilot.press("f7")
+        await settle(pilot)
+        assert app.query_one(TimeView).series is None
+        assert any("dt" in n.message and "allowed (0, inf) s" in n.message for n in app._notifications)
+    drive(body)
+
+
+# -- conventions: help, palette, themes -------------------------------------------------------------
+def test_help_screen_palette_and_theme():
+    async def body(app, pilot):
+        await pilot.press("f1")
+        await pilot.pause()
+        assert isinstance(app.screen, HelpScreen)
+        await pilot.press("escape")
+        await pilot.pause()
+        assert not isinstance(app.screen, HelpScreen)
+        await pilot.press("ctrl+p")
+        await pilot.pause()
+        await pilot.press(*"Switch units")
+        await pilot.pause(0.3)
+        await pilot.press("enter")
+        await settle(pilot)
+        assert app.query_one(CasePanel).system == "si"
+        theme = app.theme
+        await pilot.press("f9")
+        await pilot.pause()
+        assert app.theme != theme
+    drive(body)
+
+
+def test_si_start_option():
+    async def body(app, pilot):
+        assert app.query_one(CasePanel).texts()["depth"] == "36.576"
+        assert "m]" in app.query_one("#td-l-amplitude").render().plain
+    drive(body, system="si")
