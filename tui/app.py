@@ -203,6 +203,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = p.parse_args(argv)
     app = MooredBodyApp(system=args.units, archive=args.archive)
     if args.theme:
+        if args.theme not in app.available_themes:
+            p.error(f"--theme: allowed one of {', '.join(sorted(app.available_themes))}. Got: {args.theme!r}")
         app.theme = args.theme
     app.run()
     return 0
