@@ -30,7 +30,7 @@ from moored_body.fmu import build  # noqa: E402
 
 from moored_body import scheme_a  # noqa: E402
 from moored_body.time_domain import Simulator, TimeDomainSettings, WaveField  # noqa: E402
-from moored_body.units import DEG, FT, LBF  # noqa: E402
+from moored_body.units import DEG, FT, LBF, SLUG  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
 #: Simulator.outputs key of every FMI output (the adapter's table)
@@ -272,6 +272,40 @@ def test_fmu_equals_library_with_inputs_and_other_parameters(body_md, body_dir):
         o = sim.outputs()
         rows.append([o[OUTPUT_KEYS[n]] for n in inst.out])
     np.testing.assert_array_equal(got, np.array(rows))
+
+
+SLUG_FT2 = SLUG * FT**2  # slug ft^2 in kg m^2
+
+
+@pytest.mark.parametrize("deep", [False, True])
+def test_every_parameter_reaches_the_library(body_md, body_dir, deep):
+    """Every parameter set away from its default: the FMU equals the library built from the same values."""
+    case = dict(depth=150 * FT, cable_length=30 * FT, static_tension=80 * LBF, snap_tension=500 * LBF, heading=2.5,
+                zg=-0.15 * FT, attachment_offset=2.2 * FT, drag_coefficient=0.8, surge_drag=1.0,
+                inertia_cg=2500 * SLUG_FT2)
+    if deep:
+        case.update(depth=math.inf, cable_length=math.inf, submergence=120 * FT)
+    waves = dict(kind="irregular", amplitude=0.5, omega=0.3, hs=12 * FT, n_components=50, seed=7, omega_min=0.25,
+                 omega_max=1.4)
+    settings = dict(damping="quadratic", cda=0.5, cable="taut" if deep else "elastic", axial_stiffness=2.0e6,
+                    orbital_velocity=True, ramp_time=10.0, max_step=0.025)
+    params = {f"case.{k}": v for k, v in case.items()} | {f"waves.{k}": v for k, v in waves.items()} \
+        | {f"settings.{k}": v for k, v in settings.items()}
+    inst = Instance(body_md, body_dir, "all", params)
+    got = inst.run([0.05] * 200)
+    counts = [inst.get("cable.slack_count"), inst.get("cable.snap_count")]
+    inst.close()
+    lib_case = dict(case)
+    if not deep:
+        lib_case["submergence"] = None
+    sim = Simulator(scheme_a(**lib_case), WaveField(**waves), TimeDomainSettings(**settings))
+    rows = []
+    for _ in range(200):
+        sim.step(0.05)
+        o = sim.outputs()
+        rows.append([o[OUTPUT_KEYS[n]] for n in inst.out])
+    np.testing.assert_array_equal(got, np.array(rows))
+    assert counts == [o["slack_count"], o["snap_count"]]
 
 
 def test_variable_communication_steps(body_md, body_dir):
