@@ -43,7 +43,10 @@ def test_coupled_eigenfrequencies_near_uncoupled():
     assert zero == 0.0 and sway_c > nf.sway_yaw[0] * 1.03
 
 
-def _peak(cda_ft, lam_ft=np.linspace(900, 1400, 501)):
+LAM_PEAK_FT = np.linspace(900, 1400, 501)
+
+
+def _peak(cda_ft, lam_ft=LAM_PEAK_FT):
     r = rao(scheme_a(), wavelength=lam_ft * FT, cda=cda_ft * FT)
     a = np.abs(r.pitch[0])
     i = int(np.argmax(a))
@@ -108,7 +111,8 @@ def _direct(case, omega, cda, r):
     for j, w in enumerate(omega):
         a1, a2, a5, a6 = (abs(getattr(r, m)[0, j]) for m in ("surge", "sway", "pitch", "yaw"))
         k = EQ_LIN * RHO_SEA * w * cda
-        b55, b22, b26, b62, b66 = k * a5 * c.g55[0], k * a2 * c.g22[0], k * a6 * c.g26[0], k * a2 * c.g62[0], k * a6 * c.g55[0]
+        b55, b22, b26 = k * a5 * c.g55[0], k * a2 * c.g22[0], k * a6 * c.g26[0]
+        b62, b66 = k * a2 * c.g62[0], k * a6 * c.g55[0]
         m, zg, xg = c.m[0], c.z_g[0], c.x_g[0]
         zsp = np.array([[-w**2 * (m + c.a11[0]) + c.c11[0], -w**2 * m * zg + c.c15[0]],
                         [-w**2 * m * zg + c.c15[0], -w**2 * (c.i_y[0] + c.a55[0]) - 1j * w * b55 + c.c55[0]]])

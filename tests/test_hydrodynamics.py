@@ -62,7 +62,8 @@ def _surface_froude_krylov(case, omega):
     S, TH = np.meshgrid(s, th, indexing="ij")
     R, DR, X = r[:, None], dr[:, None], x[:, None]
     y, zz = R * np.cos(TH), R * np.sin(TH)
-    p = 1j * RHO_SEA * G * np.cosh(k * (hc + zz)) / np.cosh(k * h) * np.exp(1j * k * (X * math.cos(beta) + y * math.sin(beta)))
+    phase = np.exp(1j * k * (X * math.cos(beta) + y * math.sin(beta)))
+    p = 1j * RHO_SEA * G * np.cosh(k * (hc + zz)) / np.cosh(k * h) * phase
     # outward area vector of the surface of revolution x = x_nose - s: (R R', R cos, R sin) ds dth
     w2 = ws[:, None] * wth
     fx = -np.sum(p * R * DR * w2)

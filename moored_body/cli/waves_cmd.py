@@ -23,7 +23,8 @@ _SIG_Q = {"surge": (LENGTH, "m"), "sway": (LENGTH, "m"), "pitch": (ANGLE, "rad")
 
 def _positive(args, name: str, value: float, unit_q, allow_inf: bool = False) -> float:
     if not (value > 0) or (math.isinf(value) and not allow_inf):
-        raise CliError(f"--{name}: allowed (0, inf) {unit_q.unit(args.units)}. Got: {value:g} {unit_q.unit(args.units)}")
+        u = unit_q.unit(args.units)
+        raise CliError(f"--{name}: allowed (0, inf) {u}. Got: {value:g} {u}")
     return unit_q.to_si(value, args.units)
 
 
@@ -31,7 +32,8 @@ def _cda(args) -> float:
     if args.cda is None:
         return CDA_A
     if not (args.cda >= 0) or math.isinf(args.cda):
-        raise CliError(f"--cda: allowed [0, inf) {LENGTH.unit(args.units)}. Got: {args.cda:g} {LENGTH.unit(args.units)}")
+        u = LENGTH.unit(args.units)
+        raise CliError(f"--cda: allowed [0, inf) {u}. Got: {args.cda:g} {u}")
     return LENGTH.to_si(args.cda, args.units)
 
 
@@ -124,7 +126,8 @@ def _seaway(args) -> int:
     if not (args.duration > 0 and math.isfinite(args.duration)):
         raise CliError(f"--duration: allowed (0, inf) h. Got: {args.duration:g} h")
     if args.omega_max <= args.omega_min or args.omega_min <= 0:
-        raise CliError(f"--omega-min/--omega-max: allowed 0 < min < max rad/s. Got: {args.omega_min:g}, {args.omega_max:g}")
+        raise CliError("--omega-min/--omega-max: allowed 0 < min < max rad/s. "
+                       f"Got: {args.omega_min:g}, {args.omega_max:g}")
     omega = np.linspace(args.omega_min, args.omega_max, args.points)
     kw = dict(omega=omega, duration=args.duration * 3600.0)
     if args.damping == "stochastic":
