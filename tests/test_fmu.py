@@ -522,25 +522,30 @@ def test_libcosim_runs_the_body_alone_and_equals_the_library(body_fmu):
 def test_libcosim_example_system_couples_the_tidal_current(example_dir):
     from moored_body.fmu.cosim import run_system
     from moored_body.fmu.examples.tidal_current import M2_PERIOD, tidal_current
-    names = ["motion.pitch", "motion.surge", "cable.tension"]
+    names = ["motion.pitch", "motion.surge", "motion.sway", "motion.yaw", "cable.tension"]
     res = run_system(example_dir / "OspSystemStructure.xml", 20.0,
                      {"body": ["current.speed", "current.direction"] + names,
                       "tide": ["current.speed", "current.direction"]})
     assert res.completed and res.t.size == 400
     body, tide = res.values["body"], res.values["tide"]
-    # the tide FMU follows its formula (the example's 0.4 m/s M2 tide from peak flood toward the bow)
-    expected = np.array([tidal_current(t, 0.0, 0.4, M2_PERIOD, 0.0, 0.0) for t in res.t])
+    # the tide FMU follows its formula (the example's 0.4 m/s M2 tide from peak flood, toward pi - 0.2)
+    flood = math.pi - 0.2
+    expected = np.array([tidal_current(t, 0.0, 0.4, M2_PERIOD, 0.0, flood) for t in res.t])
     np.testing.assert_allclose(tide["current.speed"], expected[:, 0], rtol=1e-14)
     np.testing.assert_array_equal(tide["current.direction"], expected[:, 1])
     # libcosim passes the tide's output to the body's input between steps: step k (from t_k to
     # t_k + dt) holds the tide's value at t_k (the initial output for the first step)
-    speeds = np.concatenate([[tidal_current(0.0, 0.0, 0.4, M2_PERIOD, 0.0, 0.0)[0]], tide["current.speed"][:-1]])
+    first = tidal_current(0.0, 0.0, 0.4, M2_PERIOD, 0.0, flood)
+    speeds = np.concatenate([[first[0]], tide["current.speed"][:-1]])
+    directions = np.concatenate([[first[1]], tide["current.direction"][:-1]])
     np.testing.assert_array_equal(body["current.speed"], speeds)
+    np.testing.assert_array_equal(body["current.direction"], directions)
+    assert np.max(np.abs(body["motion.sway"])) > 0.05  # head seas alone give no sway: the tide moves it
     # the body stepped with the current it was given equals the library with the same inputs
     sim = Simulator(scheme_a(), WaveField(), TimeDomainSettings())
     ref = []
-    for u in speeds:
-        sim.step(0.05, current_speed=float(u), current_direction=0.0)
+    for u, d in zip(speeds, directions):
+        sim.step(0.05, current_speed=float(u), current_direction=float(d))
         o = sim.outputs()
         ref.append([o[OUTPUT_KEYS[n]] for n in names])
     ref = np.array(ref)

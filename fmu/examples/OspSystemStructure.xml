@@ -20,7 +20,9 @@
         </Simulator>
         <Simulator name="tide" source="TidalCurrent.fmu" stepSize="0.05">
             <InitialValues>
-                <!-- 0.4 m/s (0.78 knot) M2 tide, starting at peak flood toward the body's bow -->
+                <!-- 0.4 m/s (0.78 knot) M2 tide, starting at peak flood, coming from 11.5 deg off the
+                     starboard bow (flowing toward 168.5 deg from body x): the body sways, yaws and its
+                     cable leans (a current along the axis would do nothing: the report has no axial drag) -->
                 <InitialValue variable="tide.amplitude">
                     <Real value="0.4"/>
                 </InitialValue>
@@ -28,7 +30,7 @@
                     <Real value="0.0"/>
                 </InitialValue>
                 <InitialValue variable="tide.flood_direction">
-                    <Real value="0.0"/>
+                    <Real value="2.941592653589793"/>
                 </InitialValue>
             </InitialValues>
         </Simulator>

@@ -52,14 +52,15 @@ def _example(args) -> int:
     if out.exists() and not out.is_dir():
         raise CliError(f"-o/--output: allowed a directory. Got: {out} (an existing file)")
     structure = build.build_example(out)
-    body = ["current.speed", "current.direction", "motion.surge", "motion.pitch", "cable.tension", "cable.angle"]
+    body = ["current.speed", "current.direction", "motion.surge", "motion.sway", "motion.pitch", "motion.yaw",
+            "cable.tension", "cable.angle"]
     res = cosim.run_system(structure, duration, {"body": body, "tide": ["current.speed"]})
     if not res.completed:
         raise CliError(f"libcosim stopped at t = {res.t[-1] if res.t.size else 0.0:g} s: {res.error.strip()}")
     b = res.values["body"]
     stats = {k: {"min": float(np.min(v)), "max": float(np.max(v)), "last": float(v[-1])} for k, v in b.items()}
-    units = {"current.speed": "m/s", "current.direction": "rad", "motion.surge": "m", "motion.pitch": "rad",
-             "cable.tension": "N", "cable.angle": "rad"}
+    units = {"current.speed": "m/s", "current.direction": "rad", "motion.surge": "m", "motion.sway": "m",
+             "motion.pitch": "rad", "motion.yaw": "rad", "cable.tension": "N", "cable.angle": "rad"}
     if args.json:
         emit_json({"system_structure": str(structure), "duration": duration, "steps": int(res.t.size),
                    "body": stats}, {"duration": "s", "body": units})
