@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import logging
 import time
+from collections import deque
 from collections.abc import Sequence
 
 from textual import on, work
@@ -66,8 +67,10 @@ class MooredBodyApp(App[None]):
         self.initial_archive = archive
         self.initial_case = case
         self.results: Results | None = None
-        #: key presses handled by action_ping, with their monotonic times (benchmark hook)
-        self.pings: list[float] = []
+        #: perf_counter times at which action_ping ran and at which the screen refresh after it
+        #: completed (benchmark hook, tests/benchmarks/bench_tui.py)
+        self.pings: deque[float] = deque(maxlen=10_000)
+        self.pings_refreshed: deque[float] = deque(maxlen=10_000)
 
     def compose(self) -> ComposeResult:
         yield Header()
@@ -189,8 +192,11 @@ class MooredBodyApp(App[None]):
         self.notify(f"Theme: {self.theme}", timeout=2)
 
     def action_ping(self) -> None:
-        """A cheap action for the responsiveness benchmark: records when it ran."""
+        """A cheap action for the responsiveness benchmark: records when it ran and when the
+        screen refresh it requests has been done."""
         self.pings.append(time.perf_counter())
+        self.screen.refresh()
+        self.call_after_refresh(lambda: self.pings_refreshed.append(time.perf_counter()))
 
 
 def main(argv: Sequence[str] | None = None) -> int:
