@@ -89,6 +89,8 @@ CASE_PARAMETERS: dict[str, Quantity] = {
 OMEGA_BAND_A = (0.25, 1.4)
 MODES = ("grid", "zip")
 MAX_CASES = 10_000_000
+#: studies up to this many cases keep their Case objects in memory (about 2 kB each)
+CACHE_MAX_CASES = 100_000
 
 
 class StudyError(MooredBodyError, ValueError):
@@ -378,7 +380,7 @@ class Study:
             raise StudyError(f"batch_size: allowed an integer in [1, 1000000]. Got: {self.batch_size!r}")
         if self.n_cases > MAX_CASES:
             raise StudyError(f"axes: allowed at most {MAX_CASES} cases. Got: {self.n_cases}")
-        self.cases()  # build (and so validate) every case now; cached
+        self._validate_cases()
 
     # -- shape ------------------------------------------------------------------------
     @property
@@ -414,6 +416,16 @@ class Study:
         grids = np.meshgrid(*[np.asarray(a.values) for a in self.axes], indexing="ij")
         return {a.name: g.ravel() for a, g in zip(self.axes, grids)}
 
+    def _validate_cases(self) -> None:
+        """Build every case now (so a study that starts never fails on its input); the list is
+        kept for studies of up to :data:`CACHE_MAX_CASES` cases, larger ones are checked in
+        chunks and rebuilt per batch by the runner."""
+        if self.n_cases <= CACHE_MAX_CASES:
+            self.cases()
+            return
+        for i in range(0, self.n_cases, CACHE_MAX_CASES):
+            self.cases(i, min(self.n_cases, i + CACHE_MAX_CASES))
+
     def __hash__(self) -> int:  # base (a dict) is not hashable; the canonical text is
         return hash(dumps(self))
 
@@ -446,7 +458,7 @@ class Study:
             except ParameterError as exc:
                 where = ", ".join(f"{k}={_fmt(v)}" for k, v in point.items())
                 raise StudyError(f"case {i} ({where}): {exc.name}: {_tail(exc)}") from None
-        if start == 0 and stop == self.n_cases:
+        if start == 0 and stop == self.n_cases and self.n_cases <= CACHE_MAX_CASES:
             object.__setattr__(self, "_cases", out)
         return out
 
