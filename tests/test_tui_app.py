@@ -28,7 +28,7 @@ from textual.widgets import Checkbox, DataTable, DirectoryTree, Input, Select, S
 from textual.worker import WorkerCancelled  # noqa: E402
 
 from moored_body import archive, natural_frequencies, rao, scheme_a  # noqa: E402
-from moored_body.units import FT, LBF  # noqa: E402
+from moored_body.units import FT, KNOT, LBF  # noqa: E402
 
 SIZE = (160, 50)
 
@@ -176,6 +176,28 @@ def test_preset_overlays_the_family():
         t600 = np.abs(r.tension[:, j]).reshape(3, 3)[:, 1] / (LBF / FT)
         assert t600[2] == pytest.approx(17.0, rel=0.10)
         assert t600[0] < t600[1] < t600[2]
+    drive(body)
+
+
+def test_current_tab_shows_the_librarys_stability_summary():
+    stability = pytest.importorskip("moored_body.stability")
+
+    async def body(app, pilot):
+        app.action_show_tab("tab-current")
+        await settle(pilot)
+        t = app.query_one("#cur-table", DataTable)
+        rows = {str(t.get_row_at(i)[0]): str(t.get_row_at(i)[1]) for i in range(t.row_count)}
+        crit = stability.summary(scheme_a())["vertical critical speed, quartic (m/s)"]
+        shown = rows["vertical critical speed, quartic"]
+        assert shown == f"{crit / KNOT:.3g} knot"
+        # the report's conclusion 1: stable at zero pitch below about 2.4 knots
+        assert float(shown.split()[0]) == pytest.approx(2.4, abs=0.1)
+        assert "Table 5 m_w" in rows
+        await pilot.press("f2")
+        await settle(pilot)
+        t = app.query_one("#cur-table", DataTable)
+        rows = {str(t.get_row_at(i)[0]): str(t.get_row_at(i)[1]) for i in range(t.row_count)}
+        assert rows["vertical critical speed, quartic"] == f"{crit:.3g} m/s"
     drive(body)
 
 

@@ -1,10 +1,9 @@
-"""Current tab: steady-current and stability summary from ``moored_body.current`` and
-``moored_body.stability`` (issue 3), whichever parts of them exist.
+"""Current tab: steady-current attitude, cable and stability summary (issue 3's
+``moored_body.current`` and ``moored_body.stability``; no physics here).
 
-The library's coefficient tables (Table 4 static coefficients, Table 5 stability
-derivatives) are listed; speed-dependent results are shown when the library provides a
-summary function (``current.summary(case, speeds)`` / ``stability.summary(case)`` returning
-mappings of labelled values).  No physics here.
+Shows the stable pitch and heading, the cable deflection and tension against current speed
+(Figures 34-36), the critical speeds (Eq. 16, C12-C13) and the coefficient tables
+(Table 4, Table 5), converted to the display units.
 """
 
 from __future__ import annotations
@@ -13,66 +12,61 @@ import dataclasses
 import math
 
 import numpy as np
+from rich.text import Text
 from textual import work
 from textual.app import ComposeResult
-from textual.containers import Vertical
+from textual.containers import Horizontal, Vertical
 from textual.widgets import DataTable, Static
 
 from moored_body.body import Case, scheme_a
 from moored_body.errors import MooredBodyError
-from moored_body.units import SPEED
+from moored_body.frequency_domain import ANGLE_LIMIT
+from moored_body.units import ANGLE, FORCE, SPEED
 
 from .jobs import optional_module
 from .messages import JobFinished
+from .plots import LinePlot
 
-#: current speeds of the summary, 0 to 3 knots (m/s)
-SPEEDS = tuple(float(v) * SPEED.factor for v in np.arange(0.0, 3.01, 0.5))
-
-
-def _rows_of(obj) -> list[tuple[str, str]]:
-    """(name, value) rows of a dataclass or mapping (numbers formatted)."""
-    if dataclasses.is_dataclass(obj):
-        items = [(f.name, getattr(obj, f.name)) for f in dataclasses.fields(obj)]
-    elif isinstance(obj, dict):
-        items = list(obj.items())
-    else:
-        return [("value", str(obj))]
-    out = []
-    for k, v in items:
-        if isinstance(v, (int, float, np.floating)) and not isinstance(v, bool):
-            out.append((str(k), f"{float(v):.6g}" if math.isfinite(float(v)) else str(v)))
-        elif isinstance(v, np.ndarray) and v.size <= 8:
-            out.append((str(k), ", ".join(f"{x:.4g}" for x in np.ravel(v))))
-        else:
-            out.append((str(k), str(v)[:60]))
-    return out
+#: current speeds of the attitude curves, 0 to 3 knots (m/s)
+SPEEDS = np.linspace(0.0, 3.0, 31) * SPEED.factor
 
 
-def current_summary(case: Case) -> list[tuple[str, str, str]]:
-    """(section, quantity, value) rows of whatever the current/stability modules provide."""
-    rows: list[tuple[str, str, str]] = []
+class CurrentPlot(LinePlot):
+    """Stable pitch, stable heading and cable deflection against current speed."""
+
+
+@dataclasses.dataclass(frozen=True)
+class CurrentSummary:
+    """What the current tab shows (SI), or ``missing`` naming the absent library modules."""
+
+    attitude: object | None = None
+    stability: dict | None = None
+    bifurcation_speed: float | None = None
+    tables: tuple = ()
+    missing: tuple[str, ...] = ()
+    error: str = ""
+
+
+def current_summary(case: Case) -> CurrentSummary:
+    """Call the library's steady-current and stability functions for ``case`` (worker thread)."""
     cur = optional_module("moored_body.current")
     stab = optional_module("moored_body.stability")
-    for mod, label in ((cur, "current"), (stab, "stability")):
-        if mod is None:
-            rows.append((label, "(module not available yet)", ""))
-            continue
-        fn = getattr(mod, "summary", None)
-        if callable(fn):
-            try:
-                res = fn(case, SPEEDS) if mod is cur else fn(case)
-            except TypeError:
-                res = fn(case)
-            except MooredBodyError as exc:
-                rows.append((label, "error", str(exc)))
-                continue
-            rows += [(label, k, v) for k, v in _rows_of(res)]
-    if cur is not None:
-        for name in ("TABLE_4", "TABLE_5"):
-            tab = getattr(cur, name, None)
-            if tab is not None:
-                rows += [(name.replace("_", " ").title(), k, v) for k, v in _rows_of(tab)]
-    return rows
+    missing = tuple(n for n, m in (("moored_body.current", cur), ("moored_body.stability", stab)) if m is None)
+    tables = tuple((name.replace("_", " ").title(), getattr(cur, name)) for name in ("TABLE_4", "TABLE_5")
+                   if cur is not None and hasattr(cur, name))
+    try:
+        att = stab.steady_attitude(case, SPEEDS) if stab is not None and hasattr(stab, "steady_attitude") else None
+        summ = stab.summary(case) if stab is not None and hasattr(stab, "summary") else None
+        bif = float(cur.bifurcation_speed(case)) if cur is not None and hasattr(cur, "bifurcation_speed") else None
+    except MooredBodyError as exc:
+        return CurrentSummary(tables=tables, missing=missing, error=str(exc))
+    return CurrentSummary(att, summ, bif, tables, missing)
+
+
+def _speed_text(v, system: str) -> str:
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return "none (stable at every speed)" if v is None else str(v)
+    return f"{SPEED.from_si(float(v), system):.3g} {SPEED.unit(system)}"
 
 
 class CurrentView(Vertical):
@@ -82,15 +76,18 @@ class CurrentView(Vertical):
         super().__init__(**kw)
         self.case: Case = scheme_a()
         self.system = "us"
+        self.data: CurrentSummary | None = None
 
     def compose(self) -> ComposeResult:
-        yield Static("Steady current and stability (Eqs. 14-17, Tables 4-5, Figures 34-36)", classes="tab-note",
-                     markup=False)
-        yield DataTable(id="cur-table", zebra_stripes=True)
-        yield Static("", id="cur-note", classes="tab-note", markup=False)
+        yield Static("Steady current: stable attitude and cable (Figures 34-36), dynamic stability (Eq. 16, "
+                     "App. C), Tables 4-5", classes="tab-note", markup=False)
+        with Horizontal(id="cur-body"):
+            yield DataTable(id="cur-table", zebra_stripes=True)
+            yield CurrentPlot(id="cur-plot")
+        yield Static("", id="cur-note", classes="warnings", markup=False)
 
     def on_mount(self) -> None:
-        self.query_one(DataTable).add_columns("section", "quantity", "value")
+        self.query_one(DataTable).add_columns("quantity", "value")
 
     def set_case(self, case: Case, system: str) -> None:
         self.case, self.system = case, system
@@ -98,6 +95,7 @@ class CurrentView(Vertical):
 
     def set_units(self, system: str) -> None:
         self.system = system
+        self.redraw()
 
     @work(thread=True, exclusive=True, group="current")
     def _compute(self, case: Case) -> None:
@@ -107,10 +105,54 @@ class CurrentView(Vertical):
         if event.job != "current":
             return
         event.stop()
+        self.data = event.result
+        self.redraw()
+
+    def redraw(self) -> None:
+        d, s = self.data, self.system
+        if d is None:
+            return
         t = self.query_one(DataTable)
         t.clear()
-        for row in event.result:
-            t.add_row(*row)
-        self.query_one("#cur-note", Static).update(
-            "Report: stable at zero pitch below 2.4 knots; heading +-23 deg relative to the current is "
-            "stable for all speeds (conclusions 1-2).")
+        note = self.query_one("#cur-note", Static)
+        plot = self.query_one(CurrentPlot)
+        rows: list[tuple[str, str]] = []
+        for m in d.missing:
+            rows.append((m, "not available yet"))
+        if d.error:
+            rows.append(("error", d.error))
+        if d.stability:
+            for k, v in d.stability.items():
+                if "(m/s)" in k:
+                    rows.append((k.replace(" (m/s)", ""), _speed_text(v, s)))
+                elif "(deg)" in k and s == "si" and isinstance(v, str) and v:
+                    rows.append((k.replace("(deg)", "(rad)"),
+                                 ", ".join(f"{math.radians(float(x)):.4g}" for x in v.split(","))))
+                else:
+                    rows.append((k, str(v)))
+        if d.bifurcation_speed is not None:
+            rows.append(("pitch bifurcation speed (Eqs. 14-15)", _speed_text(d.bifurcation_speed, s)))
+        for title, tab in d.tables:
+            for f in dataclasses.fields(tab):
+                rows.append((f"{title} {f.name}", f"{getattr(tab, f.name):.6g}"))
+        for k, v in rows:
+            t.add_row(Text(k), Text(v))
+        att = d.attitude
+        if att is None:
+            plot.message("steady attitude: moored_body.stability not available")
+            note.update("")
+            return
+        x = SPEED.from_si(np.asarray(att.speed), s)
+        ys = [ANGLE.from_si(np.asarray(v), s) for v in (att.cable_deflection, att.equilibrium_heading,
+                                                       att.equilibrium_pitch)]
+        plot.draw(x, ys, ["cable deflection", "stable heading", "stable pitch"],
+                  title="steady current: attitude and cable", xlabel=f"current speed [{SPEED.unit(s)}]",
+                  ylabel=f"[{ANGLE.unit(s)}]")
+        big = np.flatnonzero(np.asarray(att.cable_deflection) > ANGLE_LIMIT)
+        lines = []
+        if big.size:
+            lines.append(f"! cable deflection above 30 deg (large angles) from {_speed_text(att.speed[big[0]], s)}")
+        ten = np.asarray(att.static_tension)
+        lines.append(f"cable tension {FORCE.from_si(float(ten[0]), s):.4g} at rest, "
+                     f"{FORCE.from_si(float(ten[-1]), s):.4g} {FORCE.unit(s)} at {_speed_text(att.speed[-1], s)}")
+        note.update("\n".join(lines))
