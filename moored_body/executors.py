@@ -354,7 +354,7 @@ def estimate(study: Study, *, sample: int = 32) -> float:
             compute_unit(sub, a.kind, 0, 1)
             total += (time.perf_counter() - t0) * a.duration / short * n
             continue
-        m = 1 if a.kind == "spectrum" else min(sample, study.batch_size, n)
+        m = 1 if a.kind in ("spectrum", "current") else min(sample, study.batch_size, n)
         n = 1 if a.kind == "spectrum" else n
         t0 = time.perf_counter()
         compute_unit(study, a.kind, 0, m)

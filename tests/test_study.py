@@ -45,6 +45,12 @@ def test_example_file_loads_in_us_units_and_converts_to_si():
     assert c.mooring.cable_length == pytest.approx(50 * FT) and c.heading == pytest.approx(math.pi)
 
 
+@pytest.mark.parametrize("path", sorted(EXAMPLES.glob("*.toml")), ids=lambda p: p.name)
+def test_every_example_file_is_valid_and_round_trips(path):
+    st_ = S.load(path)
+    assert S.loads(S.dumps(st_)) == st_ and st_.n_cases >= 1
+
+
 def test_toml_round_trip_is_exact():
     st_ = small_study(title="round trip", mode="grid")
     back = S.loads(S.dumps(st_))

@@ -69,6 +69,8 @@ def _workers(args) -> int:
 def _fmt_s(s: float) -> str:
     if not math.isfinite(s):
         return "unknown"
+    if s < 0.1:
+        return "under 0.1 s"
     return f"{s:.1f} s" if s < 120 else f"{s / 60:.1f} min"
 
 
@@ -92,7 +94,8 @@ def _study_run(args) -> int:
     if args.dry_run:
         return 0
     bar = ProgressBar(enabled=not args.quiet)
-    results = run_to_archive(studies, args.output, title=args.title or studies[0].title, definition=text,
+    title = args.title or ("" if os.path.exists(args.output) else studies[0].title)  # "": keep the archive's
+    results = run_to_archive(studies, args.output, title=title, definition=text,
                              workers=workers, scheduler=args.scheduler, progress=bar, resume=not args.no_resume,
                              compression=args.compression)
     for r in results:
