@@ -268,13 +268,16 @@ def test_save_reopen_compare_export(tmp_path):
         await pilot.press("f6")
         await wait_until(pilot, lambda: view.result is not None)
         assert view.save()
+        await settle(pilot)
         app.query_one("#st-name", Input).value = "b"
         app.query_one("#st-values-0", Input).value = "10, 20, 40"
         view.result = None
         await pilot.press("f6")
         await wait_until(pilot, lambda: view.result is not None)
         assert view.save()
+        await settle(pilot)
         assert [s.name for s in archive.list_studies(path)] == ["a", "b"]
+        assert any("Saved study 'b'" in n.message for n in app._notifications)
 
         av = app.query_one(ArchiveView)
         av.open_path(path)
@@ -295,9 +298,11 @@ def test_save_reopen_compare_export(tmp_path):
         assert "a vs b" in text and "differences" in text and "cable_length" in text  # 50 ft vs 40 ft
         # export the loaded study: HDF5 (a valid archive) and CSV
         assert av.export(str(tmp_path / "export.h5"))
+        await settle(pilot)
         assert [s.name for s in archive.validate(tmp_path / "export.h5")] == ["a"]
         assert archive.compare(tmp_path / "export.h5", path, study="a") == []
         assert av.export(str(tmp_path / "export.csv"))
+        await settle(pilot)
         head = (tmp_path / "export.csv").read_text().splitlines()[0]
         assert head == "analysis,variable,units,dims,index,value"
     drive(body)
@@ -311,6 +316,7 @@ def test_file_picker_opens_archive(tmp_path):
         await pilot.press("f6")
         await wait_until(pilot, lambda: view.result is not None)
         assert view.save(str(path))
+        await settle(pilot)
         await pilot.press("ctrl+o")
         await settle(pilot)
         assert isinstance(app.screen, FilePicker)
@@ -392,3 +398,29 @@ def test_si_start_option():
         assert app.query_one(CasePanel).texts()["depth"] == "36.576"
         assert "m]" in app.query_one("#td-l-amplitude").render().plain
     drive(body, system="si")
+
+
+def test_save_to_bad_path_is_a_notification(tmp_path):
+    async def body(app, pilot):
+        view = app.query_one(StudyView)
+        assert not view.save()  # nothing to save yet
+        await pilot.press("f6")
+        await wait_until(pilot, lambda: view.result is not None)
+        assert view.save(str(tmp_path / "no" / "such" / "dir" / "x.h5"))
+        await settle(pilot)
+        assert any(n.severity == "error" and "archive" in n.message for n in app._notifications)
+        assert not (tmp_path / "no").exists()
+    drive(body)
+
+
+def test_cancel_a_time_domain_run():
+    async def body(app, pilot):
+        view = app.query_one(TimeView)
+        app.query_one("#td-duration", Input).value = "20000"
+        app.query_one("#td-dt", Input).value = "0.5"
+        await pilot.press("f7")
+        await wait_until(pilot, lambda: app.query_one("#td-progress").progress > 0)
+        await pilot.press("escape")
+        await wait_until(pilot, lambda: "cancelled" in str(app.query_one("#td-summary", Static).render()))
+        assert view.series is None and not app.query_one("#td-run").disabled
+    drive(body)

@@ -130,6 +130,7 @@ class ArchiveView(Vertical):
             self._compare(self.path, *self.marked)
 
     def export(self, target: str | None = None) -> bool:
+        """Start exporting the loaded study (thread worker) as HDF5 or, for ``.csv``, a long table."""
         if self.loaded is None:
             self.app.notify("Load a study first.", severity="warning")
             return False
@@ -137,18 +138,22 @@ class ArchiveView(Vertical):
         if not target:
             self.app.notify("Export: allowed a file path (.h5 or .csv). Got: empty", severity="error")
             return False
+        self._export(target, self.loaded)
+        return True
+
+    @work(thread=True, group="archive-export")
+    def _export(self, target: str, loaded) -> None:
         from moored_body import archive
 
         try:
             if target.endswith(".csv"):
-                archive.atomic_write(target, lambda tmp: _write_csv(tmp, self.loaded))
+                archive.atomic_write(target, lambda tmp: _write_csv(tmp, loaded))
             else:
-                archive.write(target, [self.loaded], history=f"TUI exported {self.loaded.name}")
+                archive.write(target, [loaded], history=f"TUI exported {loaded.name}")
         except (MooredBodyError, OSError, ValueError) as exc:
-            self.app.notify(f"export {target}: {exc}", title="Export failed", severity="error")
-            return False
-        self.app.notify(f"Exported {self.loaded.name!r} to {Path(target).name}.")
-        return True
+            self.post_message(JobFinished("archive-export", error=f"export {target}: {exc}"))
+            return
+        self.post_message(JobFinished("archive-export", result=(loaded.name, target)))
 
     # -- results ------------------------------------------------------------------------------
     @on(JobFinished)
@@ -178,6 +183,10 @@ class ArchiveView(Vertical):
             self.query_one("#ar-export", Button).disabled = False
             self._show_loaded()
             status.update(f"loaded {self.loaded.name!r}: " + ", ".join(self.loaded.analyses))
+        elif event.job == "archive-export":
+            name, target = event.result
+            status.update(f"exported {name!r} to {target}")
+            self.app.notify(f"Exported {name!r} to {Path(target).name}.")
         elif event.job == "archive-compare":
             a, b, diffs = event.result
             if not diffs:

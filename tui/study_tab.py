@@ -47,6 +47,7 @@ class StudyView(Vertical):
         self.params = _parameters()
         self.result = None
         self._worker: Worker | None = None
+        self.saving: Worker | None = None
         self._t0 = 0.0
 
     def compose(self) -> ComposeResult:
@@ -252,19 +253,38 @@ class StudyView(Vertical):
             self.show_result(self.result)
 
     def save(self, path: str | None = None) -> bool:
+        """Start writing the last result to the archive (thread worker); False if there is none."""
         if self.result is None:
             self.app.notify("No study result to save yet: run one first (F6).", severity="warning")
             return False
         path = path or self.query_one("#st-archive", Input).value.strip()
+        if not path:
+            self.app.notify("archive: allowed a file path. Got: empty", severity="error")
+            return False
+        self.saving = self._save(path, self.result)
+        return True
+
+    @work(thread=True, group="study-save")
+    def _save(self, path: str, result) -> None:
         from moored_body import archive
 
         try:
-            archive.write(path, [self.result], history=f"TUI saved study {self.result.name}")
+            archive.write(path, [result], history=f"TUI saved study {result.name}")  # atomic
         except (MooredBodyError, OSError) as exc:
-            self.app.notify(f"archive {path}: {exc}", title="Save failed", severity="error")
-            return False
-        self.app.notify(f"Saved study {self.result.name!r} to {Path(path).name}.")
-        return True
+            self.post_message(JobFinished("study-save", error=f"archive {path}: {exc}"))
+            return
+        self.post_message(JobFinished("study-save", result=(result.name, path)))
+
+    @on(JobFinished)
+    def _saved(self, event: JobFinished) -> None:
+        if event.job != "study-save":
+            return
+        event.stop()
+        if event.error:
+            self.app.notify(event.error, title="Save failed", severity="error")
+        else:
+            name, path = event.result
+            self.app.notify(f"Saved study {name!r} to {Path(path).name}.")
 
     @on(Button.Pressed, "#st-run")
     def _run_pressed(self) -> None:
