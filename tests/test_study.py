@@ -227,6 +227,15 @@ def test_time_domain_study_runs_and_round_trips(tmp_path):
     assert arc.compare(arc.load(tmp_path / "td.h5", "td"), res) == []
 
 
+def test_time_domain_runs_identical_in_process_and_in_workers():
+    """Workers run with single-threaded BLAS, this process maybe not: results must not differ."""
+    pytest.importorskip("moored_body.time_domain")
+    s = S.Study(name="tdw", axes=(S.SweepAxis(name="heading", values=(120 * DEG, 180 * DEG)),),
+                analyses=(S.TimeDomainAnalysis(duration=60.0, dt=0.05, record_every=20,
+                                               waves={"kind": "irregular", "hs": 10 * FT, "n_components": 50}),))
+    assert arc.compare(ex.run(s), ex.run(s, workers=2)) == []
+
+
 def test_studies_are_hashable_and_equal_studies_hash_equal():
     a, b = small_study(), small_study()
     assert a == b and hash(a) == hash(b) and len({a, b, a.replace(name="c")}) == 2
