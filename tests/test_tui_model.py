@@ -133,11 +133,11 @@ def test_cda_list():
 
 def test_sweep_values_and_case_count():
     assert parse_values("10, 20, 50", lambda v: v * FT) == pytest.approx((10 * FT, 20 * FT, 50 * FT))
-    assert parse_values("10:50:5", float) == pytest.approx((10, 20, 30, 40, 50))
-    assert parse_values("1:100:3:log", float) == pytest.approx((1, 10, 100))
+    assert parse_values("10:50:5", lambda v: v) == pytest.approx((10, 20, 30, 40, 50))
+    assert parse_values("1:100:3:log", lambda v: v) == pytest.approx((1, 10, 100))
     for bad in ("", "a", "1:2", "1:2:x", "0:10:3:log", "1:2:0"):
         with pytest.raises(ValueError, match="allowed"):
-            parse_values(bad, float)
+            parse_values(bad, lambda v: v)
     assert case_count([100, 100]) == 10_000
     assert case_count([]) == 1
     assert case_count([3, 3], "zip") == 3

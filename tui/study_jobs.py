@@ -17,8 +17,10 @@ class StudyCancelled(Exception):
     """The user cancelled the study; nothing partial is returned."""
 
 
-def parse_values(text: str, to_si: Callable[[float], float]) -> tuple[float, ...]:
+def parse_values(text: str, to_si: Callable) -> tuple[float, ...]:
     """Sweep values from ``"a, b, c"`` or ``"start:stop:num[:log]"`` (display units) to SI.
+
+    ``to_si`` converts a float or a numpy array from the display unit to SI.
 
     Raises ValueError with a message naming what is allowed.
     """
@@ -41,7 +43,7 @@ def parse_values(text: str, to_si: Callable[[float], float]) -> tuple[float, ...
             vals = np.geomspace(a, b, n)
         else:
             vals = np.linspace(a, b, n)
-        return tuple(float(to_si(float(v))) for v in vals)
+        return tuple(np.asarray(to_si(vals), dtype=float).tolist())  # vectorised: a 10^6 range stays cheap
     out = []
     for p in t.replace(";", ",").split(","):
         if not p.strip():
