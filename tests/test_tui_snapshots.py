@@ -87,6 +87,22 @@ def test_snapshot_study_tab(snap_compare):
     assert snap_compare(_app(), terminal_size=SIZE, run_before=before)
 
 
+def test_snapshot_current(snap_compare):
+    async def before(pilot):
+        await _settle(pilot)
+        pilot.app.action_show_tab("tab-current")
+        await _settle(pilot)
+    assert snap_compare(_app(), terminal_size=SIZE, run_before=before)
+
+
+def test_snapshot_time_tab_before_run(snap_compare):
+    async def before(pilot):
+        await _settle(pilot)
+        pilot.app.action_show_tab("tab-time")
+        await pilot.pause()
+    assert snap_compare(_app(), terminal_size=SIZE, run_before=before)
+
+
 def test_snapshot_help(snap_compare):
     async def before(pilot):
         await _settle(pilot)
