@@ -629,7 +629,15 @@ class Simulator:
 
     # -- outputs and state ----------------------------------------------------------
     def outputs(self) -> dict[str, float]:
-        """Motions (m, rad), velocities (m/s, rad/s), tension (N), angles (rad), flags, SI."""
+        """Motions (m, rad), velocities (m/s, rad/s), tension (N), angles (rad), flags, SI.
+
+        ``slack`` is 1 while the tension is <= 0 (taut model: Eq. 9 violated; elastic: the
+        cable is slack), ``slack_count`` counts its onsets, ``snap_count`` the re-tautenings
+        that end them (the snatch load of the report's "Cable tension"), ``overload_count``
+        the times the tension reached ``Mooring.snap_tension``; ``tension_limit`` is Eq. (11),
+        ``|T - T_s| >= min(T_s, T_snap - T_s)``, ``angle_limit`` pitch, yaw or cable angle
+        above 30 deg; all counted at every internal sub-step.
+        """
         q, v = self._y[:5], self._y[5:]
         eta = float(self._z.real.sum()) * _ramp(self.t, self._ramp_t)
         if self._elastic:
