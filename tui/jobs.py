@@ -19,6 +19,7 @@ import numpy as np
 from moored_body.body import Case
 from moored_body.frequency_domain import MODES, RAO, NaturalFrequencies, natural_frequencies, rao
 from moored_body.units import FT
+from moored_body.waves import wavelength_from_omega
 
 log = logging.getLogger(__name__)
 
@@ -65,6 +66,8 @@ class Results:
     seaway: object | None = None
     seaway_labels: tuple[str, ...] = ()
     warnings: tuple[str, ...] = ()
+    #: wavelength (m) of the pitch resonance per member, Eq. (3) at its depth
+    pitch_wavelength: tuple[float, ...] = ()
     notes: dict = field(default_factory=dict)
 
 
@@ -116,6 +119,8 @@ def compute_results(members: Sequence[tuple[str, Case]], cda: Sequence[float], *
     r_l = rao(cases, wavelength=lam, cda=cdas)
     r_w = rao(cases, omega=om, cda=cdas)
     nat = natural_frequencies([c for _, c in members])
+    lam_p = tuple(float(wavelength_from_omega(float(w), c.mooring.depth)) if w > 0 else math.inf
+                  for w, (_, c) in zip(nat.pitch, members))
     warns = warnings_for(r_l, labels, r_l.wavelength, "ft", lambda x: x / FT)
     sw, sw_labels = None, ()
     seaway = optional_module("moored_body.seaway") if with_seaway else None
@@ -132,7 +137,7 @@ def compute_results(members: Sequence[tuple[str, Case]], cda: Sequence[float], *
                           f"{hs[hit].min() / FT:.3g} ft"
                     warns.append(out.replace("|T_03|", "T_1/3"))
     return Results(members=tuple(members), cda=tuple(cda), labels=tuple(labels), rao_lambda=r_l, rao_omega=r_w,
-                   natural=nat, seaway=sw, seaway_labels=sw_labels, warnings=tuple(warns))
+                   natural=nat, seaway=sw, seaway_labels=sw_labels, warnings=tuple(warns), pitch_wavelength=lam_p)
 
 
 def mode_values(r: RAO, mode: str) -> np.ndarray:

@@ -9,7 +9,6 @@ from textual.containers import Vertical
 from textual.widgets import DataTable, Static
 
 from moored_body.units import LENGTH
-from moored_body.waves import wavelength_from_omega
 
 from .jobs import Results
 
@@ -41,9 +40,9 @@ class NaturalView(Vertical):
         t.clear()
         n = results.natural
         u = LENGTH.unit(system)
-        for i, (label, case) in enumerate(results.members):
+        for i, (label, _case) in enumerate(results.members):
             wp = float(n.pitch[i])
-            lam = wavelength_from_omega(wp, case.mooring.depth) if wp > 0 else math.inf
+            lam = results.pitch_wavelength[i]
             cp = ", ".join(_f(float(v)) for v in n.coupled[i, :2])
             cy = ", ".join(_f(float(v)) for v in n.coupled[i, 2:])
             t.add_row(label, _f(wp), _f(float(n.surge[i])), _f(float(n.sway_yaw[i])), cp, cy, _period(wp),
