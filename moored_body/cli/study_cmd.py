@@ -14,6 +14,9 @@ import numpy as np
 from .. import archive as arc
 from .common import CliError, jsonable
 
+#: serial estimate (s) above which ``study run`` without --workers uses one worker process per core
+AUTO_PROCESSES_ABOVE = 3.0
+
 
 # -- progress bar -----------------------------------------------------------------------------
 class ProgressBar:
@@ -82,15 +85,22 @@ def _study_run(args) -> int:
     if args.scheduler is not None and args.workers is not None and args.scheduler != "local":
         raise CliError(f"--workers: allowed only without --scheduler ADDRESS (or with --scheduler local). "
                        f"Got: --workers {args.workers} --scheduler {args.scheduler}")
-    workers = _workers(args)
     studies, text = load_many(args.spec)
     n = sum(s.n_cases for s in studies)
-    est = sum(estimate(s) for s in studies) / max(1, workers if args.scheduler is None else workers)
+    serial = sum(estimate(s) for s in studies)
+    if args.workers is None and args.scheduler is None:
+        # default: local worker processes, one per core, unless starting them costs more than it saves
+        workers = 1 if serial < AUTO_PROCESSES_ABOVE else max(1, min(os.cpu_count() or 1, n))
+    else:
+        workers = _workers(args)
     for s in studies:
         kinds = ", ".join(a.kind for a in s.analyses)
         print(f"study {s.name}: {s.n_cases} cases ({' x '.join(map(str, s.shape))} {s.mode}), {kinds}",
               file=sys.stderr)
-    print(f"{n} cases in {len(studies)} studies; estimated {_fmt_s(est)}", file=sys.stderr)
+    where = (f"dask scheduler {args.scheduler}" if args.scheduler else
+             f"{workers} worker processes" if workers > 1 else "this process")
+    print(f"{n} cases in {len(studies)} studies; estimated {_fmt_s(serial / max(1, workers))} on {where}",
+          file=sys.stderr)
     if args.dry_run:
         return 0
     bar = ProgressBar(enabled=not args.quiet)
@@ -294,7 +304,8 @@ def register(subparsers) -> None:
     r.add_argument("spec", help="study definition, TOML (see docs/archive.md, docs/examples/)")
     r.add_argument("-o", "--output", required=True, help="archive to write (HDF5); other studies in it are kept")
     r.add_argument("--scheduler", help="dask scheduler address (tcp://host:port), or 'local' for a LocalCluster")
-    r.add_argument("--workers", type=int, help="local worker processes (default 1: in this process)")
+    r.add_argument("--workers", type=int, help="local worker processes (1: in this process; default one per core "
+                                               f"when the estimate exceeds {AUTO_PROCESSES_ABOVE:g} s, else 1)")
     r.add_argument("--title", help="archive title (default: the first study's title)")
     r.add_argument("--no-resume", action="store_true", help="discard finished work of an interrupted run")
     r.add_argument("--compression", choices=("auto", "gzip", "lzf", "none"), default="auto",
