@@ -424,3 +424,21 @@ def test_cancel_a_time_domain_run():
         await wait_until(pilot, lambda: "cancelled" in str(app.query_one("#td-summary", Static).render()))
         assert view.series is None and not app.query_one("#td-run").disabled
     drive(body)
+
+
+def test_time_domain_shows_slack_events():
+    """A 15 ft regular wave at 0.6 rad/s slackens the 60 lbf cable (|T_03| A >> T_s, Eq. 11)."""
+    async def body(app, pilot):
+        view = app.query_one(TimeView)
+        for k, v in {"amplitude": "15", "omega": "0.6", "duration": "120", "dt": "0.5"}.items():
+            app.query_one(f"#td-{k}", Input).value = v
+        app.query_one("#td-output", Select).value = "tension"
+        await pilot.press("f7")
+        await wait_until(pilot, lambda: view.series is not None, timeout=120)
+        await settle(pilot)
+        n = int(view.series["slack_count"][-1])
+        assert n > 0
+        summary = str(app.query_one("#td-summary", Static).render())
+        assert f"slack events: {n}" in summary and "slack starts at t =" in summary
+        assert "Eq. 11 tension limit exceeded" in summary
+    drive(body)
