@@ -441,11 +441,13 @@ class Simulator:
         return ef, p1f, p2f, wf
 
     def _mats(self, regime: int, h: float):
-        """Cached ``E, P1 M^-1, (P2/h) M^-1, W`` and the phasor rotation for a sub-step ``h`` (s)."""
+        """Cached ``E, P1 M^-1, (P2/h) M^-1, W``, the phasor rotation and ``[E, P1 M^-1, Re W, -Im W]``
+        for a sub-step ``h`` (s)."""
         key = (regime, h)
         m = self._mcache.get(key)
         if m is None:
-            m = (*self._embed(*self._integrator(regime).matrices(h)), np.exp(-1j * self._omega_k * h))
+            e, p1, p2, w = self._embed(*self._integrator(regime).matrices(h))
+            m = (e, p1, p2, w, np.exp(-1j * self._omega_k * h), np.hstack([e, p1, w.real, -w.imag]))
             if len(self._mcache) > 16:
                 self._mcache.clear()
             self._mcache[key] = m
@@ -558,12 +560,42 @@ class Simulator:
                                   "the motion diverged (an input or parameter outside the model's range)")
 
     def _substep(self, h: float, t1: float) -> None:
+        if self._elastic:
+            self._substep_elastic(h, t1)
+            return
         t = self.t
         y = self._y
-        regime = 1
-        if self._elastic:
-            regime = 1 if self._cable.stretch(y) > 0.0 else 0
-        e, p1, p2, w, rot = self._mats(regime, h)
+        e, p1, p2, w, rot, big = self._mats(1, h)
+        z0 = self._z
+        tr = self._ramp_t
+        f0 = self._f_end if self._f_valid else self._force(y, z0, _ramp(t, tr), 1)[0]
+        rm = _ramp(t + 0.5 * h, tr)
+        if rm == 1.0:  # E y + P1 M^-1 f0 + Re(W z0) as one product
+            a = big @ np.concatenate((y, f0, z0.real, z0.imag))
+        else:
+            a = e @ y + p1 @ f0 + (w @ z0).real * rm
+        z1 = z0 * rot  # exp(-i omega_k t1) by rotation, kept in the state
+        r1 = _ramp(t1, tr)
+        if self._quadratic or self._inputs[0] != 0.0:
+            f1 = self._force(a, z1, r1, 1)[0]
+            a += p2 @ (f1 - f0)
+            # the next step starts from the force at the predictor a: it differs from the force
+            # at the corrected state by O(h^2), so the scheme stays second order (measured in
+            # bench_time_domain.py) for one force evaluation per sub-step instead of two
+            f_end = f1
+        else:
+            f_end = f0
+        tension = (self._ts + self._t_alpha @ f_end + self._t_beta @ a
+                   + (self._t_alpha_k @ z1).real * r1)  # Eq. (10) generalised
+        self._y, self.t, self._z = a, t1, z1
+        self._f_end, self._f_valid = f_end, 1.0
+        self._events(float(tension))
+
+    def _substep_elastic(self, h: float, t1: float) -> None:
+        t = self.t
+        y = self._y
+        regime = 1 if self._cable.stretch(y) > 0.0 else 0
+        e, p1, p2, w, rot, _ = self._mats(regime, h)
         z0 = self._z
         tr = self._ramp_t
         f0 = self._f_end if self._f_valid else self._force(y, z0, _ramp(t, tr), regime)[0]
@@ -571,20 +603,13 @@ class Simulator:
         if w.shape[1]:
             rm = _ramp(t + 0.5 * h, tr)
             a += (w @ z0).real * rm if rm != 1.0 else (w @ z0).real
-        z1 = z0 * rot  # exp(-i omega_k t1) by rotation, kept in the state
+        z1 = z0 * rot
         r1 = _ramp(t1, tr)
-        dependent = self._quadratic or self._elastic or self._inputs[0] != 0.0
-        if dependent:
-            a += p2 @ (self._force(a, z1, r1, regime)[0] - f0)
-        if self._elastic:
-            s1 = self._cable.stretch(a)
-            if (s1 > 0.0) != (regime == 1):
-                a = self._cross(y, t, h, regime, s1)
-            f_end, tension = self._force(a, z1, r1, 1 if self._cable.stretch(a) > 0.0 else 0)
-        else:
-            f_end = self._force(a, z1, r1, 1)[0] if dependent else f0
-            tension = (self._ts + self._t_alpha @ f_end + self._t_beta @ a
-                       + (self._t_alpha_k @ z1).real * r1)  # Eq. (10) generalised
+        a += p2 @ (self._force(a, z1, r1, regime)[0] - f0)
+        s1 = self._cable.stretch(a)
+        if (s1 > 0.0) != (regime == 1):
+            a = self._cross(y, t, h, regime, s1)
+        f_end, tension = self._force(a, z1, r1, 1 if self._cable.stretch(a) > 0.0 else 0)
         self._y, self.t, self._z = a, t1, z1
         self._f_end, self._f_valid = f_end, 1.0
         self._events(float(tension))
@@ -638,26 +663,26 @@ class Simulator:
         ``|T - T_s| >= min(T_s, T_snap - T_s)``, ``angle_limit`` pitch, yaw or cable angle
         above 30 deg; all counted at every internal sub-step.
         """
-        q, v = self._y[:5], self._y[5:]
-        eta = float(self._z.real.sum()) * _ramp(self.t, self._ramp_t)
+        q = self._y.tolist()
+        v = q[5:]
+        eta = float(self._z.sum().real) * _ramp(self.t, self._ramp_t)
         if self._elastic:
-            angle = self._cable.angle(self._cable.vector(q))
+            angle = self._cable.angle(self._cable.vector(self._y[:5]))
         else:
-            xa = q[0] - self._r0 * math.sin(q[3])
-            angle = math.atan(math.hypot(xa, q[1]) * self._hb_inv)
+            angle = math.atan(math.hypot(q[0] - self._r0 * math.sin(q[3]), q[1]) * self._hb_inv)
         tension = float(self._tension)
         margin = min(self._ts, self._snap - self._ts)  # Eq. (11)
-        out = {
+        c = self._counts
+        return {
             "surge": q[0], "sway": q[1], "heave": q[2], "pitch": q[3], "yaw": q[4],
             "surge_velocity": v[0], "sway_velocity": v[1], "heave_velocity": v[2],
             "pitch_rate": v[3], "yaw_rate": v[4],
-            "tension": tension, "tension_oscillatory": tension - self._ts, "cable_angle": angle,
-            "slack": self._slack, "slack_count": self._counts[0], "snap_count": self._counts[1],
-            "overload_count": self._counts[2], "wave_elevation": eta,
+            "tension": tension, "tension_oscillatory": tension - self._ts, "cable_angle": float(angle),
+            "slack": float(self._slack), "slack_count": float(c[0]), "snap_count": float(c[1]),
+            "overload_count": float(c[2]), "wave_elevation": eta,
             "tension_limit": float(abs(tension - self._ts) >= margin),
             "angle_limit": float(max(abs(q[3]), abs(q[4]), angle) > ANGLE_LIMIT),
         }
-        return {k: float(val) for k, val in out.items()}
 
     def get_state(self) -> np.ndarray:
         """A 1-D float64 copy of all internal state (restorable with :meth:`set_state`).
