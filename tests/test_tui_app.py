@@ -176,6 +176,11 @@ def test_preset_overlays_the_family():
         t600 = np.abs(r.tension[:, j]).reshape(3, 3)[:, 1] / (LBF / FT)
         assert t600[2] == pytest.approx(17.0, rel=0.10)
         assert t600[0] < t600[1] < t600[2]
+        # Eq. (11) limit shown per member: T_s / max |T_03| over the band and damping factors
+        a400 = 60 * LBF / np.nanmax(np.abs(r.tension[6:9]))
+        assert res.limits[2].startswith("h=400 ft: Eq. 11 holds for wave amplitudes below "
+                                        f"{a400 / FT:.3g} ft")
+        assert "Eq. 11 holds" in str(app.query_one("#rao-warnings", Static).render())
     drive(body)
 
 

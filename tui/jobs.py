@@ -32,6 +32,9 @@ N_POINTS = 241
 HS_RANGE = (1.0 * FT, 35.0 * FT)
 N_HS = 35
 
+#: short names of the flags for the seaway lines
+FLAG_SHORT = {"tension_limit": "T_1/3 above the Eq. 11 limit", "angle_limit": "angles above 30 deg",
+              "excursion_limit": "excursion above half the cable length"}
 FLAG_TEXT = {
     "tension_limit": "tension limit (Eq. 11): |T_03| >= min(T_s, T_snap - T_s)",
     "angle_limit": "large angles: pitch, yaw or cable angle above 30 deg",
@@ -66,6 +69,8 @@ class Results:
     seaway: object | None = None
     seaway_labels: tuple[str, ...] = ()
     warnings: tuple[str, ...] = ()
+    #: validity limits of the linear theory that hold on the plotted band (Eq. 11 amplitudes)
+    limits: tuple[str, ...] = ()
     #: wavelength (m) of the pitch resonance per member, Eq. (3) at its depth
     pitch_wavelength: tuple[float, ...] = ()
     notes: dict = field(default_factory=dict)
@@ -104,6 +109,22 @@ def warnings_for(r: RAO, labels: Sequence[str], axis_values: np.ndarray, axis_un
     return out
 
 
+def tension_limit_notes(r: RAO, members: Sequence[str], n_cda: int) -> list[str]:
+    """Largest wave amplitude that keeps Eq. (11) on the plotted band, per family member
+    (the library's :attr:`RAO.tension_limit_amplitude`, the smallest over the member's
+    damping factors), with the wavelength where it binds."""
+    out = []
+    amax = np.where(r.converged, r.tension_limit_amplitude, np.inf)
+    for m, lab in enumerate(members):
+        a = amax[m * n_cda:(m + 1) * n_cda]
+        if not np.isfinite(a).any():
+            continue
+        i, j = np.unravel_index(int(np.argmin(a)), a.shape)
+        out.append(f"{lab}: Eq. 11 holds for wave amplitudes below {a[i, j] / FT:.3g} ft "
+                   f"(binding at wavelength {r.wavelength[m * n_cda + i, j] / FT:.4g} ft)")
+    return out
+
+
 def compute_results(members: Sequence[tuple[str, Case]], cda: Sequence[float], *,
                     with_seaway: bool = True) -> Results:
     """RAOs on both axes, natural frequencies and the seaway envelope of a case family.
@@ -122,6 +143,7 @@ def compute_results(members: Sequence[tuple[str, Case]], cda: Sequence[float], *
     lam_p = tuple(float(wavelength_from_omega(float(w), c.mooring.depth)) if w > 0 else math.inf
                   for w, (_, c) in zip(nat.pitch, members))
     warns = warnings_for(r_l, labels, r_l.wavelength, "ft", lambda x: x / FT)
+    limits = tuple(tension_limit_notes(r_l, [lab for lab, _ in members], len(cda)))
     sw, sw_labels = None, ()
     seaway = optional_module("moored_body.seaway") if with_seaway else None
     if seaway is not None:
@@ -133,11 +155,10 @@ def compute_results(members: Sequence[tuple[str, Case]], cda: Sequence[float], *
             for key, raised in sw.flags.items():
                 hit = raised[i].any(axis=0)
                 if hit.any():
-                    out = f"{lab}: seaway {FLAG_TEXT.get(key, key)} (significant) for h_1/3 >= " \
-                          f"{hs[hit].min() / FT:.3g} ft"
-                    warns.append(out.replace("|T_03|", "T_1/3"))
+                    warns.append(f"{lab}: seaway, {FLAG_SHORT.get(key, key)} from h_1/3 = {hs[hit].min() / FT:.3g} ft")
     return Results(members=tuple(members), cda=tuple(cda), labels=tuple(labels), rao_lambda=r_l, rao_omega=r_w,
-                   natural=nat, seaway=sw, seaway_labels=sw_labels, warnings=tuple(warns), pitch_wavelength=lam_p)
+                   natural=nat, seaway=sw, seaway_labels=sw_labels, warnings=tuple(warns), limits=limits,
+                   pitch_wavelength=lam_p)
 
 
 def mode_values(r: RAO, mode: str) -> np.ndarray:

@@ -59,11 +59,13 @@ class RaoView(Vertical):
         self.query_one(RaoPlot).draw(x, ys, r.labels, title=f"{self.mode} per unit wave amplitude",
                                      xlabel=xlabel, ylabel=f"|{self.mode}|/A [{unit_label(q, s, self.mode)}]")
         warn = self.query_one("#rao-warnings", Static)
+        lines = [f"  {x}" for x in r.limits]
         if r.warnings:
-            warn.update("Validity warnings:\n" + "\n".join(f"  ! {w}" for w in r.warnings))
+            warn.update("\n".join(["Validity:", *lines, *(f"  ! {w}" for w in r.warnings)]))
             warn.add_class("-active")
         else:
-            warn.update("Linear theory valid at these damping factors (A = C_D A / C_D): no flag raised.")
+            warn.update("\n".join(["Linear theory valid at these damping factors (A = C_D A / C_D): no flag "
+                                   "raised.", *lines]))
             warn.remove_class("-active")
 
     def set_mode(self, mode: str) -> None:
