@@ -48,7 +48,7 @@ its geometric coupling (axial stiffness times the cable slope) is explicit, so i
 is held to ``omega_c h <= 0.25`` (``omega_c`` the heave frequency on the cable).  Measured
 (``tests/benchmarks/bench_time_domain.py``, error / motion range over 200 s of a 10 ft sea):
 taut 5e-6 at h = 0.05 s (second order), elastic 6e-4 (EA = 3e6 N) and 8e-4 (1e8 N); a
-default step costs ~25-40 us (over 1000 x real time for a 200-component sea at 0.05 s).
+default step costs ~18 us (about 2800 x real time for a 200-component sea at 0.05 s).
 """
 
 from __future__ import annotations
