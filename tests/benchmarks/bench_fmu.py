@@ -24,9 +24,9 @@ from pathlib import Path
 
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
+from moored_body.fmu import build_fmu
 
 from moored_body import scheme_a
-from moored_body.fmu import build_fmu
 from moored_body.time_domain import Simulator, TimeDomainSettings, WaveField
 
 N_IN, N_OUT = 7, 14
