@@ -16,6 +16,7 @@ Run: ``python tests/benchmarks/bench_fmu.py [--hours 3]``.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import tempfile
 import textwrap
@@ -118,8 +119,9 @@ def main() -> None:
             ("do-nothing FMU (fmpy)", run_fmu(null, n, args.dt)),
             ("library, no FMI", run_library(n, args.dt)),
         ]
+    load = ", ".join(f"{x:.2f}" for x in os.getloadavg())
     print(f"{args.hours:g} h irregular sea (200 components), dt = {args.dt:g} s: {n} steps, "
-          f"all Real outputs read every step")
+          f"all Real outputs read every step; {os.cpu_count()} cores, load average {load}")
     print(f"{'run':24s} {'wall [s]':>9s} {'us/step':>9s} {'x real time':>12s}")
     for name, wall in rows:
         print(f"{name:24s} {wall:9.2f} {wall / n * 1e6:9.1f} {sim_time / wall:12.0f}")
