@@ -62,14 +62,15 @@ import numpy as np
 
 from .body import Case
 from .cable import ElasticCable
+from .equivalent_damping import linear_damping, stochastic_damping
 from .errors import MooredBodyError, ParameterError, check_range
-from .frequency_domain import ANGLE_LIMIT, CDA_A, rao
-from .hydrodynamics import EQ_LIN, coefficients, excitation
+from .frequency_domain import ANGLE_LIMIT, CDA_A
+from .hydrodynamics import coefficients, excitation
 from .integrator import ExponentialIntegrator
 from .loads import CurrentLoads, StripDrag
-from .seaway import GAUSS_LIN, significant
-from .units import FT, RHO_SEA, G
-from .waves import depth_factors, pm_spectrum, wavenumber
+from .sea_state import WaveField
+from .units import G
+from .waves import depth_factors, wavenumber
 
 log = logging.getLogger(__name__)
 
@@ -83,7 +84,6 @@ MAX_STEP_DEFAULT = 0.05
 
 DAMPINGS = ("linear", "quadratic")
 CABLES = ("taut", "elastic")
-KINDS = ("none", "regular", "irregular")
 STATE_VERSION = 1.0
 #: Elastic cable: largest sub-step times the heave frequency on the cable (explicit
 #: geometric coupling stays stable and accurate; measured in bench_time_domain.py).
@@ -99,68 +99,6 @@ OUTPUT_KEYS = ("surge", "sway", "heave", "pitch", "yaw", "surge_velocity", "sway
 
 class SimulationError(MooredBodyError, RuntimeError):
     """A time step failed (non-finite state, impossible input)."""
-
-
-@dataclass(frozen=True, kw_only=True)
-class WaveField:
-    """What drives the body; the heading comes from ``Case.heading``.
-
-    Parameters
-    ----------
-    kind : "none" | "regular" | "irregular"
-    amplitude : float, m
-        Regular wave amplitude ``A``.
-    omega : float, rad/s
-        Regular wave frequency.
-    hs : float, m
-        Significant wave height ``h_1/3`` of the Pierson-Moskowitz sea, Eq. (13).
-    n_components : int
-        Number of components of the irregular sea.
-    seed : int
-        Seed of the random phases (and of the frequency jitter).
-    omega_min, omega_max : float, rad/s
-        Band of the irregular sea.
-
-    The irregular sea is a sum of ``n`` components in ``n`` equal bands of width
-    ``d omega``; each frequency is drawn uniformly inside its band (so the frequencies are
-    incommensurate and the record does not repeat: a grid of equal spacing would repeat
-    after ``2 pi / d omega``, 8.4 min for 200 components over 0.2-1.6 rad/s), and each
-    amplitude is ``sqrt(2 S(omega_k) d omega)`` so the variance of the band is kept.
-    """
-
-    kind: str = "regular"
-    amplitude: float = 1.0 * FT
-    omega: float = 0.40
-    hs: float = 10.0 * FT
-    n_components: int = 200
-    seed: int = 1
-    omega_min: float = 0.2
-    omega_max: float = 1.6
-
-    def __post_init__(self) -> None:
-        if self.kind not in KINDS:
-            raise ParameterError("kind", self.kind, "one of " + ", ".join(KINDS))
-        check_range("amplitude", self.amplitude, 0.0, None, "m")
-        check_range("omega", self.omega, 0.0, None, "rad/s", lo_open=True)
-        check_range("hs", self.hs, 0.0, None, "m", lo_open=True)
-        if not isinstance(self.n_components, (int, np.integer)) or not 1 <= self.n_components <= 5000:
-            raise ParameterError("n_components", self.n_components, "an integer in [1, 5000]")
-        check_range("omega_min", self.omega_min, 0.0, None, "rad/s", lo_open=True)
-        check_range("omega_max", self.omega_max, self.omega_min, None, "rad/s", lo_open=True)
-
-    def components(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Frequencies (rad/s), amplitudes (m) and phases (rad) of the wave components."""
-        if self.kind == "none":
-            return np.zeros(0), np.zeros(0), np.zeros(0)
-        if self.kind == "regular":
-            return np.array([self.omega]), np.array([self.amplitude]), np.zeros(1)
-        rng = np.random.default_rng(self.seed)
-        n = int(self.n_components)
-        dw = (self.omega_max - self.omega_min) / n
-        w = self.omega_min + dw * (np.arange(n) + rng.uniform(0.0, 1.0, n))
-        amp = np.sqrt(2.0 * pm_spectrum(w, self.hs) * dw)  # Eq. (13)
-        phase = rng.uniform(0.0, 2 * np.pi, n)
-        return w, amp, phase
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -212,65 +150,8 @@ def _ramp(t: float, tr: float) -> float:
     return 0.5 * (1.0 - math.cos(math.pi * t / tr))
 
 
-def linear_damping(case: Case, omega: float, cda: float) -> np.ndarray:
-    """Equivalent-linear damping matrix ``B_ij`` (B3-a..i) of the converged RAO, 5 x 5 (SI).
-
-    ``B_ij = 8/(3 pi) rho (C_D A) omega |xi_0j / A| G_ij`` at the frequency ``omega`` (rad/s)
-    and damping factor ``cda`` (m), with the amplitudes of ``frequency_domain.rao``
-    (exactly the coefficients its fixed point converged to).  Heave is restrained in the
-    RAO, so ``B_33 = B_53 = 0``; ``B_35`` enters the tension, Eq. (10).
-    """
-    r = rao(case, omega=[omega], cda=cda)
-    if not bool(r.converged[0, 0]):
-        raise SimulationError(f"linear damping: the RAO fixed point did not converge at omega={omega:g} rad/s")
-    c = coefficients(case)
-    kap = EQ_LIN * RHO_SEA * omega * cda
-    x1, x2, x5, x6 = (abs(complex(getattr(r, k)[0, 0])) for k in ("surge", "sway", "pitch", "yaw"))
-    b = np.zeros((5, 5))
-    b[0, 0] = EQ_LIN * omega * float(c.x_uu[0]) * float(r.amplitude[0]) * x1  # (B3-a)
-    b[1, 1] = kap * x2 * float(c.g22[0])  # (B3-b)
-    b[4, 1] = kap * x2 * float(c.g62[0])  # (B3-c)
-    b[3, 3] = kap * x5 * float(c.g55[0])  # (B3-e)
-    b[1, 4] = kap * x6 * float(c.g26[0])  # (B3-g), corrected
-    b[2, 3] = kap * x5 * float(c.g35[0])  # (B3-h), corrected
-    b[4, 4] = kap * x6 * float(c.g55[0])  # (B3-i)
-    return b
-
-
-
-def stochastic_damping(case: Case, waves: WaveField, fk: np.ndarray | None = None) -> np.ndarray:
-    """Equivalent-linear damping of an irregular sea, 5 x 5 (SI): the Gaussian linearisation.
-
-    ``B_ij = sqrt(8/pi) rho C_D sigma_j G_ij`` (and ``sqrt(8/pi) X_uu sigma_1``) with the velocity
-    standard deviations ``sigma_j`` of ``seaway.significant(damping="stochastic")`` for this P-M sea
-    over the wave field's band: the frequency-domain equivalent of the quadratic drag in an
-    irregular sea (App. B's ``8/(3 pi) omega |xi_0|`` is its regular-wave counterpart; the report's
-    fixed ``C_D A`` at every frequency has no time-domain equivalent).  Modes the sea does not
-    excite (``fk``, the excitation per component, zero) get no damping.
-    """
-    sea = significant(case, [waves.hs], damping="stochastic",
-                      omega=np.linspace(waves.omega_min, waves.omega_max, 400))
-    if not bool(np.all(sea.converged)):
-        raise SimulationError("linear damping: the stochastic linearisation of the seaway did not converge")
-    sig = {m: float(v.reshape(-1)[0]) for m, v in sea.damping_velocity_std.items()}
-    if fk is not None:
-        if not np.any(fk[[1, 4]]):
-            sig["sway"] = sig["yaw"] = 0.0
-        if not np.any(fk[[0, 2, 3]]):
-            sig["surge"] = sig["pitch"] = 0.0
-    c = coefficients(case)
-    kap = GAUSS_LIN * RHO_SEA * case.body.drag_coefficient
-    b = np.zeros((5, 5))
-    b[0, 0] = GAUSS_LIN * case.body.surge_drag * sig["surge"]  # (B3-a), Gaussian
-    b[1, 1] = kap * sig["sway"] * float(c.g22[0])  # (B3-b)
-    b[4, 1] = kap * sig["sway"] * float(c.g62[0])  # (B3-c)
-    b[3, 3] = kap * sig["pitch"] * float(c.g55[0])  # (B3-e)
-    b[1, 4] = kap * sig["yaw"] * float(c.g26[0])  # (B3-g), corrected
-    b[2, 3] = kap * sig["pitch"] * float(c.g35[0])  # (B3-h), corrected
-    b[4, 4] = kap * sig["yaw"] * float(c.g55[0])  # (B3-i)
-    return b
-
-
+#: The default wave field (frozen): the report's moderate regular head sea, 1 ft at 0.40 rad/s.
+DEFAULT_WAVES = WaveField()
 _NO_FORCE = (0.0,) * 5
 _ZERO5 = np.zeros(5)
 
@@ -292,7 +173,7 @@ class Simulator:
     #: State length without the 2 K wave phasors.
     STATE_SIZE = 2 + 10 + 6 + 7 + 5 + 1
 
-    def __init__(self, case: Case, waves: WaveField = WaveField(),
+    def __init__(self, case: Case, waves: WaveField = DEFAULT_WAVES,
                  settings: TimeDomainSettings = TimeDomainSettings()) -> None:
         if not isinstance(case, Case):
             raise ParameterError("case", type(case).__name__, "a moored_body.Case")
@@ -738,7 +619,7 @@ class TimeSeries:
         return self.data.keys()
 
 
-def simulate(case: Case, waves: WaveField = WaveField(), settings: TimeDomainSettings = TimeDomainSettings(),
+def simulate(case: Case, waves: WaveField = DEFAULT_WAVES, settings: TimeDomainSettings = TimeDomainSettings(),
              *, duration: float, dt: float, record_every: int = 1,
              progress: Callable[[float], object] | None = None,
              current_speed: float = 0.0, current_direction: float = 0.0) -> TimeSeries:
@@ -785,5 +666,5 @@ def simulate(case: Case, waves: WaveField = WaveField(), settings: TimeDomainSet
     return TimeSeries(t=ts[:j], data={k: rec[:j, c].copy() for c, k in enumerate(OUTPUT_KEYS)})
 
 
-__all__ = ["WaveField", "TimeDomainSettings", "Simulator", "TimeSeries", "simulate", "SimulationError",
-           "linear_damping", "OUTPUT_KEYS", "EA_DEFAULT"]
+__all__ = ["WaveField", "DEFAULT_WAVES", "TimeDomainSettings", "Simulator", "TimeSeries", "simulate",
+           "SimulationError", "linear_damping", "stochastic_damping", "OUTPUT_KEYS", "EA_DEFAULT"]

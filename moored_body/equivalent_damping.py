@@ -1,0 +1,83 @@
+"""Equivalent-linear damping matrices for the time-domain model's ``linear`` setting (App. B).
+
+* regular waves: the coefficients ``B_ij = 8/(3 pi) rho C_D omega |xi_0j| G_ij`` (B3) that the
+  frequency-domain fixed point converged to, so a time-domain steady state equals the RAO;
+* irregular seas: the Gaussian equivalent linearisation ``B_ij = sqrt(8/pi) rho C_D sigma_j G_ij``
+  of :func:`moored_body.seaway.significant` with ``damping="stochastic"``.
+
+A fixed point that did not converge raises :class:`~moored_body.errors.ConvergenceError`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .body import Case
+from .errors import ConvergenceError
+from .frequency_domain import rao
+from .hydrodynamics import EQ_LIN, coefficients
+from .sea_state import WaveField
+from .seaway import GAUSS_LIN, significant
+from .units import RHO_SEA
+
+
+def linear_damping(case: Case, omega: float, cda: float) -> np.ndarray:
+    """Equivalent-linear damping matrix ``B_ij`` (B3-a..i) of the converged RAO, 5 x 5 (SI).
+
+    ``B_ij = 8/(3 pi) rho (C_D A) omega |xi_0j / A| G_ij`` at the frequency ``omega`` (rad/s)
+    and damping factor ``cda`` (m), with the amplitudes of ``frequency_domain.rao``
+    (exactly the coefficients its fixed point converged to).  Heave is restrained in the
+    RAO, so ``B_33 = B_53 = 0``; ``B_35`` enters the tension, Eq. (10).
+    """
+    r = rao(case, omega=[omega], cda=cda)
+    if not bool(r.converged[0, 0]):
+        raise ConvergenceError(f"linear damping: the RAO fixed point did not converge at omega={omega:g} rad/s")
+    c = coefficients(case)
+    kap = EQ_LIN * RHO_SEA * omega * cda
+    x1, x2, x5, x6 = (abs(complex(getattr(r, k)[0, 0])) for k in ("surge", "sway", "pitch", "yaw"))
+    b = np.zeros((5, 5))
+    b[0, 0] = EQ_LIN * omega * float(c.x_uu[0]) * float(r.amplitude[0]) * x1  # (B3-a)
+    b[1, 1] = kap * x2 * float(c.g22[0])  # (B3-b)
+    b[4, 1] = kap * x2 * float(c.g62[0])  # (B3-c)
+    b[3, 3] = kap * x5 * float(c.g55[0])  # (B3-e)
+    b[1, 4] = kap * x6 * float(c.g26[0])  # (B3-g), corrected
+    b[2, 3] = kap * x5 * float(c.g35[0])  # (B3-h), corrected
+    b[4, 4] = kap * x6 * float(c.g55[0])  # (B3-i)
+    return b
+
+
+
+def stochastic_damping(case: Case, waves: WaveField, fk: np.ndarray | None = None) -> np.ndarray:
+    """Equivalent-linear damping of an irregular sea, 5 x 5 (SI): the Gaussian linearisation.
+
+    ``B_ij = sqrt(8/pi) rho C_D sigma_j G_ij`` (and ``sqrt(8/pi) X_uu sigma_1``) with the velocity
+    standard deviations ``sigma_j`` of ``seaway.significant(damping="stochastic")`` for this P-M sea
+    over the wave field's band: the frequency-domain equivalent of the quadratic drag in an
+    irregular sea (App. B's ``8/(3 pi) omega |xi_0|`` is its regular-wave counterpart; the report's
+    fixed ``C_D A`` at every frequency has no time-domain equivalent).  Modes the sea does not
+    excite (``fk``, the excitation per component, zero) get no damping.
+    """
+    sea = significant(case, [waves.hs], damping="stochastic",
+                      omega=np.linspace(waves.omega_min, waves.omega_max, 400))
+    if not bool(np.all(sea.converged)):
+        raise ConvergenceError("linear damping: the stochastic linearisation of the seaway did not converge")
+    sig = {m: float(v.reshape(-1)[0]) for m, v in sea.damping_velocity_std.items()}
+    if fk is not None:
+        if not np.any(fk[[1, 4]]):
+            sig["sway"] = sig["yaw"] = 0.0
+        if not np.any(fk[[0, 2, 3]]):
+            sig["surge"] = sig["pitch"] = 0.0
+    c = coefficients(case)
+    kap = GAUSS_LIN * RHO_SEA * case.body.drag_coefficient
+    b = np.zeros((5, 5))
+    b[0, 0] = GAUSS_LIN * case.body.surge_drag * sig["surge"]  # (B3-a), Gaussian
+    b[1, 1] = kap * sig["sway"] * float(c.g22[0])  # (B3-b)
+    b[4, 1] = kap * sig["sway"] * float(c.g62[0])  # (B3-c)
+    b[3, 3] = kap * sig["pitch"] * float(c.g55[0])  # (B3-e)
+    b[1, 4] = kap * sig["yaw"] * float(c.g26[0])  # (B3-g), corrected
+    b[2, 3] = kap * sig["pitch"] * float(c.g35[0])  # (B3-h), corrected
+    b[4, 4] = kap * sig["yaw"] * float(c.g55[0])  # (B3-i)
+    return b
+
+
+__all__ = ["linear_damping", "stochastic_damping"]
