@@ -30,7 +30,6 @@ from .current_tab import CurrentView
 from .help_screen import HelpScreen
 from .jobs import Results, compute_results
 from .messages import CaseApplied, CaseInvalid, UnitsChanged
-from .model import CDA_REPORT
 from .natural_tab import NaturalView
 from .rao_tab import RaoView
 from .seaway_tab import SeawayView
@@ -106,7 +105,7 @@ class MooredBodyApp(App[None]):
     def _case_applied(self, event: CaseApplied) -> None:
         self.system = event.system
         self.sub_title = "computing..."
-        self.compute(event.members, event.cda)
+        self.compute(event.members, event.cda, event.system)
         self.query_one(TimeView).set_case(event.members[0][1])
         self.query_one(StudyView).set_base(event.members[0][1])
         self.query_one(CurrentView).set_case(event.members[0][1], self.system)
@@ -122,16 +121,18 @@ class MooredBodyApp(App[None]):
             view.show(system=self.system)
         if self.results is not None:
             self.query_one(NaturalView).show(self.results, self.system)
+            res = self.results  # labels and warnings in the new units (the form may be mid-edit)
+            self.compute(res.members, res.cda, self.system)
         for v in (self.query_one(TimeView), self.query_one(StudyView), self.query_one(ArchiveView),
                   self.query_one(CurrentView)):
             v.set_units(self.system)
 
     @work(thread=True, exclusive=True, group="results")
-    def compute(self, members: Sequence[tuple[str, Case]], cda: Sequence[float]) -> None:
+    def compute(self, members: Sequence[tuple[str, Case]], cda: Sequence[float], system: str = "us") -> None:
         """Recompute the results tabs (thread worker; exclusive: a newer case supersedes)."""
         worker = get_current_worker()
         try:
-            res = compute_results(members, cda)
+            res = compute_results(members, cda, system=system)
         except MooredBodyError as exc:
             self.call_from_thread(self.notify, str(exc), title="Computation failed", severity="error")
             return
@@ -216,4 +217,4 @@ def main(argv: Sequence[str] | None = None) -> int:
     return 0
 
 
-__all__ = ["MooredBodyApp", "main", "CDA_REPORT"]
+__all__ = ["MooredBodyApp", "main"]

@@ -11,14 +11,14 @@ from __future__ import annotations
 import importlib
 import logging
 import math
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
 from moored_body.body import Case
 from moored_body.frequency_domain import MODES, RAO, NaturalFrequencies, natural_frequencies, rao
-from moored_body.units import FT
+from moored_body.units import FT, LENGTH
 from moored_body.waves import wavelength_from_omega
 
 log = logging.getLogger(__name__)
@@ -73,17 +73,22 @@ class Results:
     limits: tuple[str, ...] = ()
     #: wavelength (m) of the pitch resonance per member, Eq. (3) at its depth
     pitch_wavelength: tuple[float, ...] = ()
-    notes: dict = field(default_factory=dict)
 
 
-def curve_cases(members: Sequence[tuple[str, Case]], cda: Sequence[float]) -> tuple[list[Case], np.ndarray, list]:
-    """The (member, C_D A) product, flattened: cases, damping factors (m), labels."""
+def _len(x: float, system: str, digits: int = 3) -> str:
+    """A length (m) as text in ``system`` with its unit."""
+    return f"{LENGTH.from_si(float(x), system):.{digits}g} {LENGTH.unit(system)}"
+
+
+def curve_cases(members: Sequence[tuple[str, Case]], cda: Sequence[float], system: str = "us"
+                ) -> tuple[list[Case], np.ndarray, list]:
+    """The (member, C_D A) product, flattened: cases, damping factors (m), labels in ``system``."""
     cases, cdas, labels = [], [], []
     for label, case in members:
         for c in cda:
             cases.append(case)
             cdas.append(c)
-            labels.append(f"{label} CdA={c / FT:g}ft" if len(members) > 1 else f"CdA={c / FT:g} ft")
+            labels.append(f"{label} CdA={_len(c, system)}" if len(members) > 1 else f"CdA={_len(c, system)}")
     return cases, np.array(cdas), labels
 
 
@@ -92,24 +97,24 @@ def _span(x: np.ndarray, mask: np.ndarray) -> tuple[float, float]:
     return float(v.min()), float(v.max())
 
 
-def warnings_for(r: RAO, labels: Sequence[str], axis_values: np.ndarray, axis_unit: str,
-                 to_axis: Callable[[np.ndarray], np.ndarray]) -> list[str]:
-    """Validity warnings of a RAO set: which flag is raised, for which curve, over which range."""
+def warnings_for(r: RAO, labels: Sequence[str], system: str = "us") -> list[str]:
+    """Validity warnings of a RAO set on a wavelength grid: which flag is raised, for which
+    curve, over which wavelengths (in ``system``)."""
     out = []
     for i, lab in enumerate(labels):
         amp = r.amplitude[i]
         for key, raised in r.flags.items():
             if raised[i].any():
-                lo, hi = _span(to_axis(axis_values[i]), raised[i])
-                out.append(f"{lab}: {FLAG_TEXT.get(key, key)} at A = {amp / FT:.3g} ft "
-                           f"for {lo:.4g}..{hi:.4g} {axis_unit}")
+                lo, hi = _span(LENGTH.from_si(r.wavelength[i], system), raised[i])
+                out.append(f"{lab}: {FLAG_TEXT.get(key, key)} at A = {_len(amp, system)} "
+                           f"for wavelengths {lo:.4g}..{hi:.4g} {LENGTH.unit(system)}")
         if not r.converged[i].all():
             n = int(np.count_nonzero(~r.converged[i]))
             out.append(f"{lab}: damping fixed point not reached at {n} points (not plotted)")
     return out
 
 
-def tension_limit_notes(r: RAO, members: Sequence[str], n_cda: int) -> list[str]:
+def tension_limit_notes(r: RAO, members: Sequence[str], n_cda: int, system: str = "us") -> list[str]:
     """Largest wave amplitude that keeps Eq. (11) on the plotted band, per family member
     (the library's :attr:`RAO.tension_limit_amplitude`, the smallest over the member's
     damping factors), with the wavelength where it binds."""
@@ -120,12 +125,12 @@ def tension_limit_notes(r: RAO, members: Sequence[str], n_cda: int) -> list[str]
         if not np.isfinite(a).any():
             continue
         i, j = np.unravel_index(int(np.argmin(a)), a.shape)
-        out.append(f"{lab}: Eq. 11 holds for wave amplitudes below {a[i, j] / FT:.3g} ft "
-                   f"(binding at wavelength {r.wavelength[m * n_cda + i, j] / FT:.4g} ft)")
+        out.append(f"{lab}: Eq. 11 holds for wave amplitudes below {_len(a[i, j], system)} "
+                   f"(binding at wavelength {_len(r.wavelength[m * n_cda + i, j], system, 4)})")
     return out
 
 
-def compute_results(members: Sequence[tuple[str, Case]], cda: Sequence[float], *,
+def compute_results(members: Sequence[tuple[str, Case]], cda: Sequence[float], *, system: str = "us",
                     with_seaway: bool = True) -> Results:
     """RAOs on both axes, natural frequencies and the seaway envelope of a case family.
 
@@ -133,8 +138,10 @@ def compute_results(members: Sequence[tuple[str, Case]], cda: Sequence[float], *
     ----------
     members : (label, Case) pairs
     cda : damping factors C_D A, m
+    system : "si" | "us"
+        Units of the labels and warning texts (the arrays are SI).
     """
-    cases, cdas, labels = curve_cases(members, cda)
+    cases, cdas, labels = curve_cases(members, cda, system)
     lam = np.linspace(*WAVELENGTH_RANGE, N_POINTS)
     om = np.linspace(*OMEGA_RANGE, N_POINTS)
     r_l = rao(cases, wavelength=lam, cda=cdas)
@@ -142,8 +149,8 @@ def compute_results(members: Sequence[tuple[str, Case]], cda: Sequence[float], *
     nat = natural_frequencies([c for _, c in members])
     lam_p = tuple(float(wavelength_from_omega(float(w), c.mooring.depth)) if w > 0 else math.inf
                   for w, (_, c) in zip(nat.pitch, members))
-    warns = warnings_for(r_l, labels, r_l.wavelength, "ft", lambda x: x / FT)
-    limits = tuple(tension_limit_notes(r_l, [lab for lab, _ in members], len(cda)))
+    warns = warnings_for(r_l, labels, system)
+    limits = tuple(tension_limit_notes(r_l, [lab for lab, _ in members], len(cda), system))
     sw, sw_labels = None, ()
     seaway = optional_module("moored_body.seaway") if with_seaway else None
     if seaway is not None:
@@ -155,7 +162,8 @@ def compute_results(members: Sequence[tuple[str, Case]], cda: Sequence[float], *
             for key, raised in sw.flags.items():
                 hit = raised[i].any(axis=0)
                 if hit.any():
-                    warns.append(f"{lab}: seaway, {FLAG_SHORT.get(key, key)} from h_1/3 = {hs[hit].min() / FT:.3g} ft")
+                    what = FLAG_SHORT.get(key, key)
+                    warns.append(f"{lab}: seaway, {what} from h_1/3 = {_len(hs[hit].min(), system)}")
     return Results(members=tuple(members), cda=tuple(cda), labels=tuple(labels), rao_lambda=r_l, rao_omega=r_w,
                    natural=nat, seaway=sw, seaway_labels=sw_labels, warnings=tuple(warns), limits=limits,
                    pitch_wavelength=lam_p)
@@ -167,10 +175,6 @@ def mode_values(r: RAO, mode: str) -> np.ndarray:
         raise ValueError(mode)
     a = np.abs(getattr(r, mode))
     return np.where(r.converged & np.isfinite(a), a, np.nan)
-
-
-def is_finite_number(x: float) -> bool:
-    return isinstance(x, (int, float)) and math.isfinite(x)
 
 
 __all__ = ["Results", "compute_results", "curve_cases", "mode_values", "optional_module", "warnings_for",
