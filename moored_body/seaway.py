@@ -208,10 +208,15 @@ def _stochastic(cases, hs, omega, duration, tol: float = 1e-9, max_iter: int = 3
         new = sigmas(xs)
         err = np.zeros(n * nh)
         for j in range(4):
-            ok = np.isfinite(new[j]) & (new[j] > 0)
-            nj = np.where(ok, new[j], sig[j])
-            err = np.maximum(err, np.abs(np.log(np.maximum(nj, 1e-300) / np.maximum(sig[j], 1e-300))))
-            sig[j] = np.sqrt(sig[j] * nj) if it else nj
+            nj = new[j]
+            quiet = np.isfinite(nj) & (nj == 0.0)  # a mode this sea does not excite: no drag, sigma = 0
+            ok = np.isfinite(nj) & (nj > 0)
+            with np.errstate(divide="ignore"):
+                ratio = np.where(ok, nj, 1.0) / np.where(sig[j] > 0, sig[j], 1.0)
+                e = np.where(ok & (sig[j] > 0), np.abs(np.log(ratio)), np.where(quiet & (sig[j] == 0), 0.0, np.inf))
+            err = np.maximum(err, e)
+            upd = np.sqrt(sig[j] * nj) if it else nj
+            sig[j] = np.where(quiet, 0.0, np.where(ok, upd, sig[j]))
         conv = err <= tol
         if conv.all():
             break

@@ -139,3 +139,11 @@ def test_bad_seaway_inputs():
         significant(scheme_a(), np.array([1.0]), damping="magic")
     with pytest.raises(ParameterError):
         significant(scheme_a(), np.array([1.0]), omega=np.array([1.0, 0.5]))
+
+
+def test_stochastic_unexcited_modes_have_zero_sigma_not_a_placeholder():
+    # head seas excite no sway or yaw: their linearised drag velocity must be exactly 0
+    s = significant(scheme_a(), np.array([10.0]) * FT, damping="stochastic")
+    assert s.converged.all()
+    assert s.damping_velocity_std["sway"][0, 0, 0] == 0.0 and s.damping_velocity_std["yaw"][0, 0, 0] == 0.0
+    assert s.damping_velocity_std["pitch"][0, 0, 0] > 0
