@@ -449,3 +449,31 @@ def test_time_domain_shows_slack_events():
         assert f"slack events: {n}" in summary and "slack starts at t =" in summary
         assert "Eq. 11 tension limit exceeded" in summary
     drive(body)
+
+
+def test_browse_a_library_written_seaway_study(tmp_path):
+    """An archive written by the library's runner (no TUI involved) is browsed: the table's
+    A_1/3 column is the stored significant amplitude, maximised over h_1/3 and C_D A, in deg."""
+    from moored_body import executors
+    from moored_body.study import SeawayAnalysis, Study, SweepAxis
+
+    st = Study(name="sea", axes=(SweepAxis(name="heading", values=(math.pi, math.pi / 2)),),
+               analyses=(SeawayAnalysis(),))
+    path = tmp_path / "sea.h5"
+    executors.run_to_archive([st], path)
+    stored = archive.load(path, "sea").analyses["seaway"].data_vars["significant_pitch"].data
+
+    async def body(app, pilot):
+        av = app.query_one(ArchiveView)
+        av.open_path(path)
+        await settle(pilot)
+        av.load_selected()
+        await settle(pilot)
+        t = app.query_one("#ar-table", DataTable)
+        assert t.row_count == 2
+        labels = [str(c.label) for c in t.columns.values()]
+        assert labels == ["heading [deg]", "max A_1/3 pitch [deg]"]
+        for i in range(2):
+            assert float(t.get_row_at(i)[1]) == pytest.approx(math.degrees(np.nanmax(stored[i])), rel=1e-3)
+        assert float(t.get_row_at(0)[0]) == pytest.approx(180.0)
+    drive(body)
