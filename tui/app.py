@@ -218,3 +218,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 __all__ = ["MooredBodyApp", "main"]
+
+
+if __name__ == "__main__":  # pragma: no cover - python -m moored_body.tui.app
+    raise SystemExit(main())
