@@ -423,7 +423,7 @@ def test_save_to_bad_path_is_a_notification(tmp_path):
 def test_cancel_a_time_domain_run():
     async def body(app, pilot):
         view = app.query_one(TimeView)
-        app.query_one("#td-duration", Input).value = "20000"
+        app.query_one("#td-duration", Input).value = "60000"
         app.query_one("#td-dt", Input).value = "0.5"
         await pilot.press("f7")
         await wait_until(pilot, lambda: app.query_one("#td-progress").progress > 0)

@@ -58,13 +58,11 @@ def run_time_domain(case: Case, kind: str, values: dict[str, float], damping: st
     settings = td.TimeDomainSettings(damping=damping, cable=cable)
     duration = values["duration"]
 
-    def cb(*args):
+    def cb(frac: float) -> None:  # simulate() calls it with the fraction done, about 100 times
         if cancelled():
             raise Cancelled
-        if progress is not None and args:
-            a = float(args[0])
-            frac = a / float(args[1]) if len(args) > 1 and args[1] else (a if a <= 1.0 else a / duration)
-            progress(min(max(frac, 0.0), 1.0))
+        if progress is not None:
+            progress(min(max(float(frac), 0.0), 1.0))
 
     return td.simulate(case, waves, settings, duration=duration, dt=values["dt"], progress=cb)
 
