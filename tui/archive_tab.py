@@ -16,7 +16,7 @@ from moored_body.errors import MooredBodyError
 from .file_picker import FilePicker
 from .messages import JobFinished
 from .plots import StudyPlot
-from .study_tab import show_result
+from .study_results import show_result
 
 
 class ArchiveView(Vertical):

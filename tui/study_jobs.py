@@ -12,6 +12,10 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
+from moored_body.body import Case
+
+from .model import case_values
+
 
 class StudyCancelled(Exception):
     """The user cancelled the study; nothing partial is returned."""
@@ -87,4 +91,22 @@ def run_study(study, *, progress: Callable[[int, int], None] | None = None,
         raise StudyCancelled(str(exc)) from None
 
 
-__all__ = ["StudyCancelled", "parse_values", "case_count", "run_study"]
+def make_study(spec: dict):
+    """A :class:`moored_body.study.Study` from :meth:`StudyView.form_spec` (validated by the study layer)."""
+    from moored_body import study as st
+
+    kinds = {"natural_frequencies": st.NaturalFrequencyAnalysis, "rao": st.RAOAnalysis,
+             "seaway": st.SeawayAnalysis}
+    base_case: Case = spec["base"]
+    base = {k: v for k, v in case_values(base_case).items() if v is not None and k in st.CASE_PARAMETERS}
+    swept = {name for name, _ in spec["axes"]}
+    if not base_case.mooring.deep or swept & {"depth", "cable_length"}:
+        base.pop("submergence", None)
+    for name in swept:
+        base.pop(name, None)
+    return st.Study(name=spec["name"], title="TUI study: " + (" x ".join(n for n, _ in spec["axes"]) or "base case"),
+                    base=base, axes=tuple(st.SweepAxis(name=n, values=v) for n, v in spec["axes"]),
+                    analyses=tuple(kinds[k]() for k in spec["analyses"]))
+
+
+__all__ = ["StudyCancelled", "parse_values", "case_count", "run_study", "make_study"]
