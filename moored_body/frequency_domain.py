@@ -121,9 +121,9 @@ def _eqlin_2x2(z0, c, f, tol: float, max_iter: int):
         m12 = z[1] + aa[1] * cc[1]
         m21 = z[2] + aa[0] * cc[2]
         m22 = z[3] + aa[1] * cc[3]
-        det = m11 * m22 - m12 * m21
         with np.errstate(divide="ignore", invalid="ignore"):
-            i11, i12, i21, i22 = m22 / det, -m12 / det, -m21 / det, m11 / det
+            rdet = 1.0 / (m11 * m22 - m12 * m21)
+            i11, i12, i21, i22 = m22 * rdet, -m12 * rdet, -m21 * rdet, m11 * rdet
             x1 = i11 * ff[0] + i12 * ff[1]
             x2 = i21 * ff[0] + i22 * ff[1]
             g1, g2 = np.abs(x1), np.abs(x2)
@@ -345,7 +345,7 @@ def solve(coef: Coefficients, w: np.ndarray, f: np.ndarray, damping_scale, *, me
 
 #: Points per vectorised block: small enough to stay in cache, large enough to amortise
 #: numpy's per-call cost (measured in tests/benchmarks/bench_frequency_domain.py).
-BLOCK_POINTS = 12_000
+BLOCK_POINTS = 24_000
 
 
 def rao(cases, *, omega=None, wavelength=None, cda=CDA_A, method: str = "auto",

@@ -76,12 +76,12 @@ def main() -> None:
     t_pp = (time.perf_counter() - t0) / len(sample)
     print(f"  point by point (sample of {len(sample)}): {t_pp * 1e3:.3f} ms/point  {1 / t_pp:10,.0f} points/s")
     print(f"  ratio vectorised / point-by-point: {t_pp * n_pts / t_vec:,.0f}x")
-    for bp in (3000, 12000, 48000):
+    for bp in (6000, 24000, 96000):
         frequency_domain.BLOCK_POINTS = bp
         t0 = time.perf_counter()
         rao(cases[:3000], omega=omega)
         print(f"  block {bp:6d} points: {3000 * omega.size / (time.perf_counter() - t0):12,.0f} points/s")
-    frequency_domain.BLOCK_POINTS = 12000
+    frequency_domain.BLOCK_POINTS = 24000
     figure_set()
     t0 = time.perf_counter()
     curves = figure_set()
