@@ -130,6 +130,19 @@ def _eqlin_2x2(z0, c, f, tol: float, max_iter: int):
             r1, r2 = np.log(g1 / aa[0]), np.log(g2 / aa[1])
         ok = np.isfinite(r1) & np.isfinite(r2)
         done = ok & (np.maximum(np.abs(r1), np.abs(r2)) <= tol)
+        if done.any() or not ok.all():  # retire finished points before the Newton step
+            fin = done | ~ok
+            sel = idx[fin]
+            x[0, sel], x[1, sel] = x1[fin], x2[fin]
+            a[:, sel] = aa[:, fin]
+            its[sel] = it
+            conv[idx[done]] = True
+            keep = ~fin
+            idx, z, cc, ff, aa = idx[keep], z[:, keep], cc[:, keep], ff[:, keep], aa[:, keep]
+            x1, x2, g1, g2, r1, r2 = x1[keep], x2[keep], g1[keep], g2[keep], r1[keep], r2[keep]
+            i11, i12, i21, i22 = i11[keep], i12[keep], i21[keep], i22[keep]
+            if not idx.size:
+                break
         if it <= 1:
             s1, s2 = 0.5 * r1, 0.5 * r2
         else:
@@ -149,17 +162,6 @@ def _eqlin_2x2(z0, c, f, tol: float, max_iter: int):
             bad = ~(np.isfinite(s1) & np.isfinite(s2))
             s1 = np.where(bad, 0.5 * r1, s1)
             s2 = np.where(bad, 0.5 * r2, s2)
-        if done.any() or not ok.all():
-            fin = done | ~ok
-            sel = idx[fin]
-            x[0, sel], x[1, sel] = x1[fin], x2[fin]
-            a[:, sel] = aa[:, fin]
-            its[sel] = it
-            conv[idx[done]] = True
-            keep = ~fin
-            idx, z, cc, ff, aa = idx[keep], z[:, keep], cc[:, keep], ff[:, keep], aa[:, keep]
-            s1, s2 = s1[keep], s2[keep]
-            x1, x2 = x1[keep], x2[keep]
         with np.errstate(over="ignore", invalid="ignore"):
             aa = aa * np.exp(np.clip(np.nan_to_num(np.stack([s1, s2])), -2.0, 2.0))
     if idx.size:  # not converged: report the last iterate, flagged

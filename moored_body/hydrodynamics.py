@@ -26,6 +26,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -147,13 +148,19 @@ def _strip(case: Case):
     return x, w, r, wall
 
 
-def _case_scalars(c: Case) -> tuple:
-    b, mo = c.body, c.mooring
-    return (b.mass, b.i_y, b.i_z, b.x_g, b.zg, b.static_tension,
-            0.0 if math.isinf(mo.cable_length) else 1.0 / mo.cable_length,
-            b.hull.radius, b.drag_coefficient, b.surge_drag,
+@lru_cache(maxsize=4096)
+def _body_scalars(b) -> tuple:
+    """Body-level scalars, cached: studies hold many cases that share a few bodies."""
+    return (b.mass, b.i_y, b.i_z, b.x_g, b.zg, b.static_tension, b.hull.radius, b.drag_coefficient, b.surge_drag,
             spheroid_added_mass_coefficient(b.hull.length, b.hull.radius) * RHO_SEA * b.hull.volume,  # (B1-a)
-            c.heading, mo.depth, c.h_c, c.axis_depth, b.x_nose)
+            b.x_nose)
+
+
+def _case_scalars(c: Case) -> tuple:
+    m, iy, iz, xg, zg, ts, r0, cd, xuu, a11, xn = _body_scalars(c.body)
+    mo = c.mooring
+    return (m, iy, iz, xg, zg, ts, 0.0 if math.isinf(mo.cable_length) else 1.0 / mo.cable_length,
+            r0, cd, xuu, a11, c.heading, mo.depth, c.h_c, c.axis_depth, xn)
 
 
 _SCALARS = ("m", "i_y", "i_z", "x_g", "z_g", "t_s", "inv_hb", "r0", "cd", "x_uu", "a11",
@@ -195,10 +202,13 @@ def _by_hull(cases) -> dict:
 
 
 def _wavenumbers(coef: Coefficients, omega: np.ndarray) -> np.ndarray:
+    """K per case and frequency (Eq. 3), solved once per distinct depth (and once per
+    frequency row when all rows share one grid)."""
     k = np.empty_like(omega)
+    shared = omega.shape[0] > 1 and np.all(omega == omega[:1])
     for d in np.unique(coef.depth):
         sel = coef.depth == d
-        k[sel] = wavenumber(omega[sel], float(d))
+        k[sel] = wavenumber(omega[:1], float(d)) if shared else wavenumber(omega[sel], float(d))
     return k
 
 
