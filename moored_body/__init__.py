@@ -19,7 +19,9 @@ from .errors import ArchiveError, ConvergenceError, MooredBodyError, ParameterEr
 from .frequency_domain import RAO, NaturalFrequencies, natural_frequencies, rao
 from .geometry import HullProfile, scheme_a_hull
 from .hydrodynamics import Coefficients, coefficients, excitation
+from .seaway import Seaway, significant
 from .stability import horizontal_stability, steady_attitude, vertical_stability
+from .study import Study, SweepAxis
 from .time_domain import SimulationError, Simulator, TimeDomainSettings, TimeSeries, WaveField, simulate
 from .waves import (
     omega_from_wavelength,
@@ -40,4 +42,7 @@ __all__ = [
     "StaticCoefficients", "StabilityDerivatives", "TABLE_4", "TABLE_5", "pitch_equilibria", "heading_equilibria",
     "cable_state", "classify_regime", "vertical_stability", "horizontal_stability", "steady_attitude",
     "Simulator", "WaveField", "TimeDomainSettings", "TimeSeries", "simulate", "SimulationError",
+    "Seaway", "significant", "Study", "SweepAxis", "archive", "executors",
 ]
+
+from . import archive, executors  # noqa: E402  (modules: archive.write/load/list_studies, executors.run)
