@@ -42,7 +42,8 @@ __all__ = [
     "hydrodynamic_moment_coefficient", "moment_slope", "lateral_force",
     "pitch_equilibria", "heading_equilibria", "bifurcation_speed",
     "CableState", "cable_state", "stable_heading",
-    "REGIMES", "RegimeThresholds", "classify_regime", "oscillation_velocity", "summary",
+    "REGIMES", "RegimeThresholds", "classify_regime", "oscillation_velocity", "oscillation_velocity_irregular",
+    "summary",
 ]
 
 
@@ -620,6 +621,61 @@ def oscillation_velocity(case: Case, *, omega, amplitude: float, cda: float | No
     out = {"surge": np.abs(r.surge[0]) * w * a, "sway": np.abs(r.sway[0]) * w * a,
            "pitch": half * np.abs(r.pitch[0]) * w * a, "yaw": half * np.abs(r.yaw[0]) * w * a}
     out["max"] = np.maximum.reduce([out["surge"], out["sway"], out["pitch"], out["yaw"]])
+    return out
+
+
+def oscillation_velocity_irregular(case: Case, hs, *, cda: float | None = None, damping: str = "equivalent",
+                                   omega=None) -> dict[str, np.ndarray]:
+    """Significant oscillation velocity amplitudes in Pierson-Moskowitz seas, m/s.
+
+    The irregular-sea counterpart of :func:`oscillation_velocity`: Eq. (12) applied to the
+    velocity response, whose operator is ``omega |R_s(omega)|``, so
+
+    ``V_1/3 = 2 [integral omega^2 |R_s|^2 S d omega]^(1/2) = 2 sqrt(m2)``
+
+    with ``m2`` the second spectral moment of the displacement response (St. Denis and Pierson,
+    the report's Reference 3; e.g. Ochi, "Ocean Waves", 1998, sec. 3), and ``L/2`` times that of
+    the angular rate for pitch and yaw, as the report's summary compares ``xi_1dot``, ``xi_2dot``,
+    ``L/2 xi_5dot``, ``L/2 xi_6dot`` with ``U_0`` ("Wave-current interactions").  It is obtained
+    from :func:`moored_body.seaway.significant`'s statistics, ``2 sqrt(m2) = A_1/3 2 pi / T_z``
+    (``A_1/3 = 2 sqrt(m0)``, ``T_z = 2 pi sqrt(m0/m2)``); a mode the sea does not excite
+    (``A_1/3 = 0``, e.g. sway in head seas) has velocity 0.
+
+    Parameters
+    ----------
+    case : Case
+    hs : float or 1-D array, m
+        Significant wave heights ``h_1/3``.
+    cda : float, m, optional
+        Damping factor ``C_D A`` for ``damping="equivalent"`` (default the seaway module's
+        1 ft); ignored for ``"stochastic"``.
+    damping : "equivalent" | "stochastic"
+        As in :func:`moored_body.seaway.significant`.
+    omega : 1-D array, rad/s, optional
+        Frequency grid (default the report's 0.25 to 1.4 rad/s).
+
+    Returns
+    -------
+    dict with ``surge``, ``sway``, ``pitch``, ``yaw`` and ``max`` arrays over ``hs`` (m/s), and
+    ``converged`` (bool array over ``hs``).
+    """
+    from .seaway import significant  # seaway builds on frequency_domain, as this module does
+
+    if cda is not None and not (math.isfinite(float(cda)) and float(cda) >= 0):
+        raise ParameterError("cda", cda, "[0, inf)", "m")
+    kw = {} if cda is None else {"cda": float(cda)}
+    sea = significant(case, hs, damping=damping, omega=omega, **kw)
+    half = 0.5 * case.body.hull.length
+    out: dict[str, np.ndarray] = {}
+    for mode in ("surge", "sway", "pitch", "yaw"):
+        a13 = sea.significant[mode][0, 0]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            v = np.where(a13 > 0, a13 * 2.0 * np.pi / sea.zero_crossing_period[mode][0, 0], 0.0)  # 2 sqrt(m2)
+        out[mode] = half * v if mode in ("pitch", "yaw") else v  # L/2 xi_5dot, L/2 xi_6dot (report summary)
+    out["max"] = np.maximum.reduce([out["surge"], out["sway"], out["pitch"], out["yaw"]])
+    out["converged"] = np.asarray(sea.converged[0, 0], dtype=bool)
+    if not np.all(out["converged"]):
+        log.warning("oscillation_velocity_irregular: damping fixed point not reached for some sea states")
     return out
 
 

@@ -30,6 +30,7 @@ from moored_body.current import (
     lateral_force,
     moment_slope,
     oscillation_velocity,
+    oscillation_velocity_irregular,
     pitch_equilibria,
     pitch_moment,
     pitch_moment_coefficient,
@@ -39,8 +40,10 @@ from moored_body.current import (
     yaw_moment_coefficient,
 )
 from moored_body.errors import ParameterError
+from moored_body.frequency_domain import rao
+from moored_body.seaway import default_omega, significant
 from moored_body.units import DEG, FT, KNOT, LBF, RHO_SEA
-from moored_body.waves import wavelength_from_omega
+from moored_body.waves import pm_spectrum, wavelength_from_omega
 
 INF = math.inf
 
@@ -241,6 +244,7 @@ def test_classify_regime_conditions():
 def test_classify_regime_depends_on_the_ratio_only(u, ratio, k):
     th = RegimeThresholds()
     assume(min(abs(ratio - th.small), abs(ratio - th.same_order)) > 1e-9)  # rounding of V/U at a threshold
+    assume(ratio == 0.0 or (ratio * u > 0.0 and ratio * k * u > 0.0))  # V underflowing to 0 is "no waves"
     assert classify_regime(u, ratio * u) == classify_regime(k * u, ratio * k * u)
 
 
@@ -265,6 +269,87 @@ def test_oscillation_velocity_is_linear_in_amplitude_without_damping():
     v2 = oscillation_velocity(case, omega=[0.4, 0.6], amplitude=2.0, cda=0.0)
     np.testing.assert_allclose(v2["surge"], 2 * v1["surge"], rtol=1e-10)
     np.testing.assert_allclose(v2["pitch"], 2 * v1["pitch"], rtol=1e-10)
+
+
+# -- irregular seas ---------------------------------------------------------------------------
+def _direct_velocity(case, hs, omega, cda, integrate):
+    """2 sqrt(integral omega^2 |R|^2 S d omega) per mode, straight from rao and pm_spectrum."""
+    r = rao(case, omega=omega, cda=cda)
+    half = 0.5 * case.body.hull.length
+    spec = pm_spectrum(omega[:, None], np.atleast_1d(hs)[None, :])
+    out = {}
+    for mode, scale in (("surge", 1.0), ("sway", 1.0), ("pitch", half), ("yaw", half)):
+        amp2 = (omega * np.abs(getattr(r, mode)[0])) ** 2
+        out[mode] = scale * 2.0 * np.sqrt(integrate(amp2[:, None] * spec, x=omega, axis=0))
+    return out
+
+
+@pytest.mark.parametrize("heading", [math.pi, 0.75 * math.pi])
+def test_irregular_velocity_is_two_sqrt_m2_of_the_rao(heading):
+    """Eq. (12) applied to the velocity operator omega |R|: on the seaway's own grid (trapezoid, to
+    rounding) and, on a finer grid, against Simpson's rule (an independent quadrature, 1e-4)."""
+    from scipy.integrate import simpson
+
+    case = scheme_a(heading=heading)
+    hs = np.array([10.0, 18.0, 25.0]) * FT
+    w = default_omega()
+    got = oscillation_velocity_irregular(case, hs, cda=0.6 * FT)
+    ref = _direct_velocity(case, hs, w, 0.6 * FT, np.trapezoid)
+    for mode in ("surge", "sway", "pitch", "yaw"):
+        np.testing.assert_allclose(got[mode], ref[mode], rtol=1e-9, atol=1e-12, err_msg=mode)
+    np.testing.assert_allclose(got["max"], np.maximum.reduce([ref[m] for m in ("surge", "sway", "pitch", "yaw")]))
+    assert got["converged"].all()
+    if heading == math.pi:  # head seas excite no sway or yaw: exactly 0, not NaN
+        assert np.all(got["sway"] == 0.0) and np.all(got["yaw"] == 0.0)
+    else:
+        assert np.all(got["sway"] > 0) and np.all(got["yaw"] > 0)
+    fine = np.linspace(0.25, 1.4, 801)
+    got_f = oscillation_velocity_irregular(case, hs, cda=0.6 * FT, omega=fine)
+    ref_f = _direct_velocity(case, hs, fine, 0.6 * FT, simpson)
+    for mode in ("surge", "pitch"):
+        np.testing.assert_allclose(got_f[mode], ref_f[mode], rtol=1e-4, err_msg=mode)
+
+
+def test_irregular_velocity_stochastic_is_the_linearisation_sigma():
+    """At the stochastic fixed point the drag was linearised with sigma_j = sqrt(m2_j): V = 2 sigma
+    (L/2 times for pitch), an independent route through seaway's iteration."""
+    case = scheme_a(depth=INF, cable_length=INF, heading=0.75 * math.pi)
+    hs = np.array([10.0, 25.0]) * FT
+    got = oscillation_velocity_irregular(case, hs, damping="stochastic")
+    std = significant(case, hs, damping="stochastic").damping_velocity_std
+    half = 0.5 * case.body.hull.length
+    for mode, scale in (("surge", 1.0), ("sway", 1.0), ("pitch", half), ("yaw", half)):
+        np.testing.assert_allclose(got[mode], 2 * scale * std[mode][0, 0], rtol=1e-6, err_msg=mode)
+    with pytest.raises(ParameterError, match="cda"):
+        oscillation_velocity_irregular(case, hs, cda=-1.0)
+
+
+def test_report_below_one_knot_velocities_exceed_the_current():
+    """Report: "for current speeds less than 1 knot, oscillation velocities are typically greater than
+    the current speed" (condition 4).  What our numbers say, nominal case (120 ft depth, 20 ft cable,
+    60 lbf, head seas, C_D A = 1 ft), significant velocities in knots:
+
+    * h_1/3 = 15-25 ft: surge 1.24-2.98 kn > 1 knot > U_0, condition 4 (V > U_0 literally) holds;
+    * h_1/3 = 10 ft: surge 0.56 kn.  V > U_0 only for U_0 < 0.56 kn; with our reading of "same order"
+      (V/U >= 0.5) it is still condition 4 up to 1 knot, but only just (ratio 0.56 at 1 knot);
+    * deep water, infinite cable (the pitch worst case): 0.35 kn at 10 ft, so at 0.9 knot this is
+      condition 3; at 15 ft and above 0.73 kn or more (pitch, L/2 xi_5dot, dominating from 20 ft:
+      1.26 and 1.99 kn at 20 and 25 ft), condition 4 below 1 knot.
+
+    So the statement holds for sea states 5-6 and up; for h_1/3 = 10 ft it is marginal, pinned here.
+    """
+    speeds = np.array([0.1, 0.25, 0.5, 0.75, 0.9, 1.0]) * KNOT
+    hs = np.array([10.0, 15.0, 20.0, 25.0]) * FT
+    nominal = oscillation_velocity_irregular(scheme_a(), hs)
+    np.testing.assert_allclose(nominal["max"] / KNOT, [0.56, 1.24, 2.06, 2.98], atol=0.01)  # pinned, ours
+    assert np.all(nominal["max"] == nominal["surge"])  # surge dominates in head seas
+    assert np.all(nominal["max"][1:] > 1.0 * KNOT)  # literal V > U_0 below 1 knot for 15-25 ft
+    assert np.all(classify_regime(speeds[:, None], nominal["max"][None, :]) == 4)
+    deep = oscillation_velocity_irregular(scheme_a(depth=INF, cable_length=INF), hs)
+    np.testing.assert_allclose(deep["max"] / KNOT, [0.35, 0.73, 1.26, 1.99], atol=0.01)  # pinned, ours
+    regime = classify_regime(speeds[:, None], deep["max"][None, :])
+    assert np.all(regime[:, 1:] == 4)
+    np.testing.assert_array_equal(regime[:, 0], [4, 4, 4, 3, 3, 3])  # 10 ft, deep: not condition 4 above 0.7 kn
 
 
 # -- CLI ----------------------------------------------------------------------------------------
