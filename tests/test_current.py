@@ -398,7 +398,38 @@ def test_cli_current_human_readable(capsys):
     assert "knot" in out and "lbf" in out and "11.19" in out
 
 
+def test_cli_current_regime_in_a_seaway(capsys):
+    """--hs in ft with --units us: the regime from the library's significant velocities (JSON in SI)."""
+    d = run_json(capsys, ["current", "--json", "--units", "us", "--speed", "0.25", "0.9", "3", "--hs", "10",
+                          "--cda", "0.6"])
+    ref = oscillation_velocity_irregular(scheme_a(), [10 * FT], cda=0.6 * FT)
+    r = d["regime"]
+    assert r["hs"] == pytest.approx(10 * FT) and r["cda"] == pytest.approx(0.6 * FT) and r["damping"] == "equivalent"
+    assert r["oscillation_velocity"] == pytest.approx(float(ref["max"][0]), rel=1e-12)
+    assert r["velocity_by_mode"]["surge"] == pytest.approx(float(ref["surge"][0]), rel=1e-12)
+    assert r["velocity_by_mode"]["sway"] == 0.0 and r["converged"] is True
+    assert r["condition"] == list(classify_regime(np.array([0.25, 0.9, 3.0]) * KNOT, ref["max"][0]))
+    assert r["condition"] == [4, 4, 3]
+    assert d["units"]["regime"]["hs"] == "m" and d["units"]["regime"]["velocity_by_mode"]["pitch"] == "m/s"
+    assert len(d["speed"]) == 3 and d["case"]["static_tension"] == pytest.approx(60 * LBF)
+    # stochastic damping, SI input
+    d = run_json(capsys, ["current", "--json", "--speed", "0.3", "--hs", "3", "--damping", "stochastic"])
+    ref = oscillation_velocity_irregular(scheme_a(), [3.0], damping="stochastic")
+    assert d["regime"]["oscillation_velocity"] == pytest.approx(float(ref["max"][0]), rel=1e-12)
+    assert d["regime"]["cda"] is None and d["regime"]["damping"] == "stochastic"
+    assert main(["current", "--units", "us", "--speed", "0.5", "--hs", "25"]) == 0
+    out = capsys.readouterr().out
+    assert "h_1/3 25 ft" in out and "2.976 knot" in out
+
+
 @pytest.mark.parametrize("argv, text", [
+    (["current", "--speed", "1", "--hs", "-3", "--units", "us"], "--hs: allowed (0, inf) ft. Got: -3 ft"),
+    (["current", "--speed", "1", "--hs", "3", "--wave-amplitude", "1", "--omega", "0.4"],
+     "--wave-amplitude: allowed without --hs"),
+    (["current", "--speed", "1", "--hs", "3", "--cda", "-1"], "--cda: allowed [0, inf) m. Got: -1 m"),
+    (["current", "--speed", "1", "--cda", "1"], "--cda: allowed only with --wave-amplitude or --hs"),
+    (["current", "--speed", "1", "--damping", "stochastic"], "--damping: allowed stochastic only with --hs"),
+    (["current", "--speed", "1", "--hs", "3", "--damping", "stochastic", "--cda", "1"], "--cda: allowed only with"),
     (["current", "--speed", "-1"], "--speed: allowed [0, inf) m/s. Got: -1 m/s"),
     (["current", "--speed", "inf"], "--speed: allowed [0, inf)"),
     (["stability", "--speed", "0", "--units", "us"], "--speed: allowed (0, inf] knot. Got: 0 knot"),

@@ -3,7 +3,8 @@
 ``moored-body stability [--speed U]``: critical current speeds of the zero-angle equilibria and
 the stability of every static equilibrium at ``U`` (default infinite speed), vertical and
 horizontal plane (Appendix C).  ``moored-body current --speed U [U ...]``: stable pitch and
-heading, cable deflection and static tension against speed, and the wave-current regime.
+heading, cable deflection and static tension against speed, and the wave-current regime
+(from a regular wave, ``--wave-amplitude A --omega w``, or a Pierson-Moskowitz sea, ``--hs H``).
 Speeds are m/s, or knots with ``--units us``; ``--json`` is always SI.
 """
 
@@ -15,7 +16,15 @@ import math
 import numpy as np
 
 from .. import stability as st
-from ..current import REGIMES, RegimeThresholds, bifurcation_speed, classify_regime, oscillation_velocity
+from ..current import (
+    REGIMES,
+    RegimeThresholds,
+    bifurcation_speed,
+    classify_regime,
+    oscillation_velocity,
+    oscillation_velocity_irregular,
+)
+from ..frequency_domain import CDA_A
 from ..units import ANGLE, FORCE, LENGTH, SPEED
 from .common import CliError, add_case_options, case_from_args, describe_case, emit_json, parse_float
 
@@ -98,15 +107,44 @@ def _stability(args) -> int:
 
 
 # -- current ---------------------------------------------------------------------------------
-def _velocity_amplitude(args, case) -> tuple[float, str]:
-    """Oscillation velocity amplitude (m/s) for the regime, and how it was obtained."""
+def _velocity_amplitude(args, case) -> tuple[float, str, dict]:
+    """Oscillation velocity amplitude (m/s) for the regime, how it was obtained, extra JSON fields."""
     s = args.units
+    given = [o for o, v in (("--oscillation-velocity", args.oscillation_velocity),
+                            ("--wave-amplitude", args.wave_amplitude), ("--hs", args.hs)) if v is not None]
+    if len(given) > 1:
+        raise CliError(f"{given[0]}: allowed without {' or '.join(given[1:])}. Got: {' and '.join(given)}")
+    cda = None
+    if args.cda is not None:
+        c = args.cda
+        if math.isnan(c) or c < 0 or math.isinf(c):
+            raise CliError(f"--cda: allowed [0, inf) {LENGTH.unit(s)}. Got: {c:g} {LENGTH.unit(s)}")
+        if args.wave_amplitude is None and args.hs is None:
+            raise CliError("--cda: allowed only with --wave-amplitude or --hs. Got: --cda alone")
+        cda = LENGTH.to_si(c, s)
     if args.oscillation_velocity is not None:
-        if args.wave_amplitude is not None:
-            raise CliError("--oscillation-velocity: allowed without --wave-amplitude. Got: both")
-        return _speed_si(args, args.oscillation_velocity, "--oscillation-velocity", allow_inf=False), "given"
+        return _speed_si(args, args.oscillation_velocity, "--oscillation-velocity", allow_inf=False), "given", {}
+    if args.hs is not None:
+        h = args.hs
+        if math.isnan(h) or not (0 < h < math.inf):
+            raise CliError(f"--hs: allowed (0, inf) {LENGTH.unit(s)}. Got: {h:g} {LENGTH.unit(s)}")
+        hs = LENGTH.to_si(h, s)
+        if args.damping == "stochastic" and cda is not None:
+            raise CliError(f"--cda: allowed only with --damping equivalent (stochastic damping uses the body's "
+                           f"C_D). Got: {args.cda:g} {LENGTH.unit(s)} with --damping stochastic")
+        vel = oscillation_velocity_irregular(case, [hs], cda=cda, damping=args.damping)
+        cda_used = CDA_A if cda is None else cda
+        how = (f"significant velocities 2 sqrt(m2), P-M sea h_1/3 {h:g} {LENGTH.unit(s)}, "
+               + ("stochastic damping" if args.damping == "stochastic"
+                  else f"C_D A {LENGTH.from_si(cda_used, s):g} {LENGTH.unit(s)}"))
+        extra = {"hs": hs, "damping": args.damping, "cda": None if args.damping == "stochastic" else cda_used,
+                 "velocity_by_mode": {m: float(vel[m][0]) for m in ("surge", "sway", "pitch", "yaw")},
+                 "converged": bool(vel["converged"][0])}
+        return float(vel["max"][0]), how, extra
+    if args.damping != "equivalent":
+        raise CliError(f"--damping: allowed {args.damping} only with --hs. Got: --damping {args.damping} without --hs")
     if args.wave_amplitude is None:
-        return 0.0, "no waves"
+        return 0.0, "no waves", {}
     a = args.wave_amplitude
     if math.isnan(a) or a < 0 or math.isinf(a):
         raise CliError(f"--wave-amplitude: allowed [0, inf) {LENGTH.unit(s)}. Got: {a:g} {LENGTH.unit(s)}")
@@ -114,14 +152,14 @@ def _velocity_amplitude(args, case) -> tuple[float, str]:
     if w is None or math.isnan(w) or not (0 < w < math.inf):
         got = "missing" if w is None else f"{w:g} rad/s"
         raise CliError(f"--omega: allowed (0, inf) rad/s with --wave-amplitude. Got: {got}")
-    vel = oscillation_velocity(case, omega=[w], amplitude=LENGTH.to_si(a, s))
-    return float(vel["max"][0]), f"zero-current RAOs at omega {w:g} rad/s, A {a:g} {LENGTH.unit(s)}"
+    vel = oscillation_velocity(case, omega=[w], amplitude=LENGTH.to_si(a, s), cda=cda)
+    return float(vel["max"][0]), f"zero-current RAOs at omega {w:g} rad/s, A {a:g} {LENGTH.unit(s)}", {}
 
 
 def _current(args) -> int:
     case = case_from_args(args)
     speeds = np.array([_speed_si(args, u, "--speed", allow_inf=False) for u in args.speed])
-    vel, how = _velocity_amplitude(args, case)
+    vel, how, extra = _velocity_amplitude(args, case)
     att = st.steady_attitude(case, speeds, source=args.mass_properties)
     regime = classify_regime(speeds, vel, RegimeThresholds())
     if args.json:
@@ -131,11 +169,14 @@ def _current(args) -> int:
                    "lateral_force": att.lateral_force, "bifurcation_speed": bifurcation_speed(case),
                    "regime": {"oscillation_velocity": vel, "source": how, "condition": regime,
                               "description": [REGIMES[int(c)][0] for c in regime],
-                              "formulation": [REGIMES[int(c)][1] for c in regime]},
+                              "formulation": [REGIMES[int(c)][1] for c in regime], **extra},
                    "mass_properties": args.mass_properties}
         units = {"speed": "m/s", "equilibrium_pitch": "rad", "equilibrium_heading": "rad", "zero_heading_stable": "1",
                  "cable_deflection": "rad", "static_tension": "N", "lateral_force": "N", "bifurcation_speed": "m/s",
                  "regime": {"oscillation_velocity": "m/s", "condition": "1"}}
+        if extra:
+            units["regime"].update({"hs": "m", "cda": "m", "converged": "1",
+                                    "velocity_by_mode": dict.fromkeys(("surge", "sway", "pitch", "yaw"), "m/s")})
         emit_json(payload, units, case)
         return 0
     s = args.units
@@ -154,6 +195,8 @@ def _current(args) -> int:
         print("  ".join(c.rjust(w) for c, w in zip(r, widths)))
     print("Angles are +- (mirror-image equilibria are equally stable).")
     print(f"Oscillation velocity {_fmt(vel, SPEED, s)} {su} ({how}); regimes:")
+    if extra and not extra["converged"]:
+        print("  warning: the damping fixed point was not reached for this sea state; the velocity is not final")
     for c in sorted(set(int(c) for c in regime)):
         print(f"  {c}: {REGIMES[c][0]}. Valid: {REGIMES[c][1]}")
     return 0
@@ -177,6 +220,14 @@ def register(subparsers) -> None:
     p.add_argument("--omega", type=parse_float, default=None, help="wave frequency for the regime [rad/s]")
     p.add_argument("--oscillation-velocity", type=parse_float, default=None,
                    help="oscillation velocity amplitude for the regime [m/s | knot], instead of a wave")
+    p.add_argument("--hs", type=parse_float, default=None,
+                   help="significant wave height h_1/3 of a P-M sea for the regime [m | ft]: significant "
+                        "velocities 2 sqrt(m2), the largest of xi_1dot, xi_2dot, L/2 xi_5dot, L/2 xi_6dot")
+    p.add_argument("--cda", type=parse_float, default=None,
+                   help="damping factor C_D A for --hs or --wave-amplitude [m | ft] (defaults: 1 ft for --hs, "
+                        "C_D times A for --wave-amplitude)")
+    p.add_argument("--damping", choices=("equivalent", "stochastic"), default="equivalent",
+                   help="damping in the sea for --hs: the report's fixed C_D A, or the stochastic linearisation")
     p.add_argument("--mass-properties", choices=("table", "case"), default="table", help=_SOURCE_HELP)
     add_case_options(p)
     p.set_defaults(func=_current)
