@@ -422,7 +422,52 @@ def test_cli_current_regime_in_a_seaway(capsys):
     assert "h_1/3 25 ft" in out and "2.976 knot" in out
 
 
+def test_cli_current_tension_families(capsys):
+    """--tensions: the Figures 35-36 families as (n_tensions, n_speeds); each row is the single --tension
+    run, the lateral force does not depend on B - W, and T_s^2 = (B - W)^2 + Y^2 row by row."""
+    speeds = ["0.5", "1", "2"]
+    tens = [20.0, 60.0, 100.0]
+    d = run_json(capsys, ["current", "--json", "--units", "us", "--speed", *speeds, "--hs", "15",
+                          "--tensions", *map(str, tens)])
+    assert d["tension"] == pytest.approx([t * LBF for t in tens]) and d["units"]["tension"] == "N"
+    assert len(d["speed"]) == 3 and d["case"]["static_tension"] == pytest.approx(20 * LBF)
+    for k in ("equilibrium_pitch", "equilibrium_heading", "zero_heading_stable", "cable_deflection",
+              "static_tension", "lateral_force"):
+        assert np.shape(d[k]) == (3, 3), k
+    assert np.shape(d["bifurcation_speed"]) == (3,) and np.shape(d["regime"]["oscillation_velocity"]) == (3,)
+    assert np.shape(d["regime"]["condition"]) == (3, 3) and np.shape(d["regime"]["description"]) == (3, 3)
+    assert np.shape(d["regime"]["velocity_by_mode"]["surge"]) == (3,)
+    y = np.array(d["lateral_force"])
+    np.testing.assert_allclose(y, np.broadcast_to(y[0], y.shape), rtol=1e-12)
+    nb = np.array(d["tension"])[:, None]
+    np.testing.assert_allclose(np.array(d["static_tension"]), np.hypot(nb, y), rtol=1e-12)
+    np.testing.assert_allclose(np.array(d["cable_deflection"]), np.arctan2(y, nb), rtol=1e-12)
+    assert d["static_tension"][1][1] / LBF == pytest.approx(61.2, abs=0.1)  # the 60 lbf row at 1 knot, as above
+    for i, t in enumerate(tens):
+        one = run_json(capsys, ["current", "--json", "--units", "us", "--speed", *speeds, "--hs", "15",
+                                "--tension", str(t)])
+        for k in ("cable_deflection", "static_tension", "equilibrium_heading", "zero_heading_stable"):
+            assert d[k][i] == one[k], (k, t)
+        assert d["bifurcation_speed"][i] == one["bifurcation_speed"]
+        assert d["regime"]["oscillation_velocity"][i] == one["regime"]["oscillation_velocity"]
+        assert d["regime"]["condition"][i] == one["regime"]["condition"]
+
+
+def test_cli_current_single_tension_is_backward_compatible(capsys):
+    argv = ["current", "--json", "--units", "us", "--speed", "0", "1", "3", "--oscillation-velocity", "1"]
+    old = run_json(capsys, [*argv, "--tension", "40"])
+    new = run_json(capsys, [*argv, "--tensions", "40"])
+    assert new == old and "tension" not in new
+    assert main(["current", "--units", "us", "--speed", "1", "--tensions", "20", "60"]) == 0
+    out = capsys.readouterr().out
+    assert out.count("Static tension T_s = B - W") == 2 and "= 20 lbf:" in out and "= 60 lbf:" in out
+    assert out.count("speed knot") == 2 and "11.19" in out
+
+
 @pytest.mark.parametrize("argv, text", [
+    (["current", "--speed", "1", "--tensions", "60", "-1"], "--tensions: allowed (0, inf) N. Got: -1 N"),
+    (["current", "--speed", "1", "--tensions", "60", "1e7", "--units", "us"], "--tensions: allowed (0, "),  # (0, B), B
+    (["current", "--speed", "1", "--tensions", "60", "--tension", "50"], "--tensions: allowed without --tension"),
     (["current", "--speed", "1", "--hs", "-3", "--units", "us"], "--hs: allowed (0, inf) ft. Got: -3 ft"),
     (["current", "--speed", "1", "--hs", "3", "--wave-amplitude", "1", "--omega", "0.4"],
      "--wave-amplitude: allowed without --hs"),

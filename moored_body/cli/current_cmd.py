@@ -156,48 +156,112 @@ def _velocity_amplitude(args, case) -> tuple[float, str, dict]:
     return float(vel["max"][0]), f"zero-current RAOs at omega {w:g} rad/s, A {a:g} {LENGTH.unit(s)}", {}
 
 
-def _current(args) -> int:
-    case = case_from_args(args)
-    speeds = np.array([_speed_si(args, u, "--speed", allow_inf=False) for u in args.speed])
+def _tension_cases(args, base):
+    """The cases of ``--tensions`` (one per static tension ``B - W``), or ``[base]`` without it."""
+    if args.tensions is None:
+        return [base]
+    s = args.units
+    if args.tension is not None:
+        raise CliError(f"--tensions: allowed without --tension. Got: --tension {args.tension:g} {FORCE.unit(s)} "
+                       "and --tensions")
+    cases = []
+    for t in args.tensions:
+        if math.isnan(t) or not (0 < t < math.inf):
+            raise CliError(f"--tensions: allowed (0, inf) {FORCE.unit(s)}. Got: {t:g} {FORCE.unit(s)}")
+        one = argparse.Namespace(**{**vars(args), "tension": t})
+        try:
+            cases.append(case_from_args(one))
+        except CliError as exc:  # the body's own upper bound (the buoyancy), restated for --tensions
+            raise CliError(str(exc).replace("--tension:", "--tensions:", 1)) from None
+    return cases
+
+
+def _one_tension(args, case, speeds) -> dict:
+    """Attitude, cable and regime of one case over the speeds (SI)."""
     vel, how, extra = _velocity_amplitude(args, case)
     att = st.steady_attitude(case, speeds, source=args.mass_properties)
     regime = classify_regime(speeds, vel, RegimeThresholds())
-    if args.json:
-        payload = {"speed": speeds, "equilibrium_pitch": att.equilibrium_pitch,
-                   "equilibrium_heading": att.equilibrium_heading, "zero_heading_stable": att.zero_heading_stable,
-                   "cable_deflection": att.cable_deflection, "static_tension": att.static_tension,
-                   "lateral_force": att.lateral_force, "bifurcation_speed": bifurcation_speed(case),
-                   "regime": {"oscillation_velocity": vel, "source": how, "condition": regime,
-                              "description": [REGIMES[int(c)][0] for c in regime],
-                              "formulation": [REGIMES[int(c)][1] for c in regime], **extra},
-                   "mass_properties": args.mass_properties}
-        units = {"speed": "m/s", "equilibrium_pitch": "rad", "equilibrium_heading": "rad", "zero_heading_stable": "1",
-                 "cable_deflection": "rad", "static_tension": "N", "lateral_force": "N", "bifurcation_speed": "m/s",
-                 "regime": {"oscillation_velocity": "m/s", "condition": "1"}}
-        if extra:
-            units["regime"].update({"hs": "m", "cda": "m", "converged": "1",
-                                    "velocity_by_mode": dict.fromkeys(("surge", "sway", "pitch", "yaw"), "m/s")})
-        emit_json(payload, units, case)
-        return 0
-    s = args.units
+    return {"speed": speeds, "equilibrium_pitch": att.equilibrium_pitch,
+            "equilibrium_heading": att.equilibrium_heading, "zero_heading_stable": att.zero_heading_stable,
+            "cable_deflection": att.cable_deflection, "static_tension": att.static_tension,
+            "lateral_force": att.lateral_force, "bifurcation_speed": bifurcation_speed(case),
+            "regime": {"oscillation_velocity": vel, "source": how, "condition": regime,
+                       "description": [REGIMES[int(c)][0] for c in regime],
+                       "formulation": [REGIMES[int(c)][1] for c in regime], **extra},
+            "mass_properties": args.mass_properties}
+
+
+_PER_SPEED = ("equilibrium_pitch", "equilibrium_heading", "zero_heading_stable", "cable_deflection",
+              "static_tension", "lateral_force")
+
+
+def _stack(results: list[dict], cases) -> dict:
+    """Several tensions: per-speed arrays become (n_tensions, n_speeds), scalars (n_tensions,)."""
+    first = results[0]
+    out = {"tension": np.array([c.body.static_tension for c in cases]), "speed": first["speed"]}
+    out |= {k: np.stack([r[k] for r in results]) for k in _PER_SPEED}
+    out["bifurcation_speed"] = np.array([r["bifurcation_speed"] for r in results])
+    reg = dict(first["regime"])
+    for k in ("oscillation_velocity", "condition", "converged"):
+        if k in reg:
+            reg[k] = np.array([r["regime"][k] for r in results])
+    for k in ("description", "formulation"):
+        reg[k] = [r["regime"][k] for r in results]
+    if "velocity_by_mode" in reg:
+        reg["velocity_by_mode"] = {m: np.array([r["regime"]["velocity_by_mode"][m] for r in results])
+                                   for m in reg["velocity_by_mode"]}
+    out["regime"] = reg
+    out["mass_properties"] = first["mass_properties"]
+    return out
+
+
+def _print_block(res: dict, s: str) -> None:
     su, au, fu = SPEED.unit(s), ANGLE.unit(s), FORCE.unit(s)
-    print(f"Case: {describe_case(case, s)}")
-    print(f"Non-zero pitch equilibria exist above {_fmt(bifurcation_speed(case), SPEED, s)} {su} (Eq. 15a)")
+    print(f"Non-zero pitch equilibria exist above {_fmt(res['bifurcation_speed'], SPEED, s)} {su} (Eq. 15a)")
     head = ["speed " + su, "pitch " + au, "heading " + au, "0-heading", "cable defl. " + au, "tension " + fu,
             "regime"]
+    reg = res["regime"]
     rows = [[_fmt(u, SPEED, s), _fmt(p, ANGLE, s), _fmt(h, ANGLE, s),
              "-" if u == 0 else ("stable" if z else "unstable"),
              _fmt(d, ANGLE, s), _fmt(t, FORCE, s), str(int(c))]
-            for u, p, h, z, d, t, c in zip(speeds, att.equilibrium_pitch, att.equilibrium_heading,
-                                           att.zero_heading_stable, att.cable_deflection, att.static_tension, regime)]
+            for u, p, h, z, d, t, c in zip(res["speed"], res["equilibrium_pitch"], res["equilibrium_heading"],
+                                           res["zero_heading_stable"], res["cable_deflection"],
+                                           res["static_tension"], reg["condition"])]
     widths = [max(len(r[i]) for r in [head] + rows) for i in range(len(head))]
     for r in [head] + rows:
         print("  ".join(c.rjust(w) for c, w in zip(r, widths)))
-    print("Angles are +- (mirror-image equilibria are equally stable).")
-    print(f"Oscillation velocity {_fmt(vel, SPEED, s)} {su} ({how}); regimes:")
-    if extra and not extra["converged"]:
+    print(f"Oscillation velocity {_fmt(reg['oscillation_velocity'], SPEED, s)} {su} ({reg['source']})")
+    if reg.get("converged") is False:
         print("  warning: the damping fixed point was not reached for this sea state; the velocity is not final")
-    for c in sorted(set(int(c) for c in regime)):
+
+
+def _current(args) -> int:
+    base = case_from_args(args)
+    cases = _tension_cases(args, base)
+    speeds = np.array([_speed_si(args, u, "--speed", allow_inf=False) for u in args.speed])
+    results = [_one_tension(args, c, speeds) for c in cases]
+    if args.json:
+        units = {"speed": "m/s", "equilibrium_pitch": "rad", "equilibrium_heading": "rad", "zero_heading_stable": "1",
+                 "cable_deflection": "rad", "static_tension": "N", "lateral_force": "N", "bifurcation_speed": "m/s",
+                 "regime": {"oscillation_velocity": "m/s", "condition": "1"}}
+        if "hs" in results[0]["regime"]:
+            units["regime"].update({"hs": "m", "cda": "m", "converged": "1",
+                                    "velocity_by_mode": dict.fromkeys(("surge", "sway", "pitch", "yaw"), "m/s")})
+        if len(cases) == 1:
+            payload = results[0]
+        else:  # the Figures 35-36 families; the echoed case is the first tension's
+            payload = _stack(results, cases)
+            units = {"tension": "N", **units}
+        emit_json(payload, units, cases[0])
+        return 0
+    s = args.units
+    print(f"Case: {describe_case(cases[0], s)}")
+    for c, res in zip(cases, results):
+        if len(cases) > 1:
+            print(f"\nStatic tension T_s = B - W = {_fmt(c.body.static_tension, FORCE, s)} {FORCE.unit(s)}:")
+        _print_block(res, s)
+    print("Angles are +- (mirror-image equilibria are equally stable). Regimes:")
+    for c in sorted({int(c) for res in results for c in res["regime"]["condition"]}):
         print(f"  {c}: {REGIMES[c][0]}. Valid: {REGIMES[c][1]}")
     return 0
 
@@ -228,6 +292,9 @@ def register(subparsers) -> None:
                         "C_D times A for --wave-amplitude)")
     p.add_argument("--damping", choices=("equivalent", "stochastic"), default="equivalent",
                    help="damping in the sea for --hs: the report's fixed C_D A, or the stochastic linearisation")
+    p.add_argument("--tensions", type=parse_float, nargs="+", default=None, metavar="T",
+                   help="several static tensions T_s = B - W [N | lbf] (the Figures 35-36 families; instead of "
+                        "--tension): JSON per-speed arrays become (n_tensions, n_speeds) with a 'tension' axis")
     p.add_argument("--mass-properties", choices=("table", "case"), default="table", help=_SOURCE_HELP)
     add_case_options(p)
     p.set_defaults(func=_current)
