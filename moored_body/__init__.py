@@ -13,6 +13,7 @@ from .current import (
     cable_state,
     classify_regime,
     heading_equilibria,
+    oscillation_velocity_irregular,
     pitch_equilibria,
 )
 from .errors import ArchiveError, ConvergenceError, MooredBodyError, ParameterError
@@ -40,7 +41,8 @@ __all__ = [
     "Coefficients", "coefficients", "excitation",
     "omega_from_wavelength", "wavelength_from_omega", "wavenumber", "pm_characteristics", "pm_spectrum",
     "StaticCoefficients", "StabilityDerivatives", "TABLE_4", "TABLE_5", "pitch_equilibria", "heading_equilibria",
-    "cable_state", "classify_regime", "vertical_stability", "horizontal_stability", "steady_attitude",
+    "cable_state", "classify_regime", "oscillation_velocity_irregular",
+    "vertical_stability", "horizontal_stability", "steady_attitude",
     "Simulator", "WaveField", "TimeDomainSettings", "TimeSeries", "simulate", "SimulationError",
     "Seaway", "significant", "Study", "SweepAxis", "archive", "executors",
 ]
