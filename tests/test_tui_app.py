@@ -477,3 +477,126 @@ def test_browse_a_library_written_seaway_study(tmp_path):
             assert float(t.get_row_at(i)[1]) == pytest.approx(math.degrees(np.nanmax(stored[i])), rel=1e-3)
         assert float(t.get_row_at(0)[0]) == pytest.approx(180.0)
     drive(body)
+
+
+# -- time-domain and current studies --------------------------------------------------------------
+def _only(app, *boxes: str) -> None:
+    """Tick exactly the analyses ``boxes`` (checkbox ids without '#st-an-')."""
+    for b in ("natural", "rao", "seaway", "time", "current"):
+        app.query_one(f"#st-an-{b}", Checkbox).value = b in boxes
+
+
+def test_time_domain_study_matches_the_library():
+    """A small time-domain study from the Study tab: the table's max |pitch(t)| and slack
+    events and the plotted pitch(t) curves are those of executors.run on the same Study."""
+    from moored_body import executors
+
+    async def body(app, pilot):
+        view = app.query_one(StudyView)
+        _only(app, "time")
+        app.query_one("#st-values-0", Input).value = "10, 50"
+        app.query_one("#st-axis-1", Select).value = Select.NULL
+        app.query_one("#st-td-duration", Input).value = "40"
+        app.query_one("#st-td-dt", Input).value = "0.2"
+        await pilot.pause()
+        assert "2 cases" in str(app.query_one("#st-count").render())
+        await pilot.press("f6")
+        await wait_until(pilot, lambda: view.result is not None)
+        await settle(pilot)
+        study = view.build_study()
+        a = study.analysis("time_domain")
+        assert (a.duration, a.dt) == (40.0, 0.2)
+        ref = executors.run(study).analyses["time_domain"]
+        pitch = ref.data_vars["pitch"].data  # (cable_length, time), rad
+        t = app.query_one("#st-table", DataTable)
+        labels = [str(c.label) for c in t.columns.values()]
+        assert labels == ["cable_length [ft]", "max |pitch(t)| [deg]", "slack events"]
+        assert t.row_count == 2
+        for i in range(2):
+            assert t.get_row_at(i)[1] == f"{np.degrees(np.abs(pitch[i]).max()):.4g}"
+            assert t.get_row_at(i)[2] == f"{int(ref.data_vars['slack_count'].data[i, -1])}"
+        assert np.abs(pitch).max() > 0  # the default regular wave moves the body
+        drawn = app.query_one("#st-plot").drawn
+        assert "pitch(t)" in drawn["title"] and len(drawn["ys"]) == 2
+        np.testing.assert_array_equal(drawn["x"][0], ref.coords["time"].data)
+        for i in range(2):
+            np.testing.assert_allclose(drawn["ys"][i], np.degrees(pitch[i]), rtol=1e-12)
+    drive(body)
+
+
+def test_cancel_a_time_domain_study():
+    async def body(app, pilot):
+        view = app.query_one(StudyView)
+        _only(app, "time")
+        app.query_one("#st-values-0", Input).value = "10:50:20"
+        app.query_one("#st-axis-1", Select).value = Select.NULL
+        app.query_one("#st-td-duration", Input).value = "3000"
+        app.query_one("#st-td-dt", Input).value = "0.05"
+        await pilot.pause()
+        await pilot.press("f6")
+        await wait_until(pilot, lambda: "/20 cases" in str(app.query_one("#st-status").render()))
+        await pilot.press("escape")
+        await wait_until(pilot, lambda: str(app.query_one("#st-status").render()) == "cancelled")
+        assert view.result is None
+        assert not app.query_one("#st-run").disabled
+    drive(body)
+
+
+def test_current_study_matches_the_library():
+    """A current study from the Study tab (speeds in knots): critical speeds, stable heading and
+    the largest pitch equilibrium in the table, cable tension against speed in the plot, all
+    equal to executors.run on the same Study."""
+    from moored_body import executors
+
+    async def body(app, pilot):
+        view = app.query_one(StudyView)
+        _only(app, "current")
+        app.query_one("#st-values-0", Input).value = "20, 50"
+        app.query_one("#st-axis-1", Select).value = Select.NULL
+        app.query_one("#st-cur-speeds", Input).value = "0, 1, 2, 3"
+        app.query_one("#st-mode", Select).value = "tension"
+        await pilot.pause()
+        await pilot.press("f6")
+        await wait_until(pilot, lambda: view.result is not None)
+        await settle(pilot)
+        study = view.build_study()
+        a = study.analysis("current")
+        np.testing.assert_allclose(a.speeds, np.array([0, 1, 2, 3]) * KNOT)
+        assert a.net_buoyancy == (60 * LBF,) or a.net_buoyancy == pytest.approx((60 * LBF,))
+        ref = executors.run(study).analyses["current"]
+        t = app.query_one("#st-table", DataTable)
+        labels = [str(c.label) for c in t.columns.values()]
+        assert labels == ["cable_length [ft]", "v crit pitch [knot]", "v crit heading [knot]",
+                          "stable heading [deg]", "max pitch eq. [deg]"]
+        for i in range(2):
+            row = t.get_row_at(i)
+            assert row[1] == f"{ref.data_vars['critical_speed_vertical'].data[i] / KNOT:.4g}"
+            assert row[2] == f"{ref.data_vars['critical_speed_horizontal'].data[i] / KNOT:.4g}"
+            assert row[3] == f"{math.degrees(ref.data_vars['stable_heading'].data[i]):.4g}"
+            assert row[4] == f"{math.degrees(ref.data_vars['pitch_equilibrium'].data[i].max()):.4g}"
+        # the report's C-13: zero heading stable up to about 1.75 kn at 20 ft, 1.10 kn at 50 ft
+        assert float(t.get_row_at(0)[2]) > float(t.get_row_at(1)[2])
+        drawn = app.query_one("#st-plot").drawn
+        assert "cable tension" in drawn["title"]
+        np.testing.assert_allclose(drawn["x"][0], [0, 1, 2, 3], rtol=1e-12)
+        ten = ref.data_vars["cable_tension"].data  # (cable_length, speed, net_buoyancy), N
+        for i in range(2):
+            np.testing.assert_allclose(drawn["ys"][i], ten[i, :, 0] / LBF, rtol=1e-12)
+        assert drawn["ys"][0][0] == pytest.approx(60.0)  # at rest the tension is the net buoyancy
+    drive(body)
+
+
+def test_current_speeds_follow_the_units_switch():
+    async def body(app, pilot):
+        app.query_one("#st-cur-speeds", Input).value = "0, 1, 2"
+        await pilot.press("f2")
+        await settle(pilot)
+        vals = [float(v) for v in app.query_one("#st-cur-speeds", Input).value.split(",")]
+        np.testing.assert_allclose(vals, np.array([0, 1, 2]) * KNOT, rtol=1e-4)
+        assert str(app.query_one("#st-cur-unit").render()) == "m/s"
+        app.query_one("#st-td-dt", Input).value = "x"
+        _only(app, "time")
+        await pilot.press("f6")
+        await settle(pilot)
+        assert any("time domain dt" in n.message and "allowed" in n.message for n in app._notifications)
+    drive(body)

@@ -45,6 +45,8 @@ def unit_label(q: Quantity, system: str, mode: str = "") -> str:
 class LinePlot(PlotextPlot):
     """A plot of several labelled curves on one axis; NaNs break a curve, never plotted."""
 
+    drawn: dict | None = None
+
     def draw(self, x: Sequence[np.ndarray] | np.ndarray, ys: Sequence[np.ndarray], labels: Sequence[str], *,
              title: str, xlabel: str, ylabel: str, marker: str = "braille") -> None:
         plt = self.plt
@@ -59,6 +61,9 @@ class LinePlot(PlotextPlot):
         plt.title(title)
         plt.xlabel(xlabel)
         plt.ylabel(ylabel)
+        #: what was drawn last (display units), for tests and for copying values out
+        self.drawn = {"title": title, "x": xs, "ys": [np.asarray(y, dtype=float) for y in ys],
+                      "labels": list(labels)}
         self.refresh()
 
     def message(self, text: str) -> None:
@@ -66,6 +71,7 @@ class LinePlot(PlotextPlot):
         self.plt.clear_data()
         self.plt.clear_figure()
         self.plt.title(text)
+        self.drawn = {"title": text, "x": [], "ys": [], "labels": []}
         self.refresh()
 
 

@@ -96,8 +96,14 @@ def make_study(spec: dict):
     from moored_body import study as st
 
     kinds = {"natural_frequencies": st.NaturalFrequencyAnalysis, "rao": st.RAOAnalysis,
-             "seaway": st.SeawayAnalysis}
+             "seaway": st.SeawayAnalysis, "time_domain": st.TimeDomainAnalysis, "current": st.CurrentAnalysis}
     base_case: Case = spec["base"]
+    settings = {k: dict(v) for k, v in spec.get("settings", {}).items()}
+    if "current" in spec["analyses"]:
+        # the cable curves (Figures 35-36) at the cases' own net buoyancy B - W = T_s
+        swept_t = [v for n, v in spec["axes"] if n == "static_tension"]
+        settings.setdefault("current", {}).setdefault(
+            "net_buoyancy", tuple(sorted(set(swept_t[0]))) if swept_t else (base_case.body.static_tension,))
     base = {k: v for k, v in case_values(base_case).items() if v is not None and k in st.CASE_PARAMETERS}
     swept = {name for name, _ in spec["axes"]}
     if not base_case.mooring.deep or swept & {"depth", "cable_length"}:
@@ -106,7 +112,32 @@ def make_study(spec: dict):
         base.pop(name, None)
     return st.Study(name=spec["name"], title="TUI study: " + (" x ".join(n for n, _ in spec["axes"]) or "base case"),
                     base=base, axes=tuple(st.SweepAxis(name=n, values=v) for n, v in spec["axes"]),
-                    analyses=tuple(kinds[k]() for k in spec["analyses"]))
+                    analyses=tuple(kinds[k](**analysis_settings(k, settings.get(k, {}))) for k in spec["analyses"]))
 
 
-__all__ = ["StudyCancelled", "parse_values", "case_count", "run_study", "make_study"]
+def analysis_settings(kind: str, form: dict) -> dict:
+    """Keywords of the analysis ``kind`` from the study form's values (SI).
+
+    time_domain: ``duration`` and ``dt`` (s); samples are recorded every
+    ``record_every`` steps chosen for at most about :data:`TIME_SAMPLES` samples per run
+    (a display choice, not physics).  current: ``speeds`` (m/s), ``net_buoyancy`` (N).  Other kinds take the
+    study layer's defaults.
+    """
+    if kind == "time_domain":
+        duration, dt = float(form.get("duration", TIME_DURATION)), float(form.get("dt", TIME_DT))
+        steps = duration / dt if dt > 0 else 1.0
+        return {"duration": duration, "dt": dt, "record_every": max(1, int(math.ceil(steps / TIME_SAMPLES)))}
+    if kind == "current":
+        return {k: tuple(form[k]) for k in ("speeds", "net_buoyancy") if k in form}
+    return {}
+
+
+#: short default time-domain run of the Study tab (s) and its step (s): a case takes well under a second
+TIME_DURATION = 120.0
+TIME_DT = 0.1
+#: about this many recorded samples per time-domain run
+TIME_SAMPLES = 1000
+
+
+__all__ = ["StudyCancelled", "parse_values", "case_count", "run_study", "make_study", "analysis_settings",
+           "TIME_DURATION", "TIME_DT"]

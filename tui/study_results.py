@@ -8,7 +8,7 @@ import numpy as np
 from rich.text import Text
 from textual.widgets import DataTable
 
-from moored_body.units import FREQUENCY, LENGTH
+from moored_body.units import ANGLE, FORCE, FREQUENCY, LENGTH, SPEED, TIME
 
 from .jobs import optional_module
 from .model import fmt
@@ -30,16 +30,13 @@ def _param_columns(result) -> list[tuple[str, np.ndarray, str]]:
     if ds is None:
         return []
     dims = tuple(result.attrs.get("dims", ()))
-    shape = tuple(int(s) for s in np.atleast_1d(result.attrs.get("shape", ())))
     cols = []
     if dims and dims != ("case",) and all(d in ds.coords for d in dims):
         grids = np.meshgrid(*[ds.coords[d].data for d in dims], indexing="ij")
         cols = [(d, g.ravel(), ds.coords[d].units) for d, g in zip(dims, grids)]
     else:
-        n = int(np.prod(shape)) if shape else 0
-        for name, v in ds.data_vars.items():
-            if v.dims == dims and name not in ("pitch", "surge", "sway_yaw") and v.data.size == n:
-                cols.append((name, v.data.ravel(), v.units))
+        cols = [(name, ds.data_vars[name].data.ravel(), ds.data_vars[name].units)
+                for name in ds.aux_coords if name in ds.data_vars]  # zip mode: the case parameters
     return cols
 
 
@@ -59,8 +56,11 @@ def show_result(result, table: DataTable, plot: StudyPlot, system: str, mode: st
 
     Table: swept parameters (display units), natural frequencies (rad/s), the peak |RAO| of
     ``mode`` over the grid and damping factors, the largest significant amplitude of ``mode``
-    over h_1/3 and damping factors.  Plot: overlaid |RAO| curves (first C_D A) of up to
-    :data:`MAX_CURVES` cases, or the seaway envelope maximum against h_1/3 when there is no RAO.
+    over h_1/3 and damping factors, the largest |``mode``| of the time-domain run and its slack
+    events, the current analysis's critical speeds, stable heading and largest pitch equilibrium.
+    Plot, the first of: overlaid |RAO| curves (first C_D A), the seaway envelope maximum against
+    h_1/3, the time series of ``mode``, the current curve of ``mode`` against speed (see
+    :func:`_current_curve`), for up to :data:`MAX_CURVES` cases.
     """
     params = _param_columns(result)
     quantities = study_parameters()
@@ -69,9 +69,13 @@ def show_result(result, table: DataTable, plot: StudyPlot, system: str, mode: st
     nat = result.analyses.get("natural_frequencies")
     rao_ds = result.analyses.get("rao")
     sw_ds = result.analyses.get("seaway")
+    td_ds = result.analyses.get("time_domain")
+    cur_ds = result.analyses.get("current")
     sig_name = f"significant_{mode}"
     if sw_ds is not None and sig_name not in sw_ds.data_vars:
         sw_ds = None
+    if td_ds is not None and mode not in td_ds.data_vars:
+        td_ds = None
     if nat is not None:
         cols += ["w pitch", "w surge", "w sway-yaw"]
     q = RAO_QUANTITY[mode]
@@ -80,6 +84,12 @@ def show_result(result, table: DataTable, plot: StudyPlot, system: str, mode: st
         cols += [f"max |{mode}|/A [{unit_label(q, system, mode)}]"]
     if sw_ds is not None:
         cols += [f"max A_1/3 {mode} [{qs.unit(system)}]"]
+    if td_ds is not None:
+        cols += [f"max |{mode}(t)| [{qs.unit(system)}]"]
+        if "slack_count" in td_ds.data_vars:
+            cols += ["slack events"]
+    if cur_ds is not None:
+        cols += [f"{label} [{qq.unit(system)}]" for _, label, qq in CURRENT_COLUMNS]
     table.add_columns(*[Text(c) for c in cols])  # Text: no markup in '[unit]'
     n = int(result.attrs.get("n_cases", len(params[0][1]) if params else 1))
     peak = sig = None
@@ -89,6 +99,17 @@ def show_result(result, table: DataTable, plot: StudyPlot, system: str, mode: st
     if sw_ds is not None:
         sa = np.asarray(sw_ds.data_vars[sig_name].data, dtype=float).reshape(n, -1)
         sig = qs.from_si(np.nanmax(sa, axis=1), system)
+    td_max = td_slack = None
+    if td_ds is not None:
+        series = np.asarray(td_ds.data_vars[mode].data, dtype=float).reshape(n, -1)
+        td_max = qs.from_si(np.nanmax(np.abs(series), axis=1), system)
+        if "slack_count" in td_ds.data_vars:
+            td_slack = np.asarray(td_ds.data_vars["slack_count"].data, dtype=float).reshape(n, -1)[:, -1]
+    cur_cols = []
+    if cur_ds is not None:
+        for name, _, qq in CURRENT_COLUMNS:
+            v = np.asarray(cur_ds.data_vars[name].data, dtype=float).reshape(n, -1)
+            cur_cols.append(qq.from_si(np.nanmax(v, axis=1), system))  # scalars per case, or max over speed
     for i in range(min(n, TABLE_ROWS)):
         row = []
         for name, vals, _ in params:
@@ -100,6 +121,11 @@ def show_result(result, table: DataTable, plot: StudyPlot, system: str, mode: st
             row.append(f"{peak[i]:.4g}")
         if sig is not None:
             row.append(f"{sig[i]:.4g}")
+        if td_max is not None:
+            row.append(f"{td_max[i]:.4g}")
+            if td_slack is not None:
+                row.append(f"{int(td_slack[i])}")
+        row += [f"{c[i]:.4g}" for c in cur_cols]
         table.add_row(*row)
     pick = np.unique(np.linspace(0, n - 1, min(n, MAX_CURVES)).round().astype(int))
     labels = _labels(params, pick, quantities, system)
@@ -118,5 +144,51 @@ def show_result(result, table: DataTable, plot: StudyPlot, system: str, mode: st
         plot.draw(LENGTH.from_si(hs, system), [qs.from_si(np.nanmax(a[i], axis=0), system) for i in pick], labels,
                   title=f"{result.name}: A_1/3 of {mode}, max over C_D A ({len(pick)} of {n} cases)",
                   xlabel=f"h_1/3 [{LENGTH.unit(system)}]", ylabel=f"[{qs.unit(system)}]")
+    elif td_ds is not None and "time" in td_ds.coords:
+        t = td_ds.coords["time"].data
+        series = np.asarray(td_ds.data_vars[mode].data, dtype=float).reshape(n, t.size)
+        plot.draw(TIME.from_si(t, system), [qs.from_si(series[i], system) for i in pick], labels,
+                  title=f"{result.name}: {mode}(t), time domain ({len(pick)} of {n} cases)",
+                  xlabel=f"t [{TIME.unit(system)}]", ylabel=f"[{qs.unit(system)}]")
+    elif cur_ds is not None and "speed" in cur_ds.coords:
+        name, what, cq, ys = _current_curve(cur_ds, mode, n, params)
+        sp = cur_ds.coords["speed"].data
+        plot.draw(SPEED.from_si(sp, system), [cq.from_si(ys[i], system) for i in pick], labels,
+                  title=f"{result.name}: {what} against current speed ({len(pick)} of {n} cases)",
+                  xlabel=f"current speed [{SPEED.unit(system)}]", ylabel=f"{name} [{cq.unit(system)}]")
     else:
-        plot.message("no RAO or seaway analysis in this study")
+        plot.message("no RAO, seaway, time-domain or current analysis in this study")
+
+
+#: table columns of the current analysis: (variable, label, quantity); the largest value over
+#: speed for the per-speed ``pitch_equilibrium``
+CURRENT_COLUMNS = (
+    ("critical_speed_vertical", "v crit pitch", SPEED),
+    ("critical_speed_horizontal", "v crit heading", SPEED),
+    ("stable_heading", "stable heading", ANGLE),
+    ("pitch_equilibrium", "max pitch eq.", ANGLE),
+)
+
+
+def _current_curve(ds, mode: str, n: int, params):
+    """The current-analysis curve shown for ``mode``: (variable, description, quantity, (n, n_speed) SI).
+
+    ``tension``: static cable tension (Figure 36), ``pitch``: largest pitch equilibrium, other
+    modes: static cable deflection (Figure 35).  The cable curves are taken at the net
+    buoyancy ``B - W`` of the analysis nearest each case's static tension when that is swept,
+    else at the first one (the TUI's study sets it to the base case's static tension).
+    """
+    ns = ds.coords["speed"].data.size
+    if mode == "pitch":
+        return ("pitch_equilibrium", "pitch equilibrium", ANGLE,
+                np.asarray(ds.data_vars["pitch_equilibrium"].data, dtype=float).reshape(n, ns))
+    name, what, q = (("cable_tension", "static cable tension", FORCE) if mode == "tension"
+                     else ("cable_deflection", "static cable deflection", ANGLE))
+    nb = ds.coords["net_buoyancy"].data.size
+    nbv = ds.coords["net_buoyancy"].data
+    j = np.zeros(n, dtype=int)
+    for pname, vals, _ in params:
+        if pname == "static_tension":
+            j = np.argmin(np.abs(np.asarray(vals, dtype=float)[:, None] - nbv[None, :]), axis=1)
+    v = np.asarray(ds.data_vars[name].data, dtype=float).reshape(n, ns, nb)[np.arange(n), :, j]
+    return name, what, q, v

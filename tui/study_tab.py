@@ -1,6 +1,7 @@
-"""Study tab: pick sweep axes and values, see the case count, run in a background worker
-with progress, ETA and cancel, browse the results as a table and overlaid curves, save to
-an archive."""
+"""Study tab: pick sweep axes and values and the analyses (natural frequencies, RAO, seaway,
+time domain with a short default run, current against a list of speeds), see the case
+count, run in a background worker with progress, ETA and cancel, browse the results as a
+table and overlaid curves, save to an archive."""
 
 from __future__ import annotations
 
@@ -16,17 +17,28 @@ from textual.worker import Worker, get_current_worker
 from moored_body.body import Case, scheme_a
 from moored_body.errors import MooredBodyError
 from moored_body.frequency_domain import MODES
+from moored_body.units import SPEED
 
 from .messages import JobFinished, JobProgress
 from .model import fmt
 from .plots import StudyPlot
-from .study_jobs import StudyCancelled, case_count, make_study, parse_values, run_study
+from .study_jobs import (
+    TIME_DT,
+    TIME_DURATION,
+    StudyCancelled,
+    case_count,
+    make_study,
+    parse_values,
+    run_study,
+)
 from .study_results import show_result, study_parameters
 
 N_AXES = 3
 DEFAULT_AXES = (("cable_length", "10, 20, 50"), ("static_tension", "20, 60, 120"), ("", ""))
-
-
+#: current speeds of the current analysis, display units (kn in US units; converted by set_units)
+CURRENT_SPEEDS = "0:3:31"
+ANALYSIS_BOXES = (("natural_frequencies", "#st-an-natural"), ("rao", "#st-an-rao"), ("seaway", "#st-an-seaway"),
+                  ("time_domain", "#st-an-time"), ("current", "#st-an-current"))
 
 
 class StudyView(Vertical):
@@ -59,6 +71,17 @@ class StudyView(Vertical):
             yield Label("name", markup=False)
             yield Input("study", id="st-name", classes="st-short")
             yield Label("", id="st-count", markup=False)
+        with Horizontal(classes="toolbar"):
+            yield Checkbox("time domain", False, id="st-an-time")
+            yield Label("for", markup=False)
+            yield Input(fmt(TIME_DURATION, 5), id="st-td-duration", classes="st-num", tooltip="duration (s)")
+            yield Label("s dt", markup=False)
+            yield Input(fmt(TIME_DT, 5), id="st-td-dt", classes="st-num", tooltip="time step (s)")
+            yield Label("s", markup=False)
+            yield Checkbox("current", False, id="st-an-current")
+            yield Input(CURRENT_SPEEDS, id="st-cur-speeds", classes="st-values",
+                        placeholder="speeds a, b  or  start:stop:num", tooltip="current speeds")
+            yield Label(SPEED.unit(self.system), id="st-cur-unit", classes="st-unit", markup=False)
         with Horizontal(classes="toolbar"):
             yield Button("Run (F6)", id="st-run", variant="primary")
             yield Button("Cancel", id="st-cancel", variant="error", disabled=True)
@@ -96,9 +119,16 @@ class StudyView(Vertical):
                 except ValueError:
                     pass
                 else:
-                    inp.value = ", ".join(fmt(q.from_si(v, system), 5) for v in vals) if len(vals) <= 12 \
-                        else f"{fmt(q.from_si(vals[0], system), 5)}:{fmt(q.from_si(vals[-1], system), 5)}:{len(vals)}"
+                    inp.value = _format_values(q, vals, system)
             self.query_one(f"#st-unit-{i}", Label).update(self._unit(name))
+        sp = self.query_one("#st-cur-speeds", Input)
+        try:
+            vals = parse_values(sp.value, lambda v: SPEED.to_si(v, old))
+        except ValueError:
+            pass
+        else:
+            sp.value = _format_values(SPEED, vals, system)
+        self.query_one("#st-cur-unit", Label).update(SPEED.unit(system))
         if self.result is not None:
             self.show_result(self.result)
 
@@ -145,14 +175,35 @@ class StudyView(Vertical):
 
     def form_spec(self) -> dict:
         """The form read into plain values (UI thread); :func:`make_study` builds the Study."""
+        analyses = tuple(k for k, wid in ANALYSIS_BOXES if self.query_one(wid, Checkbox).value)
         return {
             "name": self.query_one("#st-name", Input).value.strip() or "study",
             "axes": self.axes(),
-            "analyses": tuple(k for k, wid in (("natural_frequencies", "#st-an-natural"), ("rao", "#st-an-rao"),
-                                               ("seaway", "#st-an-seaway"))
-                              if self.query_one(wid, Checkbox).value),
+            "analyses": analyses,
+            "settings": self._settings(analyses),
             "base": self.base,
         }
+
+    def _settings(self, analyses: tuple[str, ...]) -> dict:
+        """Settings of the time-domain and current analyses (SI); ValueError names the field."""
+        out: dict = {}
+        if "time_domain" in analyses:
+            td = {}
+            for key in ("duration", "dt"):
+                text = self.query_one(f"#st-td-{key}", Input).value.strip()
+                try:
+                    td[key] = float(text)
+                except ValueError:
+                    raise ValueError(f"time domain {key}: allowed a number of seconds. Got: {text!r}") from None
+            out["time_domain"] = td
+        if "current" in analyses:
+            try:
+                speeds = parse_values(self.query_one("#st-cur-speeds", Input).value,
+                                      lambda v: SPEED.to_si(v, self.system))
+            except ValueError as exc:
+                raise ValueError(f"current speeds ({SPEED.unit(self.system)}): {exc}") from None
+            out["current"] = {"speeds": speeds}
+        return out
 
     def build_study(self):
         return make_study(self.form_spec())
@@ -289,3 +340,10 @@ class StudyView(Vertical):
     @on(Button.Pressed, "#st-save")
     def _save_pressed(self) -> None:
         self.save()
+
+
+def _format_values(q, vals, system: str) -> str:
+    """Sweep values (SI) written back in ``system``: a list up to 12 values, else ``start:stop:num``."""
+    if len(vals) <= 12:
+        return ", ".join(fmt(q.from_si(v, system), 5) for v in vals)
+    return f"{fmt(q.from_si(vals[0], system), 5)}:{fmt(q.from_si(vals[-1], system), 5)}:{len(vals)}"
