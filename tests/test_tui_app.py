@@ -600,3 +600,56 @@ def test_current_speeds_follow_the_units_switch():
         await settle(pilot)
         assert any("time domain dt" in n.message and "allowed" in n.message for n in app._notifications)
     drive(body)
+
+
+# -- compare across archive files -------------------------------------------------------------------
+def _two_archives(tmp_path):
+    """Two archives written by the library: study 's' over cable lengths 10, 20 ft in the first,
+    10, 30 ft in the second (also holding 't', the first's 's' under another name)."""
+    from moored_body import executors
+    from moored_body.study import NaturalFrequencyAnalysis, RAOAnalysis, Study, SweepAxis
+
+    def study(name, lengths):
+        return Study(name=name, axes=(SweepAxis(name="cable_length", values=tuple(v * FT for v in lengths)),),
+                     analyses=(NaturalFrequencyAnalysis(), RAOAnalysis()))
+
+    pa, pb = tmp_path / "first.h5", tmp_path / "second.h5"
+    executors.run_to_archive([study("s", (10, 20))], pa)
+    executors.run_to_archive([study("s", (10, 30)), study("t", (10, 20))], pb)
+    return pa, pb
+
+
+def test_compare_a_study_with_one_of_another_archive(tmp_path):
+    pa, pb = _two_archives(tmp_path)
+    expected = archive.compare(pa, pb, study="s")  # the library's own comparison
+    assert expected
+
+    async def body(app, pilot):
+        av = app.query_one(ArchiveView)
+        av.open_path(pa)
+        await settle(pilot)
+        assert not app.query_one("#ar-compare-file").disabled
+        # the second file through the file picker; blank "vs study": the same-named study
+        av.pick_other()
+        await settle(pilot)
+        assert isinstance(app.screen, FilePicker)
+        app.screen.query_one("#picker-path", Input).value = str(pb)
+        app.screen.query_one("#picker-path", Input).focus()
+        await pilot.press("enter")
+        await settle(pilot)
+        assert not isinstance(app.screen, FilePicker)
+        text = str(app.query_one("#ar-status", Static).render())
+        assert f"first.h5:s vs second.h5:s: {len(expected)} differences" in text
+        for d in expected[:12]:
+            assert f"{d.analysis}/{d.variable}: {d.reason}" in text
+        assert "cable_length" in text  # 20 ft against 30 ft
+        # the same study under another name in the second file: identical bit for bit
+        app.query_one("#ar-other-study", Input).value = "t"
+        assert av.compare_with_file(pb)
+        await settle(pilot)
+        assert "first.h5:s and second.h5:t: identical results" in str(app.query_one("#ar-status", Static).render())
+        # a study name the second file does not have is an error naming the allowed ones
+        assert av.compare_with_file(pb, "nope")
+        await settle(pilot)
+        assert any(n.severity == "error" and "allowed one of s, t" in n.message for n in app._notifications)
+    drive(body)

@@ -1,4 +1,5 @@
-"""Archive tab: open an archive (file picker), list its studies, load one, compare two, export."""
+"""Archive tab: open an archive (file picker), list its studies, load one, compare two (of
+this archive, or one of this archive with one of a second archive file), export."""
 
 from __future__ import annotations
 
@@ -11,7 +12,7 @@ from textual.app import ComposeResult
 from textual.containers import Horizontal, Vertical
 from textual.widgets import Button, DataTable, Input, Label, Static
 
-from moored_body.errors import MooredBodyError
+from moored_body.errors import ArchiveError, MooredBodyError
 
 from .file_picker import FilePicker
 from .messages import JobFinished
@@ -42,6 +43,10 @@ class ArchiveView(Vertical):
             yield Input("", placeholder="export path (.h5, or .csv for the table)", id="ar-export-path",
                         classes="st-path")
             yield Button("Export", id="ar-export", disabled=True)
+        with Horizontal(classes="toolbar"):
+            yield Label("compare the selected study with study", markup=False)
+            yield Input("", placeholder="(same name)", id="ar-other-study", classes="st-short")
+            yield Button("of another archive...", id="ar-compare-file", disabled=True)
         yield DataTable(id="ar-studies", cursor_type="row", zebra_stripes=True)
         yield Static("Open an archive (Ctrl+O) to list its studies.", id="ar-status", classes="tab-note", markup=False)
         with Horizontal(id="ar-results"):
@@ -125,6 +130,57 @@ class ArchiveView(Vertical):
         self.query_one("#ar-compare", Button).disabled = len(self.marked) < 2
         self.query_one("#ar-status", Static).update("marked for compare: " + ", ".join(self.marked))
 
+    def pick_other(self) -> None:
+        """Pick a second archive file; the selected study is compared with one of its studies."""
+        if self.selected_study() is None:
+            self.app.notify("Open an archive and select a study first.", severity="warning")
+            return
+        self.app.push_screen(FilePicker(self.path or Path.cwd(), title="Compare with a study of another archive"),
+                             self._picked_other)
+
+    def _picked_other(self, path: Path | None) -> None:
+        if path is not None:
+            self.compare_with_file(path)
+
+    def compare_with_file(self, other: str | Path, study: str | None = None) -> bool:
+        """Compare the selected study with ``study`` of the archive ``other`` (thread worker).
+
+        ``study`` defaults to the "vs study" field; blank means the study of the same name, or
+        the only study of ``other``.
+        """
+        name = self.selected_study()
+        if name is None or self.path is None:
+            self.app.notify("Open an archive and select a study first.", severity="warning")
+            return False
+        if study is None:
+            study = self.query_one("#ar-other-study", Input).value.strip() or None
+        self._compare_files(self.path, name, Path(other), study)
+        return True
+
+    @work(thread=True, exclusive=True, group="archive")
+    def _compare_files(self, path: Path, a: str, other: Path, b: str | None) -> None:
+        from moored_body import archive
+
+        try:
+            names = [s.name for s in archive.list_studies(other)]
+            if b is None:
+                if a not in names and len(names) != 1:
+                    raise ArchiveError(f"vs study: allowed one of {', '.join(names)} "
+                                               f"(no study {a!r} in {other.name}). Got: (same name)")
+                b = a if a in names else names[0]
+            elif b not in names:
+                raise ArchiveError(f"vs study: allowed one of {', '.join(names)}. Got: {b!r}")
+            if a == b:
+                diffs = archive.compare(path, other, study=a)
+            else:  # studies of different names: compare their analyses as if same-named
+                rb = archive.load(other, b)
+                diffs = archive.compare(archive.load(path, a), archive.StudyResult(
+                    name=a, definition=rb.definition, analyses=rb.analyses, attrs=rb.attrs))
+        except (MooredBodyError, OSError) as exc:
+            self.post_message(JobFinished("archive-compare", error=f"{other}: {exc}"))
+            return
+        self.post_message(JobFinished("archive-compare", result=(f"{path.name}:{a}", f"{other.name}:{b}", diffs)))
+
     def compare_marked(self) -> None:
         if len(self.marked) == 2 and self.path is not None:
             self._compare(self.path, *self.marked)
@@ -174,7 +230,7 @@ class ArchiveView(Vertical):
                 t.add_row(Text(s.name), Text(s.title[:40]), f"{s.n_cases:,}", " x ".join(s.dims), ", ".join(s.analyses),
                           f"{s.elapsed:.2f}" if np.isfinite(s.elapsed) else "-")
             self.marked = []
-            for b in ("#ar-load", "#ar-mark"):
+            for b in ("#ar-load", "#ar-mark", "#ar-compare-file"):
                 self.query_one(b, Button).disabled = not self.studies
             self.query_one("#ar-compare", Button).disabled = True
             status.update(f"{self.path.name}: {len(self.studies)} studies. Enter or Load opens the selected one.")
@@ -227,6 +283,10 @@ class ArchiveView(Vertical):
     @on(Button.Pressed, "#ar-compare")
     def _compare_pressed(self) -> None:
         self.compare_marked()
+
+    @on(Button.Pressed, "#ar-compare-file")
+    def _compare_file_pressed(self) -> None:
+        self.pick_other()
 
     @on(Button.Pressed, "#ar-export")
     def _export_pressed(self) -> None:
