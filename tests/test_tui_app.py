@@ -525,19 +525,22 @@ def test_time_domain_study_matches_the_library():
 
 
 def test_cancel_a_time_domain_study():
+    """Cancelled half-way through the run of a single case (progress shown inside the case)."""
     async def body(app, pilot):
         view = app.query_one(StudyView)
         _only(app, "time")
-        app.query_one("#st-values-0", Input).value = "10:50:20"
+        app.query_one("#st-axis-0", Select).value = Select.NULL
         app.query_one("#st-axis-1", Select).value = Select.NULL
-        app.query_one("#st-td-duration", Input).value = "3000"
+        app.query_one("#st-td-duration", Input).value = "50000"
         app.query_one("#st-td-dt", Input).value = "0.05"
         await pilot.pause()
+        assert "1 cases" in str(app.query_one("#st-count").render())
         await pilot.press("f6")
-        await wait_until(pilot, lambda: "/20 cases" in str(app.query_one("#st-status").render()))
+        bar = app.query_one("#st-progress")
+        await wait_until(pilot, lambda: 0 < (bar.progress or 0) < 1)
         await pilot.press("escape")
-        await wait_until(pilot, lambda: str(app.query_one("#st-status").render()) == "cancelled")
-        assert view.result is None
+        await wait_until(pilot, lambda: str(app.query_one("#st-status").render()) == "cancelled", timeout=10)
+        assert view.result is None and bar.progress < 1
         assert not app.query_one("#st-run").disabled
     drive(body)
 

@@ -141,3 +141,23 @@ def test_sweep_values_and_case_count():
     assert case_count([100, 100]) == 10_000
     assert case_count([]) == 1
     assert case_count([3, 3], "zip") == 3
+
+
+def test_run_study_is_the_librarys_runner_bit_for_bit():
+    """The Study tab's runner (time-domain units with a progress hook) gives the arrays of
+    executors.run: archive.compare finds no difference at zero tolerance."""
+    from moored_body.tui.study_jobs import run_study
+
+    from moored_body import archive, executors
+    from moored_body.study import CurrentAnalysis, NaturalFrequencyAnalysis, Study, SweepAxis, TimeDomainAnalysis
+
+    st = Study(name="mix", axes=(SweepAxis(name="cable_length", values=(3.0, 15.0)),),
+               analyses=(NaturalFrequencyAnalysis(), TimeDomainAnalysis(duration=30.0, dt=0.1, record_every=3),
+                         CurrentAnalysis(speeds=(0.0, 0.5, 1.0))))
+    seen = []
+    res = run_study(st, progress=lambda done, total: seen.append((done, total)))
+    assert archive.compare(res, executors.run(st)) == []
+    assert seen[-1] == (6, 6)
+    fractional = [d for d, _ in seen if d != int(d)]
+    assert fractional and all(0 < d < 6 for d in fractional)  # progress inside the time-domain runs
+    assert [d for d, _ in seen] == sorted(d for d, _ in seen)

@@ -39,10 +39,10 @@ class UnitsChanged(Message):
 
 @dataclass
 class JobProgress(Message):
-    """A background job advanced: ``done`` of ``total`` units, ``eta`` seconds left (None unknown)."""
+    """A background job advanced: ``done`` (may be fractional) of ``total`` units, ``eta`` s left (None unknown)."""
 
     job: str
-    done: int
+    done: float
     total: int
     eta: float | None = None
 

@@ -70,25 +70,75 @@ def case_count(lengths: Sequence[int], mode: str = "grid") -> int:
     return int(math.prod(lengths))
 
 
-def run_study(study, *, progress: Callable[[int, int], None] | None = None,
+def run_study(study, *, progress: Callable[[float, int], None] | None = None,
               cancelled: Callable[[], bool] = lambda: False):
     """Run ``study`` with the library's runner (:func:`moored_body.executors.run`, serial, in
     this worker thread); return its :class:`moored_body.archive.StudyResult`.
 
-    ``progress(done, total)`` counts cases x analyses and is called after every work unit;
-    when ``cancelled()`` returns True the runner stops at the next unit boundary and
-    :class:`StudyCancelled` is raised (nothing partial is returned).
+    ``progress(done, total)`` counts cases x analyses and is called after every work unit and,
+    inside a time-domain run, about a hundred times per case (``done`` then fractional).
+    When ``cancelled()`` returns True the runner stops at the next unit boundary, or a
+    time-domain run at its next progress point, and :class:`StudyCancelled` is raised
+    (nothing partial is returned).
     """
     from moored_body import executors
 
+    ex = _WorkerExecutor(progress, cancelled)
+
     def cb(done: int, total: int, message: str = "") -> None:
+        ex.done, ex.total = done, total
         if progress is not None:
             progress(done, total)
 
     try:
-        return executors.run(study, progress=cb, cancel=cancelled)
+        return executors.run(study, executor=ex, progress=cb, cancel=cancelled)
     except executors.Cancelled as exc:
         raise StudyCancelled(str(exc)) from None
+
+
+class _WorkerExecutor:
+    """The runner's serial executor (:func:`moored_body.executors.compute_unit` for every work
+    unit, in this thread), except that a time-domain unit passes a progress hook to
+    :func:`moored_body.time_domain.simulate` so that a long run reports progress and can be
+    cancelled half-way.  Its arrays are those of ``compute_unit`` (same call, same packing;
+    checked bit for bit against :func:`moored_body.executors.run` in the tests)."""
+
+    def __init__(self, progress, cancelled) -> None:
+        self.progress, self.cancelled = progress, cancelled
+        self.done, self.total = 0, 0
+
+    def map_units(self, study, todo):
+        from moored_body import executors
+
+        for u in todo:
+            if u.kind == "time_domain":
+                yield u, self._time_unit(study, u)
+            else:
+                yield u, executors.compute_unit(study, u.kind, u.start, u.stop)
+
+    def _time_unit(self, study, u) -> dict[str, np.ndarray]:
+        from moored_body import executors
+        from moored_body.time_domain import simulate
+
+        a = study.analysis("time_domain")
+        waves, settings = a.build()
+
+        def hook(fraction: float) -> None:
+            if self.cancelled():
+                raise StudyCancelled(f"{study.name}: cancelled in time-domain case {u.start}")
+            if self.progress is not None:
+                self.progress(self.done + fraction * u.size, self.total)
+
+        ts = simulate(study.cases(u.start, u.stop)[0], waves, settings, duration=a.duration, dt=a.dt,
+                      record_every=a.record_every, current_speed=a.current_speed,
+                      current_direction=a.current_direction, progress=hook)
+        out = {"time": np.asarray(ts.t, float)[None]}  # as executors.compute_unit packs a time-domain unit
+        for k in executors._series_keys(ts):
+            out[k] = np.asarray(getattr(ts, k) if hasattr(ts, k) else ts[k], float)[None]
+        return out
+
+    def close(self) -> None:
+        pass
 
 
 def make_study(spec: dict):

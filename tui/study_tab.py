@@ -231,7 +231,7 @@ class StudyView(Vertical):
         t0 = time.perf_counter()
         try:
             study = make_study(spec)  # builds and validates every case: in the worker, not the UI thread
-            def progress(done: int, total: int) -> None:
+            def progress(done: float, total: int) -> None:
                 el = time.perf_counter() - t0
                 eta = el / done * (total - done) if done else None
                 self.post_message(JobProgress("study", done, total, eta))
@@ -259,7 +259,7 @@ class StudyView(Vertical):
         event.stop()
         self.query_one(ProgressBar).update(total=event.total, progress=event.done)
         eta = f", ETA {event.eta:.1f} s" if event.eta is not None else ""
-        self.query_one("#st-status", Static).update(f"{event.done:,}/{event.total:,} cases{eta}")
+        self.query_one("#st-status", Static).update(f"{int(event.done):,}/{event.total:,} cases{eta}")
 
     @on(JobFinished)
     def _finished(self, event: JobFinished) -> None:
