@@ -656,3 +656,43 @@ def test_compare_a_study_with_one_of_another_archive(tmp_path):
         await settle(pilot)
         assert any(n.severity == "error" and "allowed one of s, t" in n.message for n in app._notifications)
     drive(body)
+
+
+def test_browse_a_library_written_zip_current_study(tmp_path):
+    """A zip-mode study (axes in lockstep, case parameters as auxiliary coordinates) with the
+    current analysis, written by the library: the table lists both case parameters and the
+    critical speeds; the tension curves are those of each case's own net buoyancy family."""
+    from moored_body import executors
+    from moored_body.study import CurrentAnalysis, Study, SweepAxis
+
+    st = Study(name="zc", mode="zip", axes=(SweepAxis(name="cable_length", values=(20 * FT, 50 * FT)),
+                                            SweepAxis(name="static_tension", values=(20 * LBF, 120 * LBF))),
+               analyses=(CurrentAnalysis(),))  # net buoyancy families 20, 60, 120 lbf
+    path = tmp_path / "zc.h5"
+    executors.run_to_archive([st], path)
+    ds = archive.load(path, "zc").analyses["current"]
+
+    async def body(app, pilot):
+        av = app.query_one(ArchiveView)
+        av.open_path(path)
+        await settle(pilot)
+        av.load_selected()
+        await settle(pilot)
+        t = app.query_one("#ar-table", DataTable)
+        labels = [str(c.label) for c in t.columns.values()]
+        assert labels[:3] == ["cable_length [ft]", "static_tension [lbf]", "v crit pitch [knot]"]
+        assert [t.get_row_at(i)[:2] for i in range(2)] == [["20", "20"], ["50", "120"]]
+        for i in range(2):
+            assert t.get_row_at(i)[3] == f"{ds.data_vars['critical_speed_horizontal'].data[i] / KNOT:.4g}"
+        # the Archive tab plots with the default mode (pitch): pitch equilibrium against speed
+        drawn = app.query_one("#ar-plot").drawn
+        assert "pitch equilibrium" in drawn["title"]
+        np.testing.assert_allclose(drawn["ys"][1], np.degrees(ds.data_vars["pitch_equilibrium"].data[1]))
+        # tension curves (the Study tab's mode): case 0 at B - W = 20 lbf, case 1 at 120 lbf
+        from moored_body.tui.study_results import show_result
+        show_result(av.loaded, t, app.query_one("#ar-plot"), "us", "tension")
+        drawn = app.query_one("#ar-plot").drawn
+        ten = ds.data_vars["cable_tension"].data  # (case, speed, net_buoyancy), N
+        np.testing.assert_allclose(drawn["ys"][0], ten[0, :, 0] / LBF, rtol=1e-12)
+        np.testing.assert_allclose(drawn["ys"][1], ten[1, :, 2] / LBF, rtol=1e-12)
+    drive(body)
