@@ -23,7 +23,6 @@ import logging
 import math
 import os
 import shutil
-import tempfile
 import time
 import uuid
 from collections.abc import Callable
@@ -31,7 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .archive import Dataset, StudyResult, Variable, fsync_dir
+from .archive import Dataset, StudyResult, Variable, atomic_write
 from .errors import MooredBodyError
 from .frequency_domain import MODES, natural_frequencies, rao
 from .study import Study, dumps
@@ -297,20 +296,11 @@ class Checkpoint:
         return {n[:-4] for n in os.listdir(self.dir) if n.endswith(".npz")}
 
     def save(self, unit: Unit, arrays: dict[str, np.ndarray]) -> None:
-        fd, tmp = tempfile.mkstemp(prefix=f".{unit.key}.", suffix=".tmp", dir=self.dir)
-        try:
-            with os.fdopen(fd, "wb") as fh:
+        def write(tmp: str) -> None:
+            with open(tmp, "wb") as fh:  # a file object: np.savez would append ".npz" to a name
                 np.savez(fh, **arrays)
-                fh.flush()
-                os.fsync(fh.fileno())
-            os.replace(tmp, os.path.join(self.dir, unit.key + ".npz"))
-        except BaseException:
-            try:
-                os.unlink(tmp)
-            except OSError:
-                pass
-            raise
-        fsync_dir(self.dir)
+
+        atomic_write(os.path.join(self.dir, unit.key + ".npz"), write)
 
     def load(self, unit: Unit) -> dict[str, np.ndarray] | None:
         p = os.path.join(self.dir, unit.key + ".npz")
