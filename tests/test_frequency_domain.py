@@ -22,8 +22,9 @@ def _table2_case(row):
 
 
 def test_table2_all_rows_within_3_percent(table2):
-    """Table 2, 16 rows, report formulas.  Measured: worst 1.2 % (surge, A11 from the corrected,
-    positive (B1-a); the table's surge column matches m alone, i.e. it looks computed with A11 ~ 0)."""
+    """Table 2, 16 rows, report formulas.  Measured: worst 1.5 % (pitch, 120 lbf); surge ~1 % low
+    (A11 from the corrected, positive (B1-a); the table's surge column matches m alone, i.e. it looks
+    computed with A11 ~ 0)."""
     cases = [_table2_case(r) for r in table2]
     nf = natural_frequencies(cases)
     ours = np.stack([nf.pitch, nf.surge, nf.sway_yaw], axis=1)
