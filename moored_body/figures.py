@@ -2,14 +2,13 @@
 
 Every curve is read from the archive (never recomputed here) and drawn in the report's
 units (ft, deg, lbf, knot).  Files are ``figNN.png`` (one per report figure or family) and
-are written atomically (temporary file in the folder, then :func:`os.replace`).
+are written atomically (:func:`moored_body.archive.atomic_write`).
 """
 
 from __future__ import annotations
 
 import logging
 import os
-import tempfile
 
 import numpy as np
 
@@ -38,19 +37,12 @@ def check_available() -> None:
 
 
 def _save(fig, folder: str, name: str) -> str:
-    path = os.path.join(folder, name)
-    fd, tmp = tempfile.mkstemp(prefix=f".{name}.", suffix=".tmp", dir=folder)
-    os.close(fd)
-    try:
-        fig.savefig(tmp, format="png", dpi=110)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    finally:
-        import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt
 
+    path = os.path.join(folder, name)
+    try:
+        arc.atomic_write(path, lambda tmp: fig.savefig(tmp, format="png", dpi=110))
+    finally:
         plt.close(fig)
     return path
 
