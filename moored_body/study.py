@@ -58,6 +58,7 @@ from .units import (
     FREQUENCY,
     INERTIA,
     LENGTH,
+    MASS,
     SPEED,
     TIME,
     Quantity,
@@ -81,7 +82,7 @@ CASE_PARAMETERS: dict[str, Quantity] = {
     "attachment_offset": LENGTH,
     "inertia_cg": INERTIA,
     "drag_coefficient": DIMENSIONLESS,
-    "surge_drag": Quantity("kg/m", "slug/ft", 14.593902937206364 / 0.3048),
+    "surge_drag": Quantity("kg/m", "slug/ft", MASS.factor / LENGTH.factor),
     "heading": ANGLE,
 }
 
