@@ -21,6 +21,25 @@ from .seaway import GAUSS_LIN, significant
 from .units import RHO_SEA
 
 
+def _assemble(case: Case, b11: float, k2: float, k5: float, k6: float) -> np.ndarray:
+    """The 5 x 5 ``B_ij = kappa_j G_ij`` (B3-b..i) and ``B_11`` (B3-a), SI.
+
+    ``kappa_j`` (kg/m^3 m/s) is the damping scale of mode ``j`` (sway, pitch, yaw), as in
+    :class:`moored_body.frequency_domain.Damping`; ``G_ij`` from
+    :func:`moored_body.hydrodynamics.coefficients`.
+    """
+    c = coefficients(case)
+    b = np.zeros((5, 5))
+    b[0, 0] = b11  # (B3-a)
+    b[1, 1] = k2 * float(c.g22[0])  # (B3-b)
+    b[4, 1] = k2 * float(c.g62[0])  # (B3-c)
+    b[3, 3] = k5 * float(c.g55[0])  # (B3-e)
+    b[1, 4] = k6 * float(c.g26[0])  # (B3-g), corrected
+    b[2, 3] = k5 * float(c.g35[0])  # (B3-h), corrected
+    b[4, 4] = k6 * float(c.g55[0])  # (B3-i)
+    return b
+
+
 def linear_damping(case: Case, omega: float, cda: float) -> np.ndarray:
     """Equivalent-linear damping matrix ``B_ij`` (B3-a..i) of the converged RAO, 5 x 5 (SI).
 
@@ -32,19 +51,10 @@ def linear_damping(case: Case, omega: float, cda: float) -> np.ndarray:
     r = rao(case, omega=[omega], cda=cda)
     if not bool(r.converged[0, 0]):
         raise ConvergenceError(f"linear damping: the RAO fixed point did not converge at omega={omega:g} rad/s")
-    c = coefficients(case)
     kap = EQ_LIN * RHO_SEA * omega * cda
     x1, x2, x5, x6 = (abs(complex(getattr(r, k)[0, 0])) for k in ("surge", "sway", "pitch", "yaw"))
-    b = np.zeros((5, 5))
-    b[0, 0] = EQ_LIN * omega * float(c.x_uu[0]) * float(r.amplitude[0]) * x1  # (B3-a)
-    b[1, 1] = kap * x2 * float(c.g22[0])  # (B3-b)
-    b[4, 1] = kap * x2 * float(c.g62[0])  # (B3-c)
-    b[3, 3] = kap * x5 * float(c.g55[0])  # (B3-e)
-    b[1, 4] = kap * x6 * float(c.g26[0])  # (B3-g), corrected
-    b[2, 3] = kap * x5 * float(c.g35[0])  # (B3-h), corrected
-    b[4, 4] = kap * x6 * float(c.g55[0])  # (B3-i)
-    return b
-
+    b11 = EQ_LIN * omega * case.body.surge_drag * float(r.amplitude[0]) * x1  # (B3-a)
+    return _assemble(case, b11, kap * x2, kap * x5, kap * x6)
 
 
 def stochastic_damping(case: Case, waves: WaveField, fk: np.ndarray | None = None) -> np.ndarray:
@@ -67,17 +77,9 @@ def stochastic_damping(case: Case, waves: WaveField, fk: np.ndarray | None = Non
             sig["sway"] = sig["yaw"] = 0.0
         if not np.any(fk[[0, 2, 3]]):
             sig["surge"] = sig["pitch"] = 0.0
-    c = coefficients(case)
     kap = GAUSS_LIN * RHO_SEA * case.body.drag_coefficient
-    b = np.zeros((5, 5))
-    b[0, 0] = GAUSS_LIN * case.body.surge_drag * sig["surge"]  # (B3-a), Gaussian
-    b[1, 1] = kap * sig["sway"] * float(c.g22[0])  # (B3-b)
-    b[4, 1] = kap * sig["sway"] * float(c.g62[0])  # (B3-c)
-    b[3, 3] = kap * sig["pitch"] * float(c.g55[0])  # (B3-e)
-    b[1, 4] = kap * sig["yaw"] * float(c.g26[0])  # (B3-g), corrected
-    b[2, 3] = kap * sig["pitch"] * float(c.g35[0])  # (B3-h), corrected
-    b[4, 4] = kap * sig["yaw"] * float(c.g55[0])  # (B3-i)
-    return b
+    b11 = GAUSS_LIN * case.body.surge_drag * sig["surge"]  # (B3-a), Gaussian
+    return _assemble(case, b11, kap * sig["sway"], kap * sig["pitch"], kap * sig["yaw"])
 
 
 __all__ = ["linear_damping", "stochastic_damping"]
