@@ -24,9 +24,8 @@ from .units import RHO_SEA
 def _assemble(case: Case, b11: float, k2: float, k5: float, k6: float) -> np.ndarray:
     """The 5 x 5 ``B_ij = kappa_j G_ij`` (B3-b..i) and ``B_11`` (B3-a), SI.
 
-    ``kappa_j`` (kg/m^3 m/s) is the damping scale of mode ``j`` (sway, pitch, yaw), as in
-    :class:`moored_body.frequency_domain.Damping`; ``G_ij`` from
-    :func:`moored_body.hydrodynamics.coefficients`.
+    ``kappa_j`` (kg/m^3 m/s) is the damping scale of mode ``j`` (sway, pitch, yaw), e.g.
+    ``8/(3 pi) rho C_D omega |xi_0j|``; ``G_ij`` from :func:`moored_body.hydrodynamics.coefficients`.
     """
     c = coefficients(case)
     b = np.zeros((5, 5))
