@@ -10,10 +10,11 @@ The viscous damping is equivalent-linearised (App. B): ``B_ij = 8/(3 pi) rho C_D
 * surge-pitch with zero surge damping (the report's figures): the fixed point solves
   ``E^2 u^2 + D0^2 u - |N|^2 = 0`` with ``u = |xi_05|^2`` (``D0``, ``E`` real), which has
   exactly one positive root; it is evaluated in closed form.
-* otherwise (sway-yaw always, surge-pitch with ``X_uu > 0``): the relaxed iteration
-  ``a <- sqrt(a g(a))``, vectorised, to a relative tolerance; it is exact in one step
-  both far from resonance (``g`` constant) and at an undamped resonance (``g ~ c/a``).
-  Points that do not converge are reported in ``converged``, never hidden.
+* otherwise (sway-yaw always, surge-pitch with ``X_uu > 0``): Newton's method on
+  ``log |xi_0j(a)| - log a_j`` (analytic Jacobian), vectorised, after one relaxed step
+  ``a <- sqrt(a g(a))`` (exact both far from resonance, ``g`` constant, and at an undamped
+  resonance, ``g ~ c/a``), to a tolerance on the log residual.  Points that do not converge
+  are reported in ``converged``, never hidden.
 """
 
 from __future__ import annotations
@@ -44,39 +45,49 @@ MAX_ITER = 200
 MODES = ("surge", "sway", "pitch", "yaw", "tension")
 
 
-@dataclass(frozen=True)
-class Damping:
-    """Equivalent-linear damping scales ``kappa_j`` (kg/m^3 * m/s, i.e. N s/m per G unit).
+def _impedances(coef: Coefficients, w: np.ndarray) -> dict[str, np.ndarray]:
+    """Undamped impedances of Eqs. (5)-(8), each of the shape of ``w`` (n_cases, n_omega)."""
+    def col(v):
+        return v[:, None]
 
-    ``B_ij = kappa_j * G_ij``; for a regular wave ``kappa_j = 8/(3 pi) rho C_D omega |xi_0j|``.
-    """
+    w2 = w * w
+    m = col(coef.m)
+    return {
+        "z11": -w2 * (m + col(coef.a11)) + col(coef.c11),  # Eq. (5)
+        "z15": -w2 * m * col(coef.z_g) + col(coef.c15),  # Eqs. (5)-(6) coupling
+        "z55": -w2 * col(coef.i_y + coef.a55) + col(coef.c55),  # Eq. (6)
+        "z22": -w2 * (m + col(coef.a22)) + col(coef.c11),  # Eq. (7)
+        "z26": -w2 * col(coef.m * coef.x_g + coef.a26),  # Eqs. (7)-(8) coupling, A26 = A62
+        "z66": -w2 * col(coef.i_z + coef.a66),  # Eq. (8): no yaw restoring
+    }
 
-    k1: np.ndarray
-    k2: np.ndarray
-    k5: np.ndarray
-    k6: np.ndarray
 
-
-def _surge_pitch(coef: Coefficients, w, f1, f5, b11, b55):
-    m = coef.m[:, None]
-    z11 = -w**2 * (m + coef.a11[:, None]) - 1j * w * b11 + coef.c11[:, None]
-    z15 = -w**2 * m * coef.z_g[:, None] + coef.c15[:, None]  # Eqs. (5)-(6)
-    z55 = -w**2 * (coef.i_y + coef.a55)[:, None] - 1j * w * b55 + coef.c55[:, None]
+def _surge_pitch(coef: Coefficients, w, f1, f5, b11, b55, z=None):
+    """Eqs. (5)-(6) with damping ``b11``, ``b55``: complex ``(xi_01, xi_05)``."""
+    z = _impedances(coef, w) if z is None else z
+    z11 = z["z11"] - 1j * w * b11
+    z15 = z["z15"]
+    z55 = z["z55"] - 1j * w * b55
     det = z11 * z55 - z15 * z15
     with np.errstate(divide="ignore", invalid="ignore"):
         return (f1 * z55 - z15 * f5) / det, (z11 * f5 - z15 * f1) / det
 
 
-def _sway_yaw(coef: Coefficients, w, f2, f6, b22, b26, b62, b66):
-    m = coef.m[:, None]
-    z22 = -w**2 * (m + coef.a22[:, None]) - 1j * w * b22 + coef.c11[:, None]  # Eq. (7)
-    mx = (coef.m * coef.x_g + coef.a26)[:, None]
-    z26 = -w**2 * mx - 1j * w * b26
-    z62 = -w**2 * mx - 1j * w * b62  # Eq. (8)
-    z66 = -w**2 * (coef.i_z + coef.a66)[:, None] - 1j * w * b66
+def _sway_yaw(coef: Coefficients, w, f2, f6, b22, b26, b62, b66, z=None):
+    """Eqs. (7)-(8) with damping ``b22, b26, b62, b66``: complex ``(xi_02, xi_06)``."""
+    z = _impedances(coef, w) if z is None else z
+    z22 = z["z22"] - 1j * w * b22
+    z26 = z["z26"] - 1j * w * b26
+    z62 = z["z26"] - 1j * w * b62
+    z66 = z["z66"] - 1j * w * b66
     det = z22 * z66 - z26 * z62
     with np.errstate(divide="ignore", invalid="ignore"):
         return (f2 * z66 - z26 * f6) / det, (z22 * f6 - z62 * f2) / det
+
+
+def _tension(coef: Coefficients, w, f3, x5, b35):
+    """Eq. (10): ``T_03 = F_03 + [omega^2 (-m x_G + A35) + i omega B35] xi_05`` (N per unit amplitude)."""
+    return f3 + (w**2 * (-coef.m * coef.x_g + coef.a35)[:, None] + 1j * w * b35) * x5
 
 
 def _eqlin_2x2(z0, c, f, tol: float, max_iter: int):
@@ -303,15 +314,9 @@ def solve(coef: Coefficients, w: np.ndarray, f: np.ndarray, damping_scale, *, me
     kap1 = EQ_LIN * w * (coef.x_uu * amp)[:, None]  # (B3-a): B11 = 8/(3 pi) X_uu omega |xi_01|
     f1, f2, f3, f5, f6 = (f[..., i] for i in range(5))
     shape = w.shape
-    col = {k: np.broadcast_to(getattr(coef, k)[:, None], shape) for k in Coefficients.__dataclass_fields__}
-    m, w2 = col["m"], w * w
-    # undamped impedances, Eqs. (5)-(8)
-    z11 = -w2 * (m + col["a11"]) + coef.c11[:, None]
-    z15 = -w2 * m * col["z_g"] + coef.c15[:, None]
-    z55 = -w2 * (col["i_y"] + col["a55"]) + coef.c55[:, None]
-    z22 = -w2 * (m + col["a22"]) + coef.c11[:, None]
-    z26 = -w2 * (m * col["x_g"] + col["a26"])
-    z66 = -w2 * (col["i_z"] + col["a66"])
+    col = {k: getattr(coef, k)[:, None] for k in ("g22", "g26", "g62", "g35", "g55")}
+    z = _impedances(coef, w)
+    z11, z15, z55, z22, z26, z66 = (z[k] for k in ("z11", "z15", "z55", "z22", "z26", "z66"))
     iw = -1j * w
 
     # -- surge-pitch ----------------------------------------------------------------
@@ -322,7 +327,7 @@ def solve(coef: Coefficients, w: np.ndarray, f: np.ndarray, damping_scale, *, me
         with np.errstate(divide="ignore", invalid="ignore"):
             u = 2 * nn / (d0 * d0 + np.sqrt(d0**4 + 4 * e * e * nn))  # unique positive root
         b55 = kap * np.sqrt(u) * col["g55"]
-        x1, x5 = _surge_pitch(coef, w, f1, f5, 0.0, b55)
+        x1, x5 = _surge_pitch(coef, w, f1, f5, 0.0, b55, z)
         conv_p = np.isfinite(x5) & np.isfinite(x1)
         it_p = np.ones(shape, np.int32)
     else:
@@ -339,8 +344,7 @@ def solve(coef: Coefficients, w: np.ndarray, f: np.ndarray, damping_scale, *, me
     x2, x6, conv_y, it_y = (v.reshape(shape) for v in (x2, x6, conv_y, it_y))
 
     # -- tension, Eq. (10) --------------------------------------------------------------
-    b35 = kap * np.abs(x5) * col["g35"]
-    t3 = f3 + (w2 * (-m * col["x_g"] + col["a35"]) + 1j * w * b35) * x5
+    t3 = _tension(coef, w, f3, x5, kap * np.abs(x5) * col["g35"])
     converged = conv_p & conv_y & np.isfinite(t3)
     return x1, x2, x5, x6, t3, converged, np.maximum(it_p, it_y)
 
@@ -426,22 +430,15 @@ def natural_frequencies(cases) -> NaturalFrequencies:
     sway = np.sqrt(c.c11 / (c.m + c.a22))
     with np.errstate(invalid="ignore"):
         pitch = np.sqrt(c.c55 / (c.i_y + c.a55))
-    # Eqs. (5)-(6) and (7)-(8) undamped: K v = omega^2 M v
-    m_sp = np.stack([np.stack([c.m + c.a11, c.m * c.z_g], -1), np.stack([c.m * c.z_g, c.i_y + c.a55], -1)], -2)
-    k_sp = np.stack([np.stack([c.c11, c.c15], -1), np.stack([c.c15, c.c55], -1)], -2)
-    mx = c.m * c.x_g + c.a26
-    m_sy = np.stack([np.stack([c.m + c.a22, mx], -1), np.stack([mx, c.i_z + c.a66], -1)], -2)
-    k_sy = np.zeros_like(m_sy)
-    k_sy[:, 0, 0] = c.c11
+    # Eqs. (5)-(6) and (7)-(8) undamped: K v = omega^2 M v, on the surge-pitch and sway-yaw blocks
+    inertia = c.mass_matrix() + c.added_mass_matrix()
+    stiff = c.restoring_matrix()
+    blocks = [np.ix_(range(c.n), dofs, dofs) for dofs in ((0, 3), (1, 4))]
     ev = []
-    for mm, kk in ((m_sp, k_sp), (m_sy, k_sy)):
-        lam = np.linalg.eigvals(np.linalg.solve(mm, kk)).real
+    for blk in blocks:
+        lam = np.linalg.eigvals(np.linalg.solve(inertia[blk], stiff[blk])).real
         ev.append(np.sort(np.sqrt(np.clip(lam, 0.0, None)), axis=-1))
     return NaturalFrequencies(pitch=pitch, surge=surge, sway_yaw=sway, coupled=np.concatenate(ev, axis=-1))
-
-
-def undamped_resonance_is_finite(rao_result: RAO) -> np.ndarray:  # pragma: no cover - helper for users
-    return np.isfinite(np.abs(rao_result.pitch))
 
 
 __all__ = ["RAO", "NaturalFrequencies", "rao", "natural_frequencies", "solve", "CDA_A", "MODES",

@@ -141,13 +141,6 @@ class Coefficients:
         return a
 
 
-def _strip(case: Case):
-    x, w, r = case.body.body_x()
-    hc = case.h_c
-    wall = 0.0 if math.isinf(hc) else r**2 / (2 * hc**2)
-    return x, w, r, wall
-
-
 @lru_cache(maxsize=4096)
 def _body_scalars(b) -> tuple:
     """Body-level scalars, cached: studies hold many cases that share a few bodies."""
