@@ -37,6 +37,7 @@ from pathlib import Path
 from xml.dom.minidom import parseString
 from xml.etree import ElementTree as ET
 
+from ..archive import atomic_write
 from ..errors import MooredBodyError
 from ..units import DEG, FT, KNOT, LBF, SLUG
 
@@ -176,21 +177,19 @@ def complete_model_description(xml: bytes, units: Mapping[str, tuple[str, str | 
 
 
 def _rewrite_zip(src: Path, dest: Path, model_description: bytes) -> None:
-    """Copy the FMU zip ``src`` to ``dest`` atomically with a new modelDescription.xml."""
+    """Copy the FMU zip ``src`` to ``dest`` atomically (:func:`archive.atomic_write`) with a new
+    modelDescription.xml."""
     dest.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{dest.name}.", suffix=".part", dir=dest.parent)
-    os.close(fd)
-    try:
+
+    def write(tmp: str) -> None:
         with zipfile.ZipFile(src) as zin, zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as zout:
             for item in zin.infolist():
                 if item.filename == "modelDescription.xml":
                     continue
                 zout.writestr(item.filename, zin.read(item.filename), compress_type=zipfile.ZIP_DEFLATED)
             zout.writestr("modelDescription.xml", model_description)
-        os.replace(tmp, dest)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+
+    atomic_write(dest, write)
 
 
 def _build(slave: Path, module_base: str, dest: Path, bundle: Mapping[str, bytes] | None,
@@ -284,10 +283,7 @@ def build_example(dest: str | os.PathLike) -> Path:
     build_fmu(dest)
     build_tidal_current_fmu(dest)
     target = dest / SYSTEM_STRUCTURE.name
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", dir=dest)
-    with os.fdopen(fd, "wb") as f:
-        f.write(SYSTEM_STRUCTURE.read_bytes())
-    os.replace(tmp, target)
+    atomic_write(target, lambda tmp: Path(tmp).write_bytes(SYSTEM_STRUCTURE.read_bytes()))
     return target
 
 
