@@ -29,12 +29,12 @@ def _build(args) -> int:
     out = Path(args.output)
     if out.exists() and not out.is_dir():
         raise CliError(f"-o/--output: allowed a directory. Got: {out} (an existing file)")
-    path = build.build_fmu(out)
-    written = {"fmu": str(path)}
-    if args.example:
+    if args.example:  # build_example builds MooredBody.fmu too
         structure = build.build_example(out)
-        written = {"fmu": str(path), "tidal_current_fmu": str(out / "TidalCurrent.fmu"),
+        written = {"fmu": str(out / "MooredBody.fmu"), "tidal_current_fmu": str(out / "TidalCurrent.fmu"),
                    "system_structure": str(structure)}
+    else:
+        written = {"fmu": str(build.build_fmu(out))}
     if args.json:
         emit_json(written, {k: "path" for k in written})
     else:
