@@ -113,12 +113,13 @@ def current_dataset(study, a, d, coords, dv, cv):
 
 def current_rows(result, Row) -> list:
     """Summary rows of the report's current numbers (study ``fig34_current`` of :mod:`reproduce`)."""
+    from .reproduce import nearest_index
+
     ds = result.analyses["current"]
-    hb = ds.data_vars["cable_length"].data if "cable_length" in ds.data_vars else ds.coords["cable_length"].data
+    hb = ds["cable_length"].data  # a coordinate (grid study) or an auxiliary coordinate (zip)
 
     def at(name: str, cable_ft: float) -> float:
-        i = int(np.argmax(np.isinf(hb))) if math.isinf(cable_ft) else int(np.argmin(np.abs(hb - cable_ft * FT)))
-        return float(ds.data_vars[name].data[i])
+        return float(ds.data_vars[name].data[nearest_index(hb, cable_ft * FT)])
 
     rows = [
         Row("critical speed, zero pitch (Eq. 16), h_B inf", "p. current; Concl. 1", 2.4 * KNOT,
@@ -141,11 +142,11 @@ def current_rows(result, Row) -> list:
     ]
     sp = ds.coords["speed"].data
     nb = ds.coords["net_buoyancy"].data
-    j = int(np.argmin(np.abs(nb - 60 * LBF)))
+    j = nearest_index(nb, 60 * LBF)
     defl = ds.data_vars["cable_deflection"].data
     ten = ds.data_vars["cable_tension"].data
-    i20 = int(np.argmin(np.abs(hb - 20 * FT)))
-    k1 = int(np.argmin(np.abs(sp - 1.0 * KNOT)))
+    i20 = nearest_index(hb, 20 * FT)
+    k1 = nearest_index(sp, 1.0 * KNOT)
     rows.append(Row("cable deflection at 1 kn, T_s 60 lbf", "Concl. 1", 10 * DEG, float(defl[i20, k1, j]), ANGLE, "<"))
     rows.append(Row("cable deflection at 1 kn, T_s 60 lbf", "p. current, Figs. 35-36 text", 20 * DEG,
                     float(defl[i20, k1, j]), ANGLE, "<"))

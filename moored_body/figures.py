@@ -8,12 +8,14 @@ are written atomically (:func:`moored_body.archive.atomic_write`).
 from __future__ import annotations
 
 import logging
+import math
 import os
 
 import numpy as np
 
 from . import archive as arc
 from .errors import MooredBodyError
+from .reproduce import nearest_index, resonance_index
 from .units import DEG, FT, KNOT, LBF
 
 log = logging.getLogger(__name__)
@@ -47,10 +49,6 @@ def _save(fig, folder: str, name: str) -> str:
     return path
 
 
-def _idx(coord: np.ndarray, value: float) -> int:
-    return int(np.argmin(np.abs(coord - value)))
-
-
 def _rao_family(plt, res: arc.StudyResult, axis: str, label, folder: str, first: int, title: str,
                 modes: tuple[str, ...] = ("surge", "pitch", "sway", "yaw", "tension")) -> list[str]:
     """Figures of a regular-wave family: surge (C_D A = 0), pitch, sway, yaw, tension (1 ft)."""
@@ -62,8 +60,8 @@ def _rao_family(plt, res: arc.StudyResult, axis: str, label, folder: str, first:
     out = []
     for n, mode in enumerate(modes):
         heading = 90 * DEG if mode in ("sway", "yaw") else 180 * DEG
-        k = _idx(cda, 0.0 if mode == "surge" else 1.0 * FT)
-        h = _idx(heads, heading)
+        k = nearest_index(cda, 0.0 if mode == "surge" else 1.0 * FT)
+        h = nearest_index(heads, heading)
         scale, ylab = MODES_Q[mode][:2]
         fig, ax = plt.subplots(figsize=(6.4, 4.2))
         for i, v in enumerate(vals):
@@ -90,13 +88,13 @@ def _seaway_family(plt, res: arc.StudyResult, axis: str, label, folder: str, fir
     out = []
     for n, mode in enumerate(("surge", "pitch", "sway", "yaw", "tension")):
         heading = 90 * DEG if mode in ("sway", "yaw") else 180 * DEG
-        h = _idx(heads, heading)
+        h = nearest_index(heads, heading)
         scale, ylab = MODES_Q[mode][2:]
         fig, ax = plt.subplots(figsize=(6.4, 4.2))
         for i, v in enumerate(vals):
             y = ds.data_vars[f"significant_{mode}"].data[i, h] * scale  # (cda, hs)
             if mode == "surge":
-                ax.plot(hs, y[_idx(cda, 0.0)], label=label(v))
+                ax.plot(hs, y[nearest_index(cda, 0.0)], label=label(v))
             else:
                 lo, hi = y[env].min(axis=0), y[env].max(axis=0)
                 line = ax.plot(hs, hi, label=label(v))[0]
@@ -140,14 +138,12 @@ def draw_all(path, folder) -> list[str]:
         ax.legend(fontsize=8)
         ax.grid(alpha=0.3)
         out.append(_save(fig, folder, "fig03.png"))
-        from .reproduce import resonance_index
-
-        i = resonance_index(pitch, _idx(cda, 1.0 * FT))
+        i = resonance_index(pitch, nearest_index(cda, 1.0 * FT))
         win = np.abs(lam / lam[i] - 1.0) < 0.2
         peak = pitch[:, win].max(axis=1)
         fig, ax = plt.subplots(figsize=(6.4, 4.2))
         ax.loglog(cda / FT, peak, "o-", label="ours")
-        ax.loglog(cda / FT, peak[_idx(cda, FT)] * (cda / FT) ** -0.5, "k--", lw=0.8, label="(C_D A)^(-1/2)")
+        ax.loglog(cda / FT, peak[nearest_index(cda, FT)] * (cda / FT) ** -0.5, "k--", lw=0.8, label="(C_D A)^(-1/2)")
         ax.set(xlabel="C_D A (ft)", ylabel="peak pitch / A (deg/ft)")
         ax.set_title("Figure 4: peak pitch response at resonance against C_D A", fontsize=9)
         ax.legend(fontsize=8)
@@ -199,7 +195,7 @@ def draw_all(path, folder) -> list[str]:
         for ax, mode in zip(axes, ("surge", "pitch", "sway", "yaw", "tension")):
             y = ds.data_vars[f"significant_{mode}"].data[:, :, 0] * MODES_Q[mode][2]  # (heading, cda)
             if mode == "surge":
-                ax.plot(head, y[:, _idx(cda, 0.0)])
+                ax.plot(head, y[:, nearest_index(cda, 0.0)])
             else:
                 ax.fill_between(head, y[:, env].min(axis=1), y[:, env].max(axis=1), alpha=0.4)
             ax.set_ylabel(MODES_Q[mode][3].replace("significant ", ""), fontsize=8)
@@ -213,10 +209,10 @@ def draw_all(path, folder) -> list[str]:
         ang = ds.coords["angle"].data / DEG
         sp = ds.coords["speed"].data
         hb = ds.data_vars["cable_length"].data
-        i = int(np.argmax(np.isinf(hb)))  # Figure 34: h_B infinite
+        i = nearest_index(hb, math.inf)  # Figure 34: h_B infinite
         fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4.2))
         for kn in (1.0, 2.0, 2.5, 3.0):
-            j = _idx(sp, kn * KNOT)
+            j = nearest_index(sp, kn * KNOT)
             a1.plot(ang, ds.data_vars["pitch_moment_coefficient"].data[i, j], label=f"{sp[j] / KNOT:.1f} kn")
         a1.plot(ang, ds.data_vars["pitch_moment_coefficient_infinite"].data[i], "k", label="infinite speed")
         a2.plot(ang, ds.data_vars["yaw_moment_coefficient"].data[i], "k", label="all speeds")
@@ -229,7 +225,7 @@ def draw_all(path, folder) -> list[str]:
         fig.suptitle("Figure 34: static pitch and yaw moment in a steady current (T_s = 60 lbf, h_B infinite)",
                      fontsize=9)
         out.append(_save(fig, folder, "fig34.png"))
-        k = int(np.argmin(np.abs(hb - 20 * FT)))
+        k = nearest_index(hb, 20 * FT)
         nb = ds.coords["net_buoyancy"].data
         for num, var, scale, ylab in ((35, "cable_deflection", 1 / DEG, "cable deflection from vertical (deg)"),
                                       (36, "cable_tension", 1 / LBF, "static cable tension (lbf)")):

@@ -227,19 +227,17 @@ def _g(x: float) -> str:
     return f"{x:.4g}"
 
 
+def nearest_index(coord: np.ndarray, value: float) -> int:
+    """Index of the entry of ``coord`` nearest ``value`` (SI); a non-finite ``value`` picks
+    the first infinite entry (e.g. the infinite cable length)."""
+    coord = np.asarray(coord)
+    return int(np.argmin(np.abs(coord - value))) if math.isfinite(value) else int(np.argmax(np.isinf(coord)))
+
+
 def _sel(v: arc.Variable, ds: arc.Dataset, **index) -> np.ndarray:
     """Values of a variable with some dimensions fixed by coordinate value (nearest)."""
-    data = v.data
-    sl = []
-    for d in v.dims:
-        if d in index:
-            c = ds.coords[d].data
-            target = index[d]
-            i = int(np.argmin(np.abs(c - target))) if math.isfinite(target) else int(np.argmax(np.isinf(c)))
-            sl.append(i)
-        else:
-            sl.append(slice(None))
-    return data[tuple(sl)]
+    sl = tuple(nearest_index(ds.coords[d].data, index[d]) if d in index else slice(None) for d in v.dims)
+    return v.data[sl]
 
 
 LBF_FT = FORCE_PER_LENGTH
@@ -294,7 +292,7 @@ def summarize(path) -> Summary:
         lam = ds.coords["wavelength"].data
         om = ds.data_vars["omega"].data[0]
         cda = ds.coords["cda"].data
-        k = int(np.argmin(np.abs(cda - 1.0 * _FT)))
+        k = nearest_index(cda, 1.0 * _FT)
         i = resonance_index(pitch, k)
         rows.append(Row("pitch resonance wavelength (C_D A = 1 ft)", "Fig. 3 text", 1100 * _FT, float(lam[i]),
                         LENGTH))
@@ -333,10 +331,10 @@ def summarize(path) -> Summary:
             rows.append(Row(f"max significant {label}, h_1/3 < 13 ft, worst case", "Conclusion 6", bound,
                             float(sig(mode, heading, dmp)[low].max()), q, "<"))
         t3 = sig("tension", 180 * _DEG, "env")
-        i25 = int(np.argmin(np.abs(hs - 25 * _FT)))
+        i25 = nearest_index(hs, 25 * _FT)
         rows.append(Row("significant T_3 at h_1/3 = 25 ft, worst case", "Conclusion 6", 170 * _LBF,
                         float(t3[i25]), FORCE))
-        i20 = int(np.argmin(np.abs(hs - 20 * _FT)))
+        i20 = nearest_index(hs, 20 * _FT)
         rows.append(Row("significant pitch at h_1/3 = 20 ft, worst case", "Conclusion 6", 30 * _DEG,
                         float(sig("pitch", 180 * _DEG, "env")[i20]), ANGLE, ">"))
         v = _sel(sw.data_vars["significant_tension"], sw, depth=400 * _FT, heading=180 * _DEG)[env].max(axis=0)
