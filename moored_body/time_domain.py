@@ -511,12 +511,12 @@ class Simulator:
             return y
         e, p1, p2, _ = self._embed(*self._integrator(regime).phi(h), None)
         tr = self._ramp_t
-        zt0 = self._c * np.exp(-1j * self._omega_k * t)
+        zt0 = self._wave_z(t)
         r0 = _ramp(t, tr)
         f0 = self._force(y, zt0, r0, regime)[0] + (self._fk @ zt0).real * r0
         a = e @ y + p1 @ f0
         t1 = t + h
-        zt1 = self._c * np.exp(-1j * self._omega_k * t1)
+        zt1 = self._wave_z(t1)
         r1 = _ramp(t1, tr)
         f1 = self._force(a, zt1, r1, regime)[0] + (self._fk @ zt1).real * r1
         return a + p2 @ (f1 - f0)
