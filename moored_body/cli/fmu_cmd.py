@@ -13,19 +13,19 @@ from pathlib import Path
 import numpy as np
 
 from ..units import ANGLE, FORCE, LENGTH, SPEED
-from .common import CliError, emit_json, parse_float
+from .common import CliError, add_units_option, emit_json, parse_float
 
 
 def _fmu_package():
     try:
-        from ..fmu import build, cosim
+        from ..fmu import build, cosim, moored_body_slave
     except ImportError as exc:
         raise CliError(f"the FMU tools need the fmu extra (pip install 'moored-body[fmu]'): {exc}") from None
-    return build, cosim
+    return build, cosim, moored_body_slave
 
 
 def _build(args) -> int:
-    build, _ = _fmu_package()
+    build, _, _ = _fmu_package()
     out = Path(args.output)
     if out.exists() and not out.is_dir():
         raise CliError(f"-o/--output: allowed a directory. Got: {out} (an existing file)")
@@ -44,7 +44,7 @@ def _build(args) -> int:
 
 
 def _example(args) -> int:
-    build, cosim = _fmu_package()
+    build, cosim, slave = _fmu_package()
     duration = args.duration
     if not (duration > 0) or math.isinf(duration):
         raise CliError(f"--duration: allowed (0, inf) s. Got: {duration:g} s")
@@ -59,8 +59,7 @@ def _example(args) -> int:
         raise CliError(f"libcosim stopped at t = {res.t[-1] if res.t.size else 0.0:g} s: {res.error.strip()}")
     b = res.values["body"]
     stats = {k: {"min": float(np.min(v)), "max": float(np.max(v)), "last": float(v[-1])} for k, v in b.items()}
-    units = {"current.speed": "m/s", "current.direction": "rad", "motion.surge": "m", "motion.sway": "m",
-             "motion.pitch": "rad", "motion.yaw": "rad", "cable.tension": "N", "cable.angle": "rad"}
+    units = {k: slave.UNITS[k][0] for k in body}  # the FMU's own unit of each variable
     if args.json:
         emit_json({"system_structure": str(structure), "duration": duration, "steps": int(res.t.size),
                    "body": stats}, {"duration": "s", "body": units})
@@ -89,6 +88,5 @@ def register(sub: argparse._SubParsersAction) -> None:
                                         "structure in libcosim")
     e.add_argument("-o", "--output", default="fmu-example", help="output directory (default: fmu-example)")
     e.add_argument("--duration", type=parse_float, default=60.0, help="simulated time [s] (default 60)")
-    e.add_argument("--units", choices=("si", "us"), default="si", help="units of the printed summary")
-    e.add_argument("--json", action="store_true", help="write one JSON object (SI units) to stdout")
+    add_units_option(e)
     e.set_defaults(func=_example)
