@@ -30,7 +30,18 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import ParameterError
-from .frequency_domain import ANGLE_LIMIT, CDA_A, EXCURSION_LIMIT, MODES, _surge_pitch, _sway_yaw, rao
+from .frequency_domain import (
+    ANGLE_LIMIT,
+    CDA_A,
+    EXCURSION_LIMIT,
+    MODES,
+    _impedances,
+    _surge_pitch,
+    _sway_yaw,
+    _tension,
+    _tension_margin,
+    rao,
+)
 from .hydrodynamics import _excitation, as_cases, coefficients
 from .units import FT, RHO_SEA
 from .waves import pm_spectrum
@@ -101,23 +112,21 @@ def _moments(amp2: np.ndarray, omega: np.ndarray, spec: np.ndarray):
     return m0, m2
 
 
-def _statistics(cases, amp2: dict, omega, hs, duration, cda, converged) -> Seaway:
-    spec = pm_spectrum(omega[:, None], hs[None, :])  # (n_omega, n_hs), Eq. (13)
+def _summary(cases, m0: dict, m2: dict, *, hs, omega, cda, converged, duration,
+             damping_velocity_std=None) -> Seaway:
+    """Statistics and flags from the response moments ``m0``, ``m2`` (mode -> (n_cases, n_cda, n_hs))."""
     sig, mpm, tz = {}, {}, {}
     for mode in MODES:
-        m0, m2 = _moments(amp2[mode], omega, spec)
-        sig[mode] = 2.0 * np.sqrt(m0)  # Eq. (12)
+        sig[mode] = 2.0 * np.sqrt(m0[mode])  # Eq. (12)
         with np.errstate(divide="ignore", invalid="ignore"):
-            tz[mode] = 2 * np.pi * np.sqrt(m0 / m2)
+            tz[mode] = 2 * np.pi * np.sqrt(m0[mode] / m2[mode])
             n_peaks = np.maximum(duration / tz[mode], 1.0)
-        mpm[mode] = np.sqrt(2.0 * m0 * np.log(n_peaks))
-        if mode == "tension":
-            ts = np.array([c.body.static_tension for c in cases])[:, None, None]
-            with np.errstate(divide="ignore", invalid="ignore", under="ignore"):
-                rate = np.sqrt(m2 / m0) / (2 * np.pi) * np.exp(-(ts**2) / (2 * m0))  # Rice
-            slack = np.nan_to_num(rate, nan=0.0) * 3600.0
-    margin = np.array([min(c.body.static_tension, c.mooring.snap_tension - c.body.static_tension)
-                       for c in cases])[:, None, None]
+        mpm[mode] = np.sqrt(2.0 * m0[mode] * np.log(n_peaks))  # most probable largest Rayleigh peak
+    ts = np.array([c.body.static_tension for c in cases])[:, None, None]
+    with np.errstate(divide="ignore", invalid="ignore", under="ignore"):
+        rate = np.sqrt(m2["tension"] / m0["tension"]) / (2 * np.pi) * np.exp(-(ts**2) / (2 * m0["tension"]))  # Rice
+    slack = np.nan_to_num(rate, nan=0.0) * 3600.0
+    margin = np.array([_tension_margin(c) for c in cases])[:, None, None]
     hb = np.array([c.mooring.cable_length for c in cases])[:, None, None]
     flags = {
         "tension_limit": sig["tension"] >= margin,  # Eq. (11) on the significant amplitude
@@ -125,7 +134,15 @@ def _statistics(cases, amp2: dict, omega, hs, duration, cda, converged) -> Seawa
         "excursion_limit": np.maximum(sig["surge"], sig["sway"]) > EXCURSION_LIMIT * hb,
     }
     return Seaway(hs=hs, cda=cda, omega=omega, significant=sig, most_probable_max=mpm, zero_crossing_period=tz,
-                  slack_rate=slack, flags=flags, converged=converged, duration=float(duration))
+                  slack_rate=slack, flags=flags, converged=converged, duration=float(duration),
+                  damping_velocity_std=damping_velocity_std)
+
+
+def _statistics(cases, amp2: dict, omega, hs, duration, cda, converged) -> Seaway:
+    spec = pm_spectrum(omega[:, None], hs[None, :])  # (n_omega, n_hs), Eq. (13)
+    moments = {mode: _moments(amp2[mode], omega, spec) for mode in MODES}
+    return _summary(cases, {m: v[0] for m, v in moments.items()}, {m: v[1] for m, v in moments.items()},
+                    hs=hs, omega=omega, cda=cda, converged=converged, duration=duration)
 
 
 def _check(hs, omega, duration):
@@ -189,18 +206,20 @@ def _stochastic(cases, hs, omega, duration, tol: float = 1e-9, max_iter: int = 3
     cd = cf.cd[:, None]
     xuu = cf.x_uu[:, None]
 
+    z = _impedances(cf, wr)  # undamped, the same in every iteration
+
     def responses(sig):
         c1, c2, c5, c6 = (GAUSS_LIN * s[:, None] for s in sig)
         kd = RHO_SEA * cd
-        x1, x5 = _surge_pitch(cf, wr, fr[..., 0], fr[..., 3], xuu * c1, kd * c5 * cf.g55[:, None])
+        x1, x5 = _surge_pitch(cf, wr, fr[..., 0], fr[..., 3], xuu * c1, kd * c5 * cf.g55[:, None], z)
         x2, x6 = _sway_yaw(cf, wr, fr[..., 1], fr[..., 4], kd * c2 * cf.g22[:, None], kd * c6 * cf.g26[:, None],
-                           kd * c2 * cf.g62[:, None], kd * c6 * cf.g55[:, None])
+                           kd * c2 * cf.g62[:, None], kd * c6 * cf.g55[:, None], z)
         return x1, x2, x5, x6
 
     def sigmas(xs):
         return [np.sqrt(np.trapezoid(wr**2 * np.abs(x) ** 2 * sr, omega, axis=-1)) for x in xs]
 
-    # start from the undamped-in-surge, C_D A = 1 ft regular-wave damping level
+    # start from velocity sigmas of 0.1 (m/s, rad/s); the relaxed fixed point forgets the start
     sig = [np.full(n * nh, 0.1) for _ in range(4)]
     conv = np.zeros(n * nh, bool)
     for it in range(max_iter):
@@ -222,35 +241,15 @@ def _stochastic(cases, hs, omega, duration, tol: float = 1e-9, max_iter: int = 3
             break
     xs = responses(sig)
     x1, x2, x5, x6 = xs
-    b35 = RHO_SEA * cd * GAUSS_LIN * sig[2][:, None] * cf.g35[:, None]
-    t3 = fr[..., 2] + (wr**2 * (-cf.m * cf.x_g + cf.a35)[:, None] + 1j * wr * b35) * x5  # Eq. (10)
+    t3 = _tension(cf, wr, fr[..., 2], x5, RHO_SEA * cd * GAUSS_LIN * sig[2][:, None] * cf.g35[:, None])
     if not conv.all():
         log.warning("stochastic linearisation: %d of %d sea states not converged", (~conv).sum(), conv.size)
-    # statistics per (case, hs) row with that row's own sea state
-    out = {m: np.abs(x) ** 2 for m, x in zip(MODES, (x1, x2, x5, x6, t3))}
-    sig_d, mpm, tz = {}, {}, {}
-    for m, a2 in out.items():
-        m0 = np.trapezoid(a2 * sr, omega, axis=-1)
-        m2 = np.trapezoid(a2 * wr**2 * sr, omega, axis=-1)
-        sig_d[m] = (2 * np.sqrt(m0)).reshape(n, 1, nh)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = 2 * np.pi * np.sqrt(m0 / m2)
-        tz[m] = t.reshape(n, 1, nh)
-        mpm[m] = np.sqrt(2 * m0 * np.log(np.maximum(duration / t, 1.0))).reshape(n, 1, nh)
-        if m == "tension":
-            ts = cf.t_s
-            with np.errstate(divide="ignore", invalid="ignore", under="ignore"):
-                rate = np.sqrt(m2 / m0) / (2 * np.pi) * np.exp(-(ts**2) / (2 * m0))
-            slack = (np.nan_to_num(rate, nan=0.0) * 3600.0).reshape(n, 1, nh)
-    margin = np.array([min(c.body.static_tension, c.mooring.snap_tension - c.body.static_tension)
-                       for c in cases])[:, None, None]
-    hb = np.array([c.mooring.cable_length for c in cases])[:, None, None]
-    flags = {
-        "tension_limit": sig_d["tension"] >= margin,
-        "angle_limit": (sig_d["pitch"] > ANGLE_LIMIT) | (sig_d["yaw"] > ANGLE_LIMIT),
-        "excursion_limit": np.maximum(sig_d["surge"], sig_d["sway"]) > EXCURSION_LIMIT * hb,
-    }
-    return Seaway(hs=hs, cda=np.array([np.nan]), omega=omega, significant=sig_d, most_probable_max=mpm,
-                  zero_crossing_period=tz, slack_rate=slack, flags=flags,
-                  converged=conv.reshape(n, 1, nh), duration=float(duration),
-                  damping_velocity_std={m: v.reshape(n, 1, nh) for m, v in zip(MODES[:4], sig)})
+    # moments per (case, hs) row, each with that row's own sea state
+    m0, m2 = {}, {}
+    for m, x in zip(MODES, (x1, x2, x5, x6, t3)):
+        a2 = np.abs(x) ** 2
+        m0[m] = np.trapezoid(a2 * sr, omega, axis=-1).reshape(n, 1, nh)
+        m2[m] = np.trapezoid(a2 * wr**2 * sr, omega, axis=-1).reshape(n, 1, nh)
+    return _summary(cases, m0, m2, hs=hs, omega=omega, cda=np.array([np.nan]), converged=conv.reshape(n, 1, nh),
+                    duration=duration,
+                    damping_velocity_std={m: v.reshape(n, 1, nh) for m, v in zip(MODES[:4], sig)})
