@@ -28,7 +28,7 @@ from .case_panel import CasePanel
 from .commands import MooredBodyCommands
 from .current_tab import CurrentView
 from .help_screen import HelpScreen
-from .jobs import Results, compute_results
+from .jobs import Results, compute_results, relabel
 from .messages import CaseApplied, CaseInvalid, UnitsChanged
 from .natural_tab import NaturalView
 from .rao_tab import RaoView
@@ -117,12 +117,8 @@ class MooredBodyApp(App[None]):
     @on(UnitsChanged)
     def _units_changed(self, event: UnitsChanged) -> None:
         self.system = event.system
-        for view in (self.query_one(RaoView), self.query_one(SeawayView)):
-            view.show(system=self.system)
         if self.results is not None:
-            self.query_one(NaturalView).show(self.results, self.system)
-            res = self.results  # labels and warnings in the new units (the form may be mid-edit)
-            self.compute(res.members, res.cda, self.system)
+            self._show_results(self.results)  # its texts restated in the new units, no recompute
         for v in (self.query_one(TimeView), self.query_one(StudyView), self.query_one(ArchiveView),
                   self.query_one(CurrentView)):
             v.set_units(self.system)
@@ -140,6 +136,8 @@ class MooredBodyApp(App[None]):
             self.call_from_thread(self._show_results, res)
 
     def _show_results(self, res: Results) -> None:
+        if res.system != self.system:  # the units were switched while it was computed, or since
+            res = relabel(res, self.system)
         self.results = res
         self.query_one(RaoView).show(res, self.system)
         self.query_one(NaturalView).show(res, self.system)

@@ -12,7 +12,7 @@ import importlib
 import logging
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -73,6 +73,8 @@ class Results:
     limits: tuple[str, ...] = ()
     #: wavelength (m) of the pitch resonance per member, Eq. (3) at its depth
     pitch_wavelength: tuple[float, ...] = ()
+    #: unit system of the texts (labels, warnings, limits); the arrays are SI
+    system: str = "us"
 
 
 def _len(x: float, system: str, digits: int = 3) -> str:
@@ -141,7 +143,7 @@ def compute_results(members: Sequence[tuple[str, Case]], cda: Sequence[float], *
     system : "si" | "us"
         Units of the labels and warning texts (the arrays are SI).
     """
-    cases, cdas, labels = curve_cases(members, cda, system)
+    cases, cdas, _ = curve_cases(members, cda, system)
     lam = np.linspace(*WAVELENGTH_RANGE, N_POINTS)
     om = np.linspace(*OMEGA_RANGE, N_POINTS)
     r_l = rao(cases, wavelength=lam, cda=cdas)
@@ -149,24 +151,33 @@ def compute_results(members: Sequence[tuple[str, Case]], cda: Sequence[float], *
     nat = natural_frequencies([c for _, c in members])
     lam_p = tuple(float(wavelength_from_omega(float(w), c.mooring.depth)) if w > 0 else math.inf
                   for w, (_, c) in zip(nat.pitch, members))
-    warns = warnings_for(r_l, labels, system)
-    limits = tuple(tension_limit_notes(r_l, [lab for lab, _ in members], len(cda), system))
     sw, sw_labels = None, ()
     seaway = optional_module("moored_body.seaway") if with_seaway else None
     if seaway is not None:
         env = np.array(sorted({*getattr(seaway, "CDA_ENVELOPE", (0.2 * FT, 2.0 * FT)), *cda}))
-        hs = np.linspace(*HS_RANGE, N_HS)
-        sw = seaway.significant([c for _, c in members], hs, cda=env)
+        sw = seaway.significant([c for _, c in members], np.linspace(*HS_RANGE, N_HS), cda=env)
         sw_labels = tuple(lab for lab, _ in members)
-        for i, lab in enumerate(sw_labels):
+    res = Results(members=tuple(members), cda=tuple(cda), labels=(), rao_lambda=r_l, rao_omega=r_w, natural=nat,
+                  seaway=sw, seaway_labels=sw_labels, pitch_wavelength=lam_p)
+    return relabel(res, system)
+
+
+def relabel(res: Results, system: str) -> Results:
+    """``res`` with its texts (curve labels, warnings, validity limits) stated in ``system``;
+    the SI arrays are reused, nothing is recomputed."""
+    _, _, labels = curve_cases(res.members, res.cda, system)
+    warns = warnings_for(res.rao_lambda, labels, system)
+    limits = tuple(tension_limit_notes(res.rao_lambda, [lab for lab, _ in res.members], len(res.cda), system))
+    sw = res.seaway
+    if sw is not None:
+        hs = np.asarray(sw.hs)
+        for i, lab in enumerate(res.seaway_labels):
             for key, raised in sw.flags.items():
                 hit = raised[i].any(axis=0)
                 if hit.any():
                     what = FLAG_SHORT.get(key, key)
                     warns.append(f"{lab}: seaway, {what} from h_1/3 = {_len(hs[hit].min(), system)}")
-    return Results(members=tuple(members), cda=tuple(cda), labels=tuple(labels), rao_lambda=r_l, rao_omega=r_w,
-                   natural=nat, seaway=sw, seaway_labels=sw_labels, warnings=tuple(warns), limits=limits,
-                   pitch_wavelength=lam_p)
+    return replace(res, labels=tuple(labels), warnings=tuple(warns), limits=limits, system=system)
 
 
 def mode_values(r: RAO, mode: str) -> np.ndarray:
@@ -177,5 +188,5 @@ def mode_values(r: RAO, mode: str) -> np.ndarray:
     return np.where(r.converged & np.isfinite(a), a, np.nan)
 
 
-__all__ = ["Results", "compute_results", "curve_cases", "mode_values", "optional_module", "warnings_for",
+__all__ = ["Results", "compute_results", "relabel", "curve_cases", "mode_values", "optional_module", "warnings_for",
            "FLAG_TEXT", "WAVELENGTH_RANGE", "OMEGA_RANGE", "HS_RANGE"]
