@@ -156,14 +156,11 @@ UNITS: dict[str, tuple[str, str | None]] = {
 def _case_defaults() -> dict[str, float]:
     """Start values of the case parameters: the report's nominal case (body.py is the one source)."""
     case = _body.scheme_a()
-    b, m = case.body, case.mooring
-    return {
-        "case.depth": m.depth, "case.cable_length": m.cable_length, "case.submergence": m.submergence,
-        "case.static_tension": b.static_tension, "case.snap_tension": m.snap_tension,
-        "case.heading": case.heading, "case.zg": b.zg, "case.attachment_offset": b.attachment_offset,
-        "case.drag_coefficient": b.drag_coefficient, "case.surge_drag": b.surge_drag,
-        "case.inertia_cg": 0.0 if b.inertia_cg is None else b.inertia_cg,
-    }
+    flat = {f: getattr(o, f) for o in (case, case.mooring, case.body) for f in o.__dataclass_fields__}
+    p = {k: flat[f] for k, (f, *_r) in CASE_PARAMETERS.items()}  # Case.replace's flat field names
+    if p["case.inertia_cg"] is None:
+        p["case.inertia_cg"] = 0.0  # Table 1 interpolation (body.py)
+    return p
 
 
 def build_case(p: dict[str, Any]):
@@ -173,8 +170,7 @@ def build_case(p: dict[str, Any]):
         changes["submergence"] = None  # derived as depth - cable_length
     if changes["inertia_cg"] == 0.0:
         changes["inertia_cg"] = None  # Table 1 interpolation (body.py)
-    static_tension = changes.pop("static_tension")
-    return _body.scheme_a(static_tension=static_tension, **changes)
+    return _body.scheme_a(**changes)
 
 
 def build_simulator(p: dict[str, Any]):
