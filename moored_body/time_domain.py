@@ -64,7 +64,7 @@ from .body import Case
 from .cable import ElasticCable
 from .equivalent_damping import linear_damping, stochastic_damping
 from .errors import MooredBodyError, ParameterError, check_range
-from .frequency_domain import ANGLE_LIMIT, CDA_A
+from .frequency_domain import ANGLE_LIMIT, CDA_A, _tension_margin
 from .hydrodynamics import coefficients, excitation
 from .integrator import ExponentialIntegrator
 from .loads import CurrentLoads, StripDrag
@@ -187,6 +187,7 @@ class Simulator:
         self._elastic = settings.cable == "elastic"
         self._ts = case.body.static_tension
         self._snap = case.mooring.snap_tension
+        self._margin = _tension_margin(case)  # Eq. (11): min(T_s, T_snap - T_s)
         self._r0 = case.body.hull.radius
         self._hb_inv = float(coef.inv_hb[0])
         k_taut = coef.restoring_matrix()[0]  # Eqs. (5)-(8)
@@ -552,7 +553,6 @@ class Simulator:
         else:
             angle = math.atan(math.hypot(q[0] - self._r0 * math.sin(q[3]), q[1]) * self._hb_inv)
         tension = float(self._tension)
-        margin = min(self._ts, self._snap - self._ts)  # Eq. (11)
         c = self._counts
         return {
             "surge": q[0], "sway": q[1], "heave": q[2], "pitch": q[3], "yaw": q[4],
@@ -561,7 +561,7 @@ class Simulator:
             "tension": tension, "tension_oscillatory": tension - self._ts, "cable_angle": float(angle),
             "slack": float(self._slack), "slack_count": float(c[0]), "snap_count": float(c[1]),
             "overload_count": float(c[2]), "wave_elevation": eta,
-            "tension_limit": float(abs(tension - self._ts) >= margin),
+            "tension_limit": float(abs(tension - self._ts) >= self._margin),
             "angle_limit": float(max(abs(q[3]), abs(q[4]), angle) > ANGLE_LIMIT),
         }
 
