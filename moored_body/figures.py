@@ -27,6 +27,8 @@ MODES_Q = {  # mode -> (RAO scale to report units, RAO label, significant scale,
     "yaw": (FT / DEG, "yaw / A (deg/ft)", 1 / DEG, "significant yaw (deg)"),
     "tension": (FT / LBF, "tension / A (lbf/ft)", 1 / LBF, "significant tension T_3 (lbf)"),
 }
+#: order of the modes in each family of figures (the report's numbering)
+FIGURE_ORDER = ("surge", "pitch", "sway", "yaw", "tension")
 
 
 def check_available() -> None:
@@ -50,7 +52,7 @@ def _save(fig, folder: str, name: str) -> str:
 
 
 def _rao_family(plt, res: arc.StudyResult, axis: str, label, folder: str, first: int, title: str,
-                modes: tuple[str, ...] = ("surge", "pitch", "sway", "yaw", "tension")) -> list[str]:
+                modes: tuple[str, ...] = FIGURE_ORDER) -> list[str]:
     """Figures of a regular-wave family: surge (C_D A = 0), pitch, sway, yaw, tension (1 ft)."""
     ds = res.analyses["rao"]
     lam = ds.coords["wavelength"].data / FT
@@ -86,7 +88,7 @@ def _seaway_family(plt, res: arc.StudyResult, axis: str, label, folder: str, fir
     cda = ds.coords["cda"].data
     env = cda > 0
     out = []
-    for n, mode in enumerate(("surge", "pitch", "sway", "yaw", "tension")):
+    for n, mode in enumerate(FIGURE_ORDER):
         heading = 90 * DEG if mode in ("sway", "yaw") else 180 * DEG
         h = nearest_index(heads, heading)
         scale, ylab = MODES_Q[mode][2:]
@@ -109,6 +111,18 @@ def _seaway_family(plt, res: arc.StudyResult, axis: str, label, folder: str, fir
         ax.grid(alpha=0.3)
         out.append(_save(fig, folder, f"fig{first + n:02d}.png"))
     return out
+
+
+#: the families of regular-wave (and seaway) figures: study, swept axis, curve label,
+#: (first RAO figure, title), (first seaway figure, title) or None, RAO modes drawn
+_FAMILIES = (
+    ("fig06_depth", "depth", lambda v: f"depth {v / FT:g} ft", (6, "water depth, 100 ft submergence"),
+     (22, "water depth, irregular seas"), FIGURE_ORDER),
+    ("fig11_cable", "cable_length", lambda v: f"cable {v / FT:g} ft", (11, "cable length, 120 ft depth"),
+     (27, "cable length, irregular seas"), FIGURE_ORDER),
+    ("fig16_tension", "static_tension", lambda v: f"T_s {v / LBF:g} lbf", (16, "static tension"),
+     None, ("surge", "pitch", "sway", "yaw")),  # Figures 16-19: no tension figure
+)
 
 
 def draw_all(path, folder) -> list[str]:
@@ -158,22 +172,12 @@ def draw_all(path, folder) -> list[str]:
         ax.legend(fontsize=8)
         ax.grid(alpha=0.3)
         out.append(_save(fig, folder, "fig05.png"))
-    if "fig06_depth" in have:
-        r = arc.load(path, "fig06_depth")
-        out += _rao_family(plt, r, "depth", lambda v: f"depth {v / FT:g} ft", folder, 6,
-                           "water depth, 100 ft submergence")
-        out += _seaway_family(plt, r, "depth", lambda v: f"depth {v / FT:g} ft", folder, 22,
-                              "water depth, irregular seas")
-    if "fig11_cable" in have:
-        r = arc.load(path, "fig11_cable")
-        out += _rao_family(plt, r, "cable_length", lambda v: f"cable {v / FT:g} ft", folder, 11,
-                           "cable length, 120 ft depth")
-        out += _seaway_family(plt, r, "cable_length", lambda v: f"cable {v / FT:g} ft", folder, 27,
-                              "cable length, irregular seas")
-    if "fig16_tension" in have:
-        r = arc.load(path, "fig16_tension")
-        out += _rao_family(plt, r, "static_tension", lambda v: f"T_s {v / LBF:g} lbf", folder, 16,
-                           "static tension", modes=("surge", "pitch", "sway", "yaw"))  # no tension figure
+    for name, axis, label, rao, sea, modes in _FAMILIES:
+        if name in have:
+            r = arc.load(path, name)
+            out += _rao_family(plt, r, axis, label, folder, *rao, modes=modes)
+            if sea is not None:
+                out += _seaway_family(plt, r, axis, label, folder, *sea)
     if "fig21_damping" in have:
         ds = arc.load(path, "fig21_damping").analyses["seaway"]
         fig, ax = plt.subplots(figsize=(6.4, 4.2))
@@ -192,7 +196,7 @@ def draw_all(path, folder) -> list[str]:
         cda = ds.coords["cda"].data
         env = cda > 0
         fig, axes = plt.subplots(5, 1, figsize=(6.4, 10), sharex=True)
-        for ax, mode in zip(axes, ("surge", "pitch", "sway", "yaw", "tension")):
+        for ax, mode in zip(axes, FIGURE_ORDER):
             y = ds.data_vars[f"significant_{mode}"].data[:, :, 0] * MODES_Q[mode][2]  # (heading, cda)
             if mode == "surge":
                 ax.plot(head, y[:, nearest_index(cda, 0.0)])
