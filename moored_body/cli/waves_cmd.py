@@ -10,15 +10,17 @@ import numpy as np
 from ..frequency_domain import CDA_A, MODES, natural_frequencies, rao
 from ..hydrodynamics import DOF, coefficients, excitation
 from ..seaway import CDA_ENVELOPE, OMEGA_BAND, significant
-from ..units import ANGLE, ANGLE_PER_LENGTH, FORCE, FORCE_PER_LENGTH, FT, LENGTH
+from ..units import ANGLE, ANGLE_PER_LENGTH, FORCE, FORCE_PER_LENGTH, FREQUENCY, FT, LENGTH
 from ..waves import omega_from_wavelength, pm_characteristics
 from .common import CliError, add_case_options, add_units_option, case_from_args, emit_json, parse_float
 
 #: per-unit-amplitude quantities of each mode: (quantity for display, SI unit of |xi|/A)
-_RAO_Q = {"surge": (LENGTH, "m/m", None), "sway": (LENGTH, "m/m", None), "pitch": (ANGLE_PER_LENGTH, "rad/m", None),
-          "yaw": (ANGLE_PER_LENGTH, "rad/m", None), "tension": (FORCE_PER_LENGTH, "N/m", None)}
-_SIG_Q = {"surge": (LENGTH, "m"), "sway": (LENGTH, "m"), "pitch": (ANGLE, "rad"), "yaw": (ANGLE, "rad"),
-          "tension": (FORCE, "N")}
+_RAO_Q = {"surge": (LENGTH, "m/m"), "sway": (LENGTH, "m/m"), "pitch": (ANGLE_PER_LENGTH, "rad/m"),
+          "yaw": (ANGLE_PER_LENGTH, "rad/m"), "tension": (FORCE_PER_LENGTH, "N/m")}
+#: quantity of each mode's amplitude (its ``si`` attribute is the JSON unit)
+_SIG_Q = {"surge": LENGTH, "sway": LENGTH, "pitch": ANGLE, "yaw": ANGLE, "tension": FORCE}
+#: the rao command's default wavelength range, ft
+_WAVELENGTHS_FT = (200.0, 2000.0)
 
 
 def _positive(args, name: str, value: float, unit_q, allow_inf: bool = False) -> float:
@@ -64,14 +66,16 @@ def _rao(args) -> int:
     case = case_from_args(args)
     cda = _cda(args)
     if args.omega:
-        omega = np.array([_positive(args, "omega", w, _RAD_S) for w in args.omega])
+        omega = np.array([_positive(args, "omega", w, FREQUENCY) for w in args.omega])
         r = rao(case, omega=omega, cda=cda)
     else:
-        lo = _positive(args, "wavelength-min", args.wavelength_min, LENGTH)
-        hi = _positive(args, "wavelength-max", args.wavelength_max, LENGTH)
+        lam_min, lam_max = (LENGTH.from_si(v * FT, args.units) if given is None else given
+                            for v, given in zip(_WAVELENGTHS_FT, (args.wavelength_min, args.wavelength_max)))
+        lo = _positive(args, "wavelength-min", lam_min, LENGTH)
+        hi = _positive(args, "wavelength-max", lam_max, LENGTH)
         if hi <= lo:
-            raise CliError(f"--wavelength-max: allowed > --wavelength-min ({args.wavelength_min:g}). "
-                           f"Got: {args.wavelength_max:g} {LENGTH.unit(args.units)}")
+            raise CliError(f"--wavelength-max: allowed > --wavelength-min ({lam_min:g}). "
+                           f"Got: {lam_max:g} {LENGTH.unit(args.units)}")
         if not (2 <= args.points <= 100_000):
             raise CliError(f"--points: allowed [2, 100000]. Got: {args.points}")
         r = rao(case, wavelength=np.linspace(lo, hi, args.points), cda=cda)
@@ -106,19 +110,6 @@ def _rao(args) -> int:
     return 0
 
 
-class _RadS:
-    @staticmethod
-    def unit(system):
-        return "rad/s"
-
-    @staticmethod
-    def to_si(v, system):
-        return v
-
-
-_RAD_S = _RadS()
-
-
 # -- seaway --------------------------------------------------------------------------------
 def _seaway(args) -> int:
     case = case_from_args(args)
@@ -148,12 +139,12 @@ def _seaway(args) -> int:
         payload["envelope"] = {"cda": np.array(CDA_ENVELOPE)} | {
             m: {"min": env.envelope(m)[0][0], "max": env.envelope(m)[1][0]} for m in MODES}
     if args.json:
-        units = {"hs": "m", "damping": "1", "cda": "m", **{m: _SIG_Q[m][1] for m in MODES},
-                 "most_probable_max": {m: _SIG_Q[m][1] for m in MODES},
+        units = {"hs": "m", "damping": "1", "cda": "m", **{m: _SIG_Q[m].si for m in MODES},
+                 "most_probable_max": {m: _SIG_Q[m].si for m in MODES},
                  "zero_crossing_period": {m: "s" for m in MODES}, "slack_events_per_hour": "1/h",
                  "flags": {k: "1" for k in sw.flags}, "converged": "1", "duration": "s"}
         if args.envelope:
-            units["envelope"] = {"cda": "m"} | {m: {"min": _SIG_Q[m][1], "max": _SIG_Q[m][1]} for m in MODES}
+            units["envelope"] = {"cda": "m"} | {m: {"min": _SIG_Q[m].si, "max": _SIG_Q[m].si} for m in MODES}
         emit_json(payload, units, case)
         return 0
     s = args.units
@@ -161,13 +152,13 @@ def _seaway(args) -> int:
         f"C_D A = {LENGTH.from_si(sw.cda[0], s):g} {LENGTH.unit(s)}"
     print(f"Significant amplitudes (Eq. 12) in Pierson-Moskowitz seas, {damp}; "
           f"maxima in {args.duration:g} h")
-    heads = [f"h1/3 [{LENGTH.unit(s)}]"] + [f"{m} [{_SIG_Q[m][0].unit(s)}]" for m in MODES] + \
+    heads = [f"h1/3 [{LENGTH.unit(s)}]"] + [f"{m} [{_SIG_Q[m].unit(s)}]" for m in MODES] + \
         [f"T3 max [{FORCE.unit(s)}]", "slack/h", "flags"]
     rows = []
     for j, h in enumerate(hs):
         fl = "".join(c for c, k in zip("TAX", ("tension_limit", "angle_limit", "excursion_limit"))
                      if sw.flags[k][0, 0, j])
-        rows.append([float(LENGTH.from_si(h, s))] + [float(_SIG_Q[m][0].from_si(sw.significant[m][0, 0, j], s))
+        rows.append([float(LENGTH.from_si(h, s))] + [float(_SIG_Q[m].from_si(sw.significant[m][0, 0, j], s))
                                                       for m in MODES]
                     + [float(FORCE.from_si(sw.most_probable_max["tension"][0, 0, j], s)),
                        float(sw.slack_rate[0, 0, j]), fl or "-"])
@@ -175,8 +166,8 @@ def _seaway(args) -> int:
     if args.envelope:
         print(f"C_D A envelope {CDA_ENVELOPE[0] / FT:g}..{CDA_ENVELOPE[1] / FT:g} ft:")
         print(_table(heads[:6], [[float(LENGTH.from_si(h, s))] + [
-            f"{_SIG_Q[m][0].from_si(payload['envelope'][m]['min'][j], s):.4g}-"
-            f"{_SIG_Q[m][0].from_si(payload['envelope'][m]['max'][j], s):.4g}" for m in MODES]
+            f"{_SIG_Q[m].from_si(payload['envelope'][m]['min'][j], s):.4g}-"
+            f"{_SIG_Q[m].from_si(payload['envelope'][m]['max'][j], s):.4g}" for m in MODES]
             for j, h in enumerate(hs)]))
     print("flags: T significant tension >= static (Eq. 11), A angle > 30 deg, X excursion > cable/2")
     return 0
@@ -231,13 +222,13 @@ def _coefficients(args) -> int:
                            "g35": float(c.g35[0]), "g55": float(c.g55[0])},
     }
     exc_units = ["N/m", "N/m", "N/m", "N m/m", "N m/m"]
+    # restoring: translation-translation N/m, translation-rotation N/rad, rotation-rotation N m/rad
+    restoring_units = [[{0: "N/m", 1: "N/rad", 2: "N m/rad"}[(i in (3, 4)) + (j in (3, 4))] for j in range(5)]
+                       for i in range(5)]
     units = {"dof": "1", "wavelength": "m", "omega": "rad/s", "mass": _units_matrix("kg"),
-             "added_mass": _units_matrix("kg"), "restoring": _units_matrix("N/m"),
+             "added_mass": _units_matrix("kg"), "restoring": restoring_units,
              "excitation": {"re": exc_units, "im": exc_units},
              "drag_integrals": {"g22": "m2", "g62": "m3", "g26": "m3", "g35": "m3", "g55": "m4"}}
-    # restoring: translation-translation N/m, translation-rotation N/rad, rotation-rotation N m/rad
-    units["restoring"] = [[{0: "N/m", 1: "N/rad", 2: "N m/rad"}[(i in (3, 4)) + (j in (3, 4))] for j in range(5)]
-                          for i in range(5)]
     if args.json:
         emit_json(payload, units, case)
         return 0
@@ -262,7 +253,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--wavelength-max", type=parse_float, default=None, help="[m | ft] (default 2000 ft)")
     p.add_argument("--points", type=int, default=91, help="wavelength grid points (default 91)")
     p.add_argument("--omega", type=parse_float, nargs="+", help="frequencies [rad/s] instead of wavelengths")
-    p.set_defaults(func=_with_lambda_defaults(_rao))
+    p.set_defaults(func=_rao)
 
     p = sub.add_parser("seaway", help="significant amplitudes, maxima and slack events in P-M seas")
     add_case_options(p)
@@ -286,13 +277,3 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_case_options(p)
     p.add_argument("--wavelength", type=parse_float, required=True, help="[m | ft]")
     p.set_defaults(func=_coefficients)
-
-
-def _with_lambda_defaults(fn):
-    def run(args):
-        default = {"wavelength_min": 200.0, "wavelength_max": 2000.0}
-        for k, v in default.items():
-            if getattr(args, k) is None:
-                setattr(args, k, v if args.units == "us" else v * FT)
-        return fn(args)
-    return run
