@@ -365,7 +365,6 @@ class Simulator:
                 water = orb if water is None else water + orb
                 u_w += float((self._orb_u @ zt).real) * rr
             f += self._drag.force(v, water, u_w)
-        if self._quadratic:
             # pitch restoring of the cable (taut) and of the CG goes as sin(xi5), Eq. (14a); the
             # linear part holds c55 xi5 (Eq. 6); "linear" keeps the report's linear model exactly
             f[3] -= self._c55_sin * (math.sin(q[3]) - q[3])
