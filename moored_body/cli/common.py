@@ -82,10 +82,6 @@ _CASE_OPTS = {  # option dest -> (case field, quantity, option name)
 _FIELD_TO_OPT = {v[0]: (v[2], v[1]) for v in _CASE_OPTS.values()} | {"drag_coefficient": ("--cd", None)}
 
 
-def to_si(value: float, quantity, system: str) -> float:
-    return quantity.to_si(value, system)
-
-
 def reraise_for_cli(exc: ParameterError, system: str) -> CliError:
     """Restate a core ParameterError with the option name and the user's units."""
     opt, q = _FIELD_TO_OPT.get(exc.name, (exc.name, None))
