@@ -97,15 +97,22 @@ def run_execution(execution, duration: float, step_size: float,
             v = by_name[name]
             refs[(sim, name)] = (index, v.reference, CosimVariableType(v.type))
 
+    # one observer call per simulator and variable type per step (each call is a libcosim C
+    # call through ctypes), the values put back in the order of ``refs``
+    readers = {CosimVariableType.REAL: observer.last_real_values,
+               CosimVariableType.INTEGER: observer.last_integer_values}
+    groups: dict[tuple, tuple[list[int], list[int]]] = {}
+    for col, (index, ref, kind) in enumerate(refs.values()):
+        read = readers.get(kind, observer.last_boolean_values)
+        vrs, cols = groups.setdefault((index, read), ([], []))
+        vrs.append(ref)
+        cols.append(col)
+
     def sample() -> list[float]:
-        row = []
-        for index, ref, kind in refs.values():
-            if kind == CosimVariableType.REAL:
-                row.append(observer.last_real_values(index, [ref])[0])
-            elif kind == CosimVariableType.INTEGER:
-                row.append(float(observer.last_integer_values(index, [ref])[0]))
-            else:
-                row.append(float(observer.last_boolean_values(index, [ref])[0]))
+        row = [0.0] * len(refs)
+        for (index, read), (vrs, cols) in groups.items():
+            for col, value in zip(cols, read(index, vrs)):
+                row[col] = float(value)
         return row
 
     n = int(round(duration / step_size))
