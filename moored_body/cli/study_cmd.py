@@ -69,6 +69,16 @@ def _workers(args) -> int:
     return w
 
 
+def _print_json(payload: dict) -> None:
+    """One JSON object on stdout (SI; non-finite numbers as in :func:`~moored_body.cli.common.jsonable`).
+
+    Not :func:`~moored_body.cli.common.emit_json`: these payloads carry their units per
+    variable (archive data) or per row (reproduce summary), not in one ``units`` object.
+    """
+    json.dump(jsonable(payload), sys.stdout, indent=1, allow_nan=False)
+    sys.stdout.write("\n")
+
+
 def _fmt_s(s: float) -> str:
     if not math.isfinite(s):
         return "unknown"
@@ -120,9 +130,8 @@ def _study_run(args) -> int:
 def _archive_list(args) -> int:
     studies = arc.list_studies(args.archive)
     if args.json:
-        json.dump(jsonable({"archive": os.fspath(args.archive), **_root(args.archive),
-                            "studies": [s.__dict__ for s in studies]}), sys.stdout, indent=1)
-        sys.stdout.write("\n")
+        _print_json({"archive": os.fspath(args.archive), **_root(args.archive),
+                     "studies": [s.__dict__ for s in studies]})
         return 0
     root = arc.info(args.archive)
     print(f"{args.archive}: {root.get('format')} {root.get('format_version')}, {root.get('title', '')!s}")
@@ -160,8 +169,7 @@ def _archive_show(args) -> int:
                    "analyses": {k: {"coords": {n: {"values": c.data, "units": c.units} for n, c in ds.coords.items()},
                                     "variables": {n: _summary(v) for n, v in ds.data_vars.items()}}
                                 for k, ds in r.analyses.items()}}
-        json.dump(jsonable(payload), sys.stdout, indent=1, allow_nan=False)
-        sys.stdout.write("\n")
+        _print_json(payload)
         return 0
     a = r.attrs
     print(f"study {r.name}: {a.get('title', '')}")
@@ -270,8 +278,7 @@ def _csv_num(x) -> str:
 def _archive_compare(args) -> int:
     diffs = arc.compare(args.a, args.b, study=args.study, rtol=args.rtol, atol=args.atol)
     if args.json:
-        json.dump(jsonable({"equal": not diffs, "differences": [d.__dict__ for d in diffs]}), sys.stdout, indent=1)
-        sys.stdout.write("\n")
+        _print_json({"equal": not diffs, "differences": [d.__dict__ for d in diffs]})
     else:
         for d in diffs:
             print(f"{d.study}/{d.analysis}/{d.variable}: {d.reason}"
@@ -288,8 +295,7 @@ def _reproduce(args) -> int:
     bar = ProgressBar(enabled=not args.quiet)
     summary = reproduce(args.output, workers=workers, progress=bar, plots=args.plots, resume=not args.no_resume)
     if args.json:
-        json.dump(jsonable(summary.as_dict()), sys.stdout, indent=1, allow_nan=False)
-        sys.stdout.write("\n")
+        _print_json(summary.as_dict())
     else:
         print(summary.table(args.units))
         print(f"\nwrote {args.output}" + (f" and figures in {args.plots}" if args.plots else ""))
