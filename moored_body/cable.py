@@ -11,7 +11,8 @@ excluded, it sits at ``(x1 - R0 sin xi5, x2, x3 - R0 cos xi5)`` relative to O at
 The linearisation about rest reproduces the report's cable terms exactly (Eqs. 5-8):
 surge and sway stiffness ``T_s/h_B``, surge-pitch coupling ``-T_s R0/h_B``, pitch
 ``T_s R0 (1 + R0/h_B)``, plus the axial stiffness ``EA/l0`` in heave, which is what the
-report's restrained heave is the limit of.
+report's restrained heave is the limit of.  The simulator takes those terms from
+:meth:`moored_body.hydrodynamics.Coefficients.restoring_matrix` and adds ``k_axial``.
 """
 
 from __future__ import annotations
@@ -43,16 +44,6 @@ class ElasticCable:
         self.r0, self.hb, self.ea, self.ts = float(r0), float(cable_length), float(ea), float(static_tension)
         self.l0 = self.hb / (1.0 + self.ts / self.ea)  # unstretched length, m
         self.k_axial = self.ea / self.l0  # N/m
-
-    def stiffness(self) -> np.ndarray:
-        """Linearised cable stiffness at rest, 5 x 5 (surge, sway, heave, pitch, yaw), SI."""
-        ts, r0, hb = self.ts, self.r0, self.hb
-        k = np.zeros((5, 5))
-        k[0, 0] = k[1, 1] = ts / hb  # Eqs. (5), (7)
-        k[0, 3] = k[3, 0] = -ts * r0 / hb  # Eqs. (5)-(6)
-        k[3, 3] = ts * r0 * (1.0 + r0 / hb)  # Eq. (6), cable part
-        k[2, 2] = self.k_axial
-        return k
 
     def vector(self, q: np.ndarray) -> np.ndarray:
         """Anchor-to-attachment vector (m) for displacements ``q`` (5,)."""

@@ -193,9 +193,12 @@ class Simulator:
         k_taut = coef.restoring_matrix()[0]  # Eqs. (5)-(8)
         if self._elastic:
             self._cable = ElasticCable(self._r0, case.mooring.cable_length, settings.axial_stiffness, self._ts)
-            self._kc = self._cable.stiffness()
-            self._k_grav = k_taut - self._kc  # the pitch term -m g z_G of Eq. (6) only
-            self._k_grav[2, 2] = 0.0
+            # Eqs. (5)-(8) are the cable's linearisation at rest plus the pitch term -m g z_G of
+            # Eq. (6); the elastic cable adds its axial stiffness EA/l0 in heave
+            self._k_grav = np.zeros((5, 5))
+            self._k_grav[3, 3] = -case.body.mass * G * case.body.zg
+            self._kc = k_taut - self._k_grav
+            self._kc[2, 2] = self._cable.k_axial
             self._active = np.arange(5)
         else:
             self._cable = None
