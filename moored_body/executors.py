@@ -33,7 +33,7 @@ import numpy as np
 from .archive import Dataset, StudyResult, Variable, atomic_write
 from .errors import MooredBodyError
 from .frequency_domain import MODES, natural_frequencies, rao
-from .study import Study, dumps
+from .study import ANALYSES, Study, dumps
 from .waves import pm_characteristics
 
 log = logging.getLogger(__name__)
@@ -137,7 +137,7 @@ def compute_unit(study: Study, kind: str, start: int, stop: int) -> dict[str, np
         from .current_study import current_unit  # needs current.py / stability.py
 
         return current_unit(cases[0], a)
-    raise MooredBodyError(f"analysis: allowed {', '.join(('natural_frequencies', 'rao', 'seaway'))}. Got: {kind!r}")
+    raise MooredBodyError(f"analysis: allowed {', '.join(ANALYSES)}. Got: {kind!r}")
 
 
 def _series_keys(ts) -> list[str]:
@@ -425,13 +425,11 @@ def run(study: Study, *, workers: int = 1, scheduler: str | None = None, executo
     return result
 
 
-def _concat(study: Study, kind: str, parts: dict[Unit, dict[str, np.ndarray]]) -> dict[str, np.ndarray]:
+def _concat(kind: str, parts: dict[Unit, dict[str, np.ndarray]]) -> dict[str, np.ndarray]:
     mine = sorted((u for u in parts if u.kind == kind), key=lambda u: u.start)
     if not mine:
         return {}
-    keys = list(parts[mine[0]])
-    out = {k: np.concatenate([parts[u][k] for u in mine]) for k in keys}
-    return out
+    return {k: np.concatenate([parts[u][k] for u in mine]) for k in parts[mine[0]]}
 
 
 def _case_coords(study: Study) -> tuple[dict[str, Variable], dict[str, Variable], tuple[str, ...]]:
@@ -457,7 +455,7 @@ def assemble(study: Study, parts: dict[Unit, dict[str, np.ndarray]], *, elapsed:
         return Variable(arr.reshape(shape + arr.shape[1:]), cdims + extra, units, long_name)
 
     for a in study.analyses:
-        d = _concat(study, a.kind, parts)
+        d = _concat(a.kind, parts)
         coords = dict(case_coords)
         dv = dict(aux)
         if a.kind == "natural_frequencies":
