@@ -101,7 +101,7 @@ def _rhs(sim: Simulator):
     def f(t, ya):
         y = np.zeros(10)
         y[idx] = ya
-        z = sim._c * np.exp(-1j * sim._omega_k * t)
+        z = sim._wave_z(t)
         rr = _ramp(t, sim._ramp_t)
         force = sim._force(y, z, rr, 1 if sim._cable.stretch(y) > 0 else 0)[0] + (sim._fk @ z).real * rr
         if sim._cable.stretch(y) <= 0:
