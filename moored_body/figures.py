@@ -15,7 +15,7 @@ import numpy as np
 
 from . import archive as arc
 from .errors import MooredBodyError
-from .reproduce import nearest_index, resonance_index
+from .reproduce import in_damping_envelope, nearest_index, resonance_index
 from .units import DEG, FT, KNOT, LBF
 
 log = logging.getLogger(__name__)
@@ -144,9 +144,8 @@ def draw_all(path, folder) -> list[str]:
         cda = ds.coords["cda"].data
         pitch = np.abs(ds.data_vars["pitch"].data[0]) * FT / DEG  # (cda, wavelength)
         fig, ax = plt.subplots(figsize=(6.4, 4.2))
-        for k, c in enumerate(cda):
-            if 0.2 * FT - 1e-12 <= c <= 2.0 * FT + 1e-12:
-                ax.plot(lam, pitch[k], label=f"C_D A = {c / FT:g} ft")
+        for k in np.flatnonzero(in_damping_envelope(cda)):
+            ax.plot(lam, pitch[k], label=f"C_D A = {cda[k] / FT:g} ft")
         ax.set(xlabel="wavelength (ft)", ylabel="pitch / A (deg/ft)", xlim=(100, 2000))
         ax.set_title("Figure 3: pitch in regular waves, 120 ft depth, 20 ft cable, head seas", fontsize=9)
         ax.legend(fontsize=8)

@@ -243,6 +243,12 @@ def _sel(v: arc.Variable, ds: arc.Dataset, **index) -> np.ndarray:
 LBF_FT = FORCE_PER_LENGTH
 
 
+def in_damping_envelope(cda: np.ndarray) -> np.ndarray:
+    """Mask of the damping factors inside the report's envelope 0.2 <= C_D A <= 2.0 ft (``cda`` in m)."""
+    cda = np.asarray(cda)
+    return (cda >= 0.2 * _FT - 1e-12) & (cda <= 2.0 * _FT + 1e-12)
+
+
 def resonance_index(amp: np.ndarray, k: int) -> int:
     """Index of the damping-controlled peak of ``amp`` (n_cda, n_grid) on curve ``k``.
 
@@ -298,7 +304,7 @@ def summarize(path) -> Summary:
                         LENGTH))
         rows.append(Row("pitch resonance frequency (C_D A = 1 ft)", "Fig. 3 text, Eq. 3", 0.325, float(om[i]),
                         FREQUENCY))
-        sel = (cda >= 0.2 * _FT - 1e-12) & (cda <= 2.0 * _FT + 1e-12)
+        sel = in_damping_envelope(cda)
         win = np.abs(lam / lam[i] - 1.0) < 0.2
         peaks = pitch[sel][:, win].max(axis=1)
         slope = float(np.polyfit(np.log(cda[sel]), np.log(peaks), 1)[0])
