@@ -88,6 +88,7 @@ class Coefficients:
     depth: np.ndarray
     h_c: np.ndarray
     axis_depth: np.ndarray
+    x_nose: np.ndarray  # nose position relative to O, m (places the hull's strip nodes)
 
     @property
     def n(self) -> int:
@@ -181,7 +182,6 @@ def coefficients(cases) -> Coefficients:
         strip["g62"][idx] = (x * wr).sum(1)  # (B3-c)
         strip["g26"][idx] = (np.abs(x) * x * wr).sum(1)  # (B3-g), corrected
         strip["g55"][idx] = (np.abs(x) * x**2 * wr).sum(1)  # (B3-e), (B3-i)
-    col.pop("x_nose")
     return Coefficients(**col, a22=strip["a22"], a33=strip["a22"], a26=strip["a26"], a35=-strip["a26"],
                         a55=strip["a55"], a66=strip["a55"], g22=strip["g22"], g62=strip["g62"],
                         g26=strip["g26"], g35=-strip["g26"], g55=strip["g55"])
@@ -242,7 +242,6 @@ def _excitation(cases: Sequence[Case], coef: Coefficients, omega: np.ndarray) ->
     # e^{i q x} = e^{i q x_nose} e^{-i q s}: the lengthwise integrals over s depend on the hull
     # and q only, computed once per distinct q; the wall term enters as 1/(2 h_c^2).
     ia, ib, ias, ibs = (np.empty(k.shape, complex) for _ in range(4))
-    x_nose = np.empty(coef.n)
     for hull, idx in _by_hull(cases).items():
         s, w, r = hull.nodes()
         sa = np.pi * r**2 * w
@@ -252,8 +251,7 @@ def _excitation(cases: Sequence[Case], coef: Coefficients, omega: np.ndarray) ->
         basis = ph @ np.stack([sa, sa * r**2, sa * s, sa * r**2 * s], axis=1)
         inv = inv.reshape(qs.shape)
         ia[idx], ib[idx], ias[idx], ibs[idx] = (basis[:, j][inv] for j in range(4))
-        x_nose[idx] = [cases[i].body.x_nose for i in idx]
-    xn = x_nose[:, None]
+    xn = coef.x_nose[:, None]
     with np.errstate(divide="ignore"):
         wall = np.where(np.isinf(coef.h_c), 0.0, 1.0 / (2 * coef.h_c**2))[:, None]
     shift = np.exp(1j * q * xn)
