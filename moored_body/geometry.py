@@ -56,8 +56,8 @@ class HullProfile:
 
     length: float = LENGTH_A
     radius: float = RADIUS_A
-    tail_length: float = 0.9746
-    tail_radius: float = 0.0744
+    tail_length: float  # no default: Scheme A's taper is fitted, see scheme_a_hull()
+    tail_radius: float
 
     def __post_init__(self) -> None:
         check_range("length", self.length, 0.0, None, "m", lo_open=True)
