@@ -3,6 +3,7 @@ this archive, or one of this archive with one of a second archive file), export.
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -102,10 +103,8 @@ class ArchiveView(Vertical):
         from moored_body import archive
 
         try:
-            ra, rb = archive.load(path, a), archive.load(path, b)
             # same-named comparison of the two studies' analyses
-            rb_as_a = archive.StudyResult(name=a, definition=rb.definition, analyses=rb.analyses, attrs=rb.attrs)
-            diffs = archive.compare(ra, rb_as_a)
+            diffs = archive.compare(archive.load(path, a), replace(archive.load(path, b), name=a))
         except (MooredBodyError, OSError) as exc:
             self.post_message(JobFinished("archive-compare", error=str(exc)))
             return
@@ -173,9 +172,7 @@ class ArchiveView(Vertical):
             if a == b:
                 diffs = archive.compare(path, other, study=a)
             else:  # studies of different names: compare their analyses as if same-named
-                rb = archive.load(other, b)
-                diffs = archive.compare(archive.load(path, a), archive.StudyResult(
-                    name=a, definition=rb.definition, analyses=rb.analyses, attrs=rb.attrs))
+                diffs = archive.compare(archive.load(path, a), replace(archive.load(other, b), name=a))
         except (MooredBodyError, OSError) as exc:
             self.post_message(JobFinished("archive-compare", error=f"{other}: {exc}"))
             return
