@@ -8,6 +8,7 @@ from textual.containers import Horizontal, VerticalScroll
 from textual.widgets import Button, Input, Label, RadioButton, RadioSet, Select, Static
 
 from moored_body.body import Case, scheme_a
+from moored_body.units import LENGTH
 
 from .messages import CaseApplied, CaseInvalid, UnitsChanged
 from .model import (
@@ -63,7 +64,7 @@ class CasePanel(VerticalScroll):
             yield Label("Damping C_D A", classes="field-label", markup=False)
             yield Input(cda_text(self.cda, self.system), id="f-cda", classes="field-input",
                         tooltip="comma-separated damping factors, overlaid in the RAO plots")
-            yield Label("ft" if self.system == "us" else "m", id="u-cda", classes="field-unit", markup=False)
+            yield Label(LENGTH.unit(self.system), id="u-cda", classes="field-unit", markup=False)
         yield Button("Apply", id="apply", variant="primary")
         yield Static("", id="case-error", markup=False)
 
@@ -129,7 +130,7 @@ class CasePanel(VerticalScroll):
             cda_inp.value = cda_text(cda_from_text(cda_inp.value, old), system)
         except FormError:
             pass
-        self.query_one("#u-cda", Label).update("ft" if system == "us" else "m")
+        self.query_one("#u-cda", Label).update(LENGTH.unit(system))
         self.system = system
         self.post_message(UnitsChanged(system))
 
