@@ -93,9 +93,7 @@ class MooredBodyApp(App[None]):
         yield Footer()
 
     def on_mount(self) -> None:
-        for v in (self.query_one(TimeView), self.query_one(StudyView), self.query_one(ArchiveView),
-                  self.query_one(CurrentView)):
-            v.set_units(self.system)  # views start in US units
+        self._set_view_units()  # views start in US units
         self.query_one(CasePanel).apply()  # the nominal case, results shown on start
         if self.initial_archive:
             self.query_one(ArchiveView).open_path(self.initial_archive)
@@ -119,9 +117,12 @@ class MooredBodyApp(App[None]):
         self.system = event.system
         if self.results is not None:
             self._show_results(self.results)  # its texts restated in the new units, no recompute
-        for v in (self.query_one(TimeView), self.query_one(StudyView), self.query_one(ArchiveView),
-                  self.query_one(CurrentView)):
-            v.set_units(self.system)
+        self._set_view_units()
+
+    def _set_view_units(self) -> None:
+        """The unit system of the views that convert their own inputs."""
+        for view in (TimeView, StudyView, ArchiveView, CurrentView):
+            self.query_one(view).set_units(self.system)
 
     @work(thread=True, exclusive=True, group="results")
     def compute(self, members: Sequence[tuple[str, Case]], cda: Sequence[float], system: str = "us") -> None:
