@@ -44,7 +44,7 @@ import math
 import numpy as np
 
 from .body import Case
-from .current import TABLE_4, TABLE_5, StabilityDerivatives, StaticCoefficients
+from .current import TABLE_4, TABLE_5, StabilityDerivatives, StaticCoefficients, _moment_terms
 from .units import RHO_SEA
 
 
@@ -117,14 +117,15 @@ class CurrentLoads:
                  derivatives: StabilityDerivatives = TABLE_5) -> None:
         length = case.body.hull.length
         h = 0.5 * RHO_SEA
-        xg = case.body.x_g
         f2, f3, f4 = h * length**2, h * length**3, h * length**4
         s, d = static, derivatives
-        # Table 4, forces and moments about O: M_O = M_G - x_G Z (Eq. 15a corrected), N_O = N_G + x_G Y (14b)
+        # Table 4, forces and moments about O: M_O = M_G - x_G Z (Eq. 15a corrected), the terms of
+        # current._moment_terms; N_O = N_G + x_G Y (14b) is -M_O since N'_v = -M'_w, Y'_v = Z'_w
+        lin, quad = _moment_terms(case, s)
         self.z4, self.zz4 = f2 * s.z_w, f2 * s.z_ww
-        self.m4, self.mm4 = f3 * s.m_w - xg * self.z4, f3 * s.m_ww - xg * self.zz4
+        self.m4, self.mm4 = f3 * lin, f3 * quad
         self.y4, self.yy4 = f2 * s.y_v, f2 * s.y_vv
-        self.n4, self.nn4 = f3 * s.n_v + xg * self.y4, f3 * s.n_vv + xg * self.yy4
+        self.n4, self.nn4 = -self.m4, -self.mm4
         # Table 5 (about O)
         self.zw, self.zq = f2 * d.z_w, f3 * d.z_q
         self.mw, self.mq = f3 * d.m_w, f4 * d.m_q
