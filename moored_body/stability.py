@@ -134,6 +134,12 @@ def mass_properties(case: Case, source: str = "table", derivatives: StabilityDer
     raise ParameterError("mass_properties", source, "'table' or 'case'")
 
 
+def _pitch_restoring(case: Case) -> float:
+    """``T_s R0 - m g z_G``, N m/rad: the pitch restoring of cable and CG in Eqs. (C7), (16)."""
+    b = case.body
+    return b.static_tension * b.hull.radius - b.mass * G * b.zg  # Eqs. (C7), (16)
+
+
 def stiffness_parameters(case: Case, speed) -> tuple[np.ndarray, np.ndarray]:
     """``(kappa, lambda)`` of the module docstring at the given speed(s), both 1.
 
@@ -144,12 +150,12 @@ def stiffness_parameters(case: Case, speed) -> tuple[np.ndarray, np.ndarray]:
     if np.any(~(u > 0)):
         raise ParameterError("speed", float(np.min(u)), "(0, inf]", "m/s")
     b = case.body
-    q, length, r0 = 0.5 * RHO_SEA, b.hull.length, b.hull.radius
+    q, length = 0.5 * RHO_SEA, b.hull.length
     hb = case.mooring.cable_length
     with np.errstate(divide="ignore"):
         inv_u2 = 1.0 / u**2
     kappa = np.zeros_like(u) if math.isinf(hb) else b.static_tension / (q * length * hb) * inv_u2  # Eq. (C12)
-    lam = (b.static_tension * r0 - b.mass * G * b.zg) / (q * length**3) * inv_u2  # Eq. (C7)
+    lam = _pitch_restoring(case) / (q * length**3) * inv_u2  # Eq. (C7)
     return kappa, lam
 
 
@@ -254,7 +260,7 @@ def simplified_pitch_margin(case: Case, speed, *, alpha0: float = 0.0, m_w: floa
     b = case.body
     u = np.asarray(speed, dtype=float)
     mw = derivatives.m_w if m_w is None else float(m_w)
-    restoring = (b.static_tension * b.hull.radius - b.mass * G * b.zg) * math.cos(alpha0)  # Eq. (16)
+    restoring = _pitch_restoring(case) * math.cos(alpha0)  # Eq. (16)
     with np.errstate(invalid="ignore"):
         hyd = np.where(mw == 0.0, 0.0, 0.5 * RHO_SEA * b.hull.length**3 * u**2 * mw)  # Eq. (16)
     return restoring - hyd
