@@ -159,7 +159,7 @@ def stiffness_parameters(case: Case, speed) -> tuple[np.ndarray, np.ndarray]:
     return kappa, lam
 
 
-def _surge_terms(case: Case, derivatives: StabilityDerivatives, alpha0: float) -> tuple[float, float]:
+def _surge_terms(case: Case, alpha0: float) -> tuple[float, float]:
     """``(-X'_udot, c_x)``: surge added mass (Eq. B1-a strip value) and linearised axial drag."""
     q, length = 0.5 * RHO_SEA, case.body.hull.length
     a11 = float(coefficients(case).a11[0])  # strip added mass, Eq. (B1-a)
@@ -188,7 +188,7 @@ def vertical_matrices(case: Case, speed, *, alpha0: float = 0.0, m_w: float | No
     d = derivatives
     mp = mass_properties(case, source, d)
     kappa, lam = stiffness_parameters(case, speed)
-    xud, cx = _surge_terms(case, d, alpha0)
+    xud, cx = _surge_terms(case, alpha0)
     mw = d.m_w if m_w is None else float(m_w)
     c, r = math.cos(alpha0), case.body.hull.radius / case.body.hull.length
     shape = kappa.shape + (2, 2)
