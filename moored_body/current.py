@@ -185,9 +185,9 @@ TABLE_5 = StabilityDerivatives()
 
 
 # -- static moments (Eqs. 14-15) ------------------------------------------------------------
-def _q(case: Case) -> tuple[float, float, float]:
-    """``(rho/2, L, R0)`` in SI."""
-    return 0.5 * RHO_SEA, case.body.hull.length, case.body.hull.radius
+def _q(case: Case) -> tuple[float, float]:
+    """``(rho/2, L)`` in SI."""
+    return 0.5 * RHO_SEA, case.body.hull.length
 
 
 def restoring_moment(case: Case) -> float:
@@ -279,7 +279,7 @@ def pitch_moment_coefficient(case: Case, alpha, speed, coefficients: StaticCoeff
     u = _speed_array(speed)
     if np.any(u == 0):
         raise ParameterError("speed", 0.0, "(0, inf] for a moment coefficient (use pitch_moment)", "m/s")
-    q, length, _ = _q(case)
+    q, length = _q(case)
     with np.errstate(divide="ignore"):
         lam = restoring_moment(case) / (q * length**3 * u**2)  # 0 at infinite speed
     a = np.asarray(alpha, dtype=float)
@@ -299,7 +299,7 @@ def pitch_moment(case: Case, alpha, speed, coefficients: StaticCoefficients = TA
         Finite current speed(s) ``>= 0``.
     """
     u = _speed_array(speed, allow_inf=False)
-    q, length, _ = _q(case)
+    q, length = _q(case)
     a = np.asarray(alpha, dtype=float)
     hyd = q * length**3 * u**2 * hydrodynamic_moment_coefficient(case, a, coefficients)  # Eq. (14a)
     return hyd - restoring_moment(case) * np.sin(a)  # Eq. (14a)
@@ -326,7 +326,7 @@ def yaw_moment_coefficient(case: Case, beta, coefficients: StaticCoefficients = 
 def yaw_moment(case: Case, beta, speed, coefficients: StaticCoefficients = TABLE_4) -> np.ndarray:
     """Static yaw moment about O, Eq. (14b) ``N_T = N + x_G Y``, N m."""
     u = _speed_array(speed, allow_inf=False)
-    q, length, _ = _q(case)
+    q, length = _q(case)
     return q * length**3 * u**2 * yaw_moment_coefficient(case, beta, coefficients)  # Eq. (14b)
 
 
@@ -338,7 +338,7 @@ def lateral_force(case: Case, beta, speed, coefficients: StaticCoefficients = TA
     ``beta``; the fit of the report (and Eq. 15b) has ``sin |sin|``, which we follow.
     """
     u = _speed_array(speed, allow_inf=False)
-    q, length, _ = _q(case)
+    q, length = _q(case)
     c = coefficients
     return q * length**2 * u**2 * -_poly(c.y_v, c.y_vv, beta)
 
@@ -389,7 +389,7 @@ def pitch_equilibria(case: Case, speed: float, coefficients: StaticCoefficients 
     u = float(_speed_array(speed))
     if u == 0.0:
         return np.zeros(1)
-    q, length, _ = _q(case)
+    q, length = _q(case)
     lam = 0.0 if math.isinf(u) else restoring_moment(case) / (q * length**3 * u**2)
 
     def h(a):
@@ -427,7 +427,7 @@ def bifurcation_speed(case: Case, coefficients: StaticCoefficients = TABLE_4) ->
     sup = math.hypot(a_lin, b_quad) if 0.0 < phi < MAX_ANGLE else max(a_lin, b_quad)
     low = min(a_lin, b_quad)
     k = restoring_moment(case)
-    q, length, _ = _q(case)
+    q, length = _q(case)
     if k > 0.0:
         return math.sqrt(k / (q * length**3 * sup)) if sup > 0.0 else math.inf
     if k < 0.0:
