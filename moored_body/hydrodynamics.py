@@ -32,7 +32,7 @@ import numpy as np
 
 from .body import Case
 from .units import RHO_SEA, G
-from .waves import wavenumber
+from .waves import depth_factors, wavenumber
 
 DOF = ("surge", "sway", "heave", "pitch", "yaw")
 #: The equivalent-linearisation factor 8/(3 pi) of |v| v for harmonic v (App. B).
@@ -228,14 +228,7 @@ def excitation(cases, omega) -> np.ndarray:
 
 def _excitation(cases: Sequence[Case], coef: Coefficients, omega: np.ndarray) -> np.ndarray:
     k = _wavenumbers(coef, omega)
-    ad = coef.axis_depth[:, None]
-    att = np.exp(-k * ad)
-    deep = np.isinf(coef.depth)[:, None]
-    hc = np.where(deep, 1.0, coef.h_c[:, None])
-    hh = np.where(deep, 1.0, coef.depth[:, None])
-    e_c, e_h = np.exp(-2 * k * hc), np.exp(-2 * k * hh)
-    gam = np.where(deep, att, att * (1 + e_c) / (1 + e_h))  # (A6), gamma = cosh K h_c / cosh K h
-    dlt = np.where(deep, att, att * (1 - e_c) / (1 + e_h))  # (A6), delta = sinh K h_c / cosh K h
+    gam, dlt = depth_factors(k, coef.depth[:, None], coef.h_c[:, None], coef.axis_depth[:, None])  # (A6)
     # cos/sin of the heading, with the round-off of sin(pi), cos(pi/2) set to exactly 0
     cb, sb = (np.where(np.abs(v) < 1e-15, 0.0, v)[:, None] for v in (np.cos(coef.heading), np.sin(coef.heading)))
     q = k * cb  # longitudinal wave number, rad/m

@@ -68,32 +68,35 @@ def wavelength_from_omega(omega, depth: float = math.inf, g: float = G):
     return 2 * np.pi / wavenumber(omega, depth, g)
 
 
-def depth_factors(k, depth: float, h_c: float, axis_depth: float):
-    """``gamma`` and ``delta`` of Eq. (A6) at the body axis.
+def depth_factors(k, depth, h_c, axis_depth):
+    """``gamma`` and ``delta`` of Eq. (A6) at the body axis (arguments broadcast together).
 
     Parameters
     ----------
     k : array, rad/m
         Wave number.
-    depth : float, m
-        Water depth ``h`` (``inf`` allowed).
-    h_c : float, m
+    depth : float or array, m
+        Water depth ``h`` (``inf`` allowed: deep water).
+    h_c : float or array, m
         Axis height above the bottom (ignored in deep water).
-    axis_depth : float, m
+    axis_depth : float or array, m
         Axis depth below the calm surface, ``h - h_c``.
 
     Returns
     -------
     gamma, delta : arrays
-        ``cosh(K h_c)/cosh(K h)`` and ``sinh(K h_c)/cosh(K h)``.
+        ``cosh(K h_c)/cosh(K h)`` and ``sinh(K h_c)/cosh(K h)``, written with
+        ``exp(-K axis_depth)`` factored out so that no term overflows; both are
+        ``exp(-K axis_depth)`` in deep water.
     """
     k = np.asarray(k, dtype=float)
+    deep = np.isinf(depth)
     att = np.exp(-k * axis_depth)
-    if math.isinf(depth):
-        return att, att
-    e_c = np.exp(-2 * k * h_c)
-    e_h = np.exp(-2 * k * depth)
-    return att * (1 + e_c) / (1 + e_h), att * (1 - e_c) / (1 + e_h)
+    e_c = np.exp(-2 * k * np.where(deep, 1.0, h_c))
+    e_h = np.exp(-2 * k * np.where(deep, 1.0, depth))
+    gamma = np.where(deep, att, att * (1 + e_c) / (1 + e_h))
+    delta = np.where(deep, att, att * (1 - e_c) / (1 + e_h))
+    return gamma, delta
 
 
 # -- Pierson-Moskowitz ------------------------------------------------------------
