@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import subprocess
@@ -107,19 +108,11 @@ def test_human_output_in_us_units(capsys):
     (["rao", "--tension", "abc"], "--tension"),
 ])
 def test_bad_values_exit_2_with_one_line(capsys, argv, needle):
-    with pytest.raises(SystemExit) if "abc" in argv else _nullcontext():
+    with pytest.raises(SystemExit) if "abc" in argv else contextlib.nullcontext():
         rc = main(argv)
         assert rc == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and needle in err and "Traceback" not in err
-
-
-class _nullcontext:
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *a):
-        return False
 
 
 def test_real_entry_point_exit_status_and_no_traceback():
