@@ -21,20 +21,16 @@ size is limited by the explicit force only; a stiff elastic cable in ``L`` costs
 
 from __future__ import annotations
 
-from collections import OrderedDict
-
 import numpy as np
 from scipy.linalg import expm
 
-#: Sub-step sizes whose matrices are kept (an FMU uses one or two).
-CACHE_SIZE = 8
 #: Relative distance of ``-i omega_k`` to an eigenvalue of ``L`` below which a component's
 #: harmonic integral uses the Van Loan exponential rather than the resolvent solve.
 NEAR = 1e-3
 
 
 class ExponentialIntegrator:
-    """Cached step matrices of one linear system.
+    """Step matrices of one linear system (the caller caches them per step size).
 
     Parameters
     ----------
@@ -49,11 +45,10 @@ class ExponentialIntegrator:
         self.lin = np.asarray(lin, dtype=float)
         self.b = np.asarray(b, dtype=complex)
         self.omega = np.asarray(omega, dtype=float)
-        self._cache: OrderedDict = OrderedDict()
         self._eig = np.linalg.eigvals(self.lin)
 
     def phi(self, h: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """``E, P1, P2 / h`` for step ``h`` (s), uncached."""
+        """``E, P1, P2 / h`` for step ``h`` (s)."""
         n = self.lin.shape[0]
         z = np.zeros((3 * n, 3 * n))
         z[:n, :n] = self.lin * h
@@ -94,14 +89,3 @@ class ExponentialIntegrator:
         z[:, :n, n] = self.b[:, idx].T * h
         z[:, n, n] = -1j * self.omega[idx] * h
         return expm(z)[:, :n, n]
-
-    def matrices(self, h: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """Cached ``E, P1, P2 / h, W`` for step ``h`` (s)."""
-        m = self._cache.get(h)
-        if m is None:
-            e, p1, p2h = self.phi(h)
-            m = (e, p1, p2h, self.harmonic(h, e))
-            self._cache[h] = m
-            if len(self._cache) > CACHE_SIZE:
-                self._cache.popitem(last=False)
-        return m

@@ -331,7 +331,9 @@ class Simulator:
         key = (regime, h)
         m = self._mcache.get(key)
         if m is None:
-            e, p1, p2, w = self._embed(*self._integrator(regime).matrices(h))
+            it = self._integrator(regime)
+            e0, p1, p2h = it.phi(h)
+            e, p1, p2, w = self._embed(e0, p1, p2h, it.harmonic(h, e0))
             m = (e, p1, p2, w, np.exp(-1j * self._omega_k * h), np.hstack([e, p1, w.real, -w.imag]))
             if len(self._mcache) > 16:
                 self._mcache.clear()
