@@ -18,12 +18,12 @@ from textual.app import ComposeResult
 from textual.containers import Horizontal, Vertical
 from textual.widgets import DataTable, Static
 
+from moored_body import current, stability
 from moored_body.body import Case, scheme_a
 from moored_body.errors import MooredBodyError
 from moored_body.frequency_domain import ANGLE_LIMIT
 from moored_body.units import ANGLE, FORCE, SPEED
 
-from .jobs import optional_module
 from .messages import JobFinished
 from .plots import LinePlot
 
@@ -37,30 +37,25 @@ class CurrentPlot(LinePlot):
 
 @dataclasses.dataclass(frozen=True)
 class CurrentSummary:
-    """What the current tab shows (SI), or ``missing`` naming the absent library modules."""
+    """What the current tab shows (SI), or the library's ``error`` for this case."""
 
     attitude: object | None = None
     stability: dict | None = None
     bifurcation_speed: float | None = None
     tables: tuple = ()
-    missing: tuple[str, ...] = ()
     error: str = ""
 
 
 def current_summary(case: Case) -> CurrentSummary:
     """Call the library's steady-current and stability functions for ``case`` (worker thread)."""
-    cur = optional_module("moored_body.current")
-    stab = optional_module("moored_body.stability")
-    missing = tuple(n for n, m in (("moored_body.current", cur), ("moored_body.stability", stab)) if m is None)
-    tables = tuple((name.replace("_", " ").title(), getattr(cur, name)) for name in ("TABLE_4", "TABLE_5")
-                   if cur is not None and hasattr(cur, name))
+    tables = (("Table 4", current.TABLE_4), ("Table 5", current.TABLE_5))
     try:
-        att = stab.steady_attitude(case, SPEEDS) if stab is not None and hasattr(stab, "steady_attitude") else None
-        summ = stab.summary(case) if stab is not None and hasattr(stab, "summary") else None
-        bif = float(cur.bifurcation_speed(case)) if cur is not None and hasattr(cur, "bifurcation_speed") else None
+        att = stability.steady_attitude(case, SPEEDS)
+        summ = stability.summary(case)
+        bif = float(current.bifurcation_speed(case))
     except MooredBodyError as exc:
-        return CurrentSummary(tables=tables, missing=missing, error=str(exc))
-    return CurrentSummary(att, summ, bif, tables, missing)
+        return CurrentSummary(tables=tables, error=str(exc))
+    return CurrentSummary(att, summ, bif, tables)
 
 
 def _speed_text(v, system: str) -> str:
@@ -117,8 +112,6 @@ class CurrentView(Vertical):
         note = self.query_one("#cur-note", Static)
         plot = self.query_one(CurrentPlot)
         rows: list[tuple[str, str]] = []
-        for m in d.missing:
-            rows.append((m, "not available yet"))
         if d.error:
             rows.append(("error", d.error))
         if d.stability:
@@ -139,7 +132,7 @@ class CurrentView(Vertical):
             t.add_row(Text(k), Text(v))
         att = d.attitude
         if att is None:
-            plot.message("steady attitude: moored_body.stability not available")
+            plot.message("steady attitude: not computed (the error is in the table)")
             note.update("")
             return
         x = SPEED.from_si(np.asarray(att.speed), s)

@@ -8,7 +8,6 @@ are plain and synchronous so tests can call them without an app; the app runs th
 
 from __future__ import annotations
 
-import importlib
 import logging
 import math
 from collections.abc import Sequence
@@ -16,6 +15,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from moored_body import seaway
 from moored_body.body import Case
 from moored_body.frequency_domain import MODES, RAO, NaturalFrequencies, natural_frequencies, rao
 from moored_body.units import FT, LENGTH
@@ -40,16 +40,6 @@ FLAG_TEXT = {
     "angle_limit": "large angles: pitch, yaw or cable angle above 30 deg",
     "excursion_limit": "large excursion: surge or sway above half the cable length",
 }
-
-
-def optional_module(name: str):
-    """The core module ``name`` or None while it is not written yet (other issues)."""
-    try:
-        return importlib.import_module(name)
-    except ModuleNotFoundError as exc:
-        if exc.name == name:
-            return None
-        raise
 
 
 @dataclass(frozen=True)
@@ -152,9 +142,8 @@ def compute_results(members: Sequence[tuple[str, Case]], cda: Sequence[float], *
     lam_p = tuple(float(wavelength_from_omega(float(w), c.mooring.depth)) if w > 0 else math.inf
                   for w, (_, c) in zip(nat.pitch, members))
     sw, sw_labels = None, ()
-    seaway = optional_module("moored_body.seaway") if with_seaway else None
-    if seaway is not None:
-        env = np.array(sorted({*getattr(seaway, "CDA_ENVELOPE", (0.2 * FT, 2.0 * FT)), *cda}))
+    if with_seaway:
+        env = np.array(sorted({*seaway.CDA_ENVELOPE, *cda}))
         sw = seaway.significant([c for _, c in members], np.linspace(*HS_RANGE, N_HS), cda=env)
         sw_labels = tuple(lab for lab, _ in members)
     res = Results(members=tuple(members), cda=tuple(cda), labels=(), rao_lambda=r_l, rao_omega=r_w, natural=nat,
@@ -188,5 +177,5 @@ def mode_values(r: RAO, mode: str) -> np.ndarray:
     return np.where(r.converged & np.isfinite(a), a, np.nan)
 
 
-__all__ = ["Results", "compute_results", "relabel", "curve_cases", "mode_values", "optional_module", "warnings_for",
+__all__ = ["Results", "compute_results", "relabel", "curve_cases", "mode_values", "warnings_for",
            "FLAG_TEXT", "WAVELENGTH_RANGE", "OMEGA_RANGE", "HS_RANGE"]

@@ -56,7 +56,7 @@ class SeawayView(Vertical):
         if r is None:
             return
         if r.seaway is None:
-            plot.message("seaway statistics not available (moored_body.seaway missing)")
+            plot.message("seaway statistics not computed (with_seaway=False)")
             return
         sw = r.seaway
         stat = self.statistic

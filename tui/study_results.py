@@ -8,9 +8,9 @@ import numpy as np
 from rich.text import Text
 from textual.widgets import DataTable
 
+from moored_body.study import CASE_PARAMETERS
 from moored_body.units import ANGLE, FORCE, FREQUENCY, LENGTH, SPEED, TIME
 
-from .jobs import optional_module
 from .model import fmt
 from .plots import AMPLITUDE_QUANTITY, RAO_QUANTITY, StudyPlot, unit_label
 
@@ -20,8 +20,7 @@ MAX_CURVES = 9
 
 def study_parameters() -> dict:
     """The study layer's case parameters and their quantities (``moored_body.study.CASE_PARAMETERS``)."""
-    mod = optional_module("moored_body.study")
-    return dict(getattr(mod, "CASE_PARAMETERS", {}))
+    return dict(CASE_PARAMETERS)
 
 
 def _param_columns(result) -> list[tuple[str, np.ndarray, str]]:

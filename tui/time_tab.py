@@ -13,11 +13,11 @@ from textual.containers import Horizontal, Vertical
 from textual.widgets import Button, Input, Label, ProgressBar, Select, Static
 from textual.worker import Worker, get_current_worker
 
+from moored_body import time_domain as td
 from moored_body.body import Case, scheme_a
 from moored_body.errors import MooredBodyError
 from moored_body.units import FREQUENCY, LENGTH, TIME
 
-from .jobs import optional_module
 from .messages import JobFinished, JobProgress
 from .model import FormError, fmt
 from .plots import AMPLITUDE_QUANTITY, TimePlot
@@ -46,9 +46,6 @@ def run_time_domain(case: Case, kind: str, values: dict[str, float], damping: st
     dt, seed.  ``progress(fraction)`` is called as the run advances; ``cancelled()``
     returning True stops the run with :class:`Cancelled`.
     """
-    td = optional_module("moored_body.time_domain")
-    if td is None or not hasattr(td, "simulate"):
-        raise MooredBodyError("time domain: moored_body.time_domain.simulate is not available yet")
     wkw = {"kind": kind}
     if kind == "regular":
         wkw.update(amplitude=values["amplitude"], omega=values["omega"])
