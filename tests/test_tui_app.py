@@ -24,26 +24,13 @@ from moored_body.tui.jobs import WAVELENGTH_RANGE  # noqa: E402
 from moored_body.tui.rao_tab import RaoView  # noqa: E402
 from moored_body.tui.study_tab import StudyView  # noqa: E402
 from moored_body.tui.time_tab import TimeView  # noqa: E402
-from textual.widgets import Checkbox, DataTable, DirectoryTree, Input, Select, Static  # noqa: E402
-from textual.worker import WorkerCancelled  # noqa: E402
+from textual.widgets import Checkbox, DataTable, Input, Select, Static  # noqa: E402
+from tui_helpers import settle  # noqa: E402
 
 from moored_body import archive, natural_frequencies, rao, scheme_a  # noqa: E402
 from moored_body.units import FT, KNOT, LBF  # noqa: E402
 
 SIZE = (160, 50)
-
-
-async def settle(pilot, rounds: int = 3) -> None:
-    """Let the app's workers finish and their messages be handled (a DirectoryTree's
-    loader worker never finishes by design, so it is not waited for)."""
-    for _ in range(rounds):
-        await pilot.pause()
-        for w in [w for w in pilot.app.workers if not isinstance(w.node, DirectoryTree)]:
-            try:
-                await w.wait()
-            except WorkerCancelled:
-                pass
-    await pilot.pause()
 
 
 def drive(body, **app_kw):

@@ -14,21 +14,10 @@ pytest.importorskip("textual")
 pytest.importorskip("pytest_textual_snapshot")
 
 from moored_body.tui.app import MooredBodyApp  # noqa: E402
-from textual.widgets import DirectoryTree, Input  # noqa: E402
-from textual.worker import WorkerCancelled  # noqa: E402
+from textual.widgets import Input  # noqa: E402
+from tui_helpers import settle  # noqa: E402
 
 SIZE = (150, 45)
-
-
-async def _settle(pilot) -> None:
-    for _ in range(3):
-        await pilot.pause()
-        for w in [w for w in pilot.app.workers if not isinstance(w.node, DirectoryTree)]:
-            try:
-                await w.wait()
-            except WorkerCancelled:
-                pass
-    await pilot.pause()
 
 
 def _app() -> MooredBodyApp:
@@ -39,12 +28,12 @@ def _app() -> MooredBodyApp:
 
 def test_snapshot_main_screen_rao(snap_compare):
     """Opens on the nominal case: RAO tab, pitch against wavelength, three damping factors."""
-    assert snap_compare(_app(), terminal_size=SIZE, run_before=_settle)
+    assert snap_compare(_app(), terminal_size=SIZE, run_before=settle)
 
 
 def test_snapshot_natural_frequencies(snap_compare):
     async def before(pilot):
-        await _settle(pilot)
+        await settle(pilot)
         pilot.app.action_show_tab("tab-natural")
         await pilot.pause()
     assert snap_compare(_app(), terminal_size=SIZE, run_before=before)
@@ -52,7 +41,7 @@ def test_snapshot_natural_frequencies(snap_compare):
 
 def test_snapshot_seaway(snap_compare):
     async def before(pilot):
-        await _settle(pilot)
+        await settle(pilot)
         pilot.app.action_show_tab("tab-seaway")
         await pilot.pause()
     assert snap_compare(_app(), terminal_size=SIZE, run_before=before)
@@ -60,28 +49,28 @@ def test_snapshot_seaway(snap_compare):
 
 def test_snapshot_invalid_case_us_units(snap_compare):
     async def before(pilot):
-        await _settle(pilot)
+        await settle(pilot)
         inp = pilot.app.query_one("#f-static_tension", Input)
         inp.focus()
         inp.value = "-5"
         await pilot.press("enter")
-        await _settle(pilot)
+        await settle(pilot)
     assert snap_compare(_app(), terminal_size=SIZE, run_before=before)
 
 
 def test_snapshot_si_units_depth_family(snap_compare):
     async def before(pilot):
-        await _settle(pilot)
+        await settle(pilot)
         await pilot.press("f2")
-        await _settle(pilot)
+        await settle(pilot)
         pilot.app.query_one("#preset").value = "depth"
-        await _settle(pilot)
+        await settle(pilot)
     assert snap_compare(_app(), terminal_size=SIZE, run_before=before)
 
 
 def test_snapshot_study_tab(snap_compare):
     async def before(pilot):
-        await _settle(pilot)
+        await settle(pilot)
         pilot.app.action_show_tab("tab-study")
         await pilot.pause()
     assert snap_compare(_app(), terminal_size=SIZE, run_before=before)
@@ -89,15 +78,15 @@ def test_snapshot_study_tab(snap_compare):
 
 def test_snapshot_current(snap_compare):
     async def before(pilot):
-        await _settle(pilot)
+        await settle(pilot)
         pilot.app.action_show_tab("tab-current")
-        await _settle(pilot)
+        await settle(pilot)
     assert snap_compare(_app(), terminal_size=SIZE, run_before=before)
 
 
 def test_snapshot_time_tab_before_run(snap_compare):
     async def before(pilot):
-        await _settle(pilot)
+        await settle(pilot)
         pilot.app.action_show_tab("tab-time")
         await pilot.pause()
     assert snap_compare(_app(), terminal_size=SIZE, run_before=before)
@@ -105,7 +94,7 @@ def test_snapshot_time_tab_before_run(snap_compare):
 
 def test_snapshot_help(snap_compare):
     async def before(pilot):
-        await _settle(pilot)
+        await settle(pilot)
         await pilot.press("f1")
         await pilot.pause()
     assert snap_compare(_app(), terminal_size=SIZE, run_before=before)
