@@ -82,6 +82,29 @@ _CASE_OPTS = {  # option dest -> (case field, quantity, option name)
 _FIELD_TO_OPT = {v[0]: (v[2], v[1]) for v in _CASE_OPTS.values()} | {"drag_coefficient": ("--cd", None)}
 
 
+def positive_option(args: argparse.Namespace, name: str, value: float, quantity, *, allow_inf: bool = False) -> float:
+    """``--name`` in ``(0, inf)`` (``inf`` too if allowed) in the user's units; returns SI."""
+    if not (value > 0) or (math.isinf(value) and not allow_inf):
+        u = quantity.unit(args.units)
+        raise CliError(f"--{name}: allowed (0, inf) {u}. Got: {value:g} {u}")
+    return quantity.to_si(value, args.units)
+
+
+def nonnegative_option(args: argparse.Namespace, name: str, value: float, quantity) -> float:
+    """``--name`` in ``[0, inf)`` in the user's units; returns SI."""
+    if not (value >= 0) or math.isinf(value):
+        u = quantity.unit(args.units)
+        raise CliError(f"--{name}: allowed [0, inf) {u}. Got: {value:g} {u}")
+    return quantity.to_si(value, args.units)
+
+
+def table(headers: list[str], rows: list[list]) -> str:
+    """A right-aligned text table; floats printed with 5 significant digits."""
+    cells = [list(headers)] + [[(f"{v:.5g}" if isinstance(v, float) else str(v)) for v in r] for r in rows]
+    widths = [max(len(r[i]) for r in cells) for i in range(len(headers))]
+    return "\n".join("  ".join(c.rjust(w) for c, w in zip(r, widths)) for r in cells)
+
+
 def reraise_for_cli(exc: ParameterError, system: str) -> CliError:
     """Restate a core ParameterError with the option name and the user's units."""
     opt, q = _FIELD_TO_OPT.get(exc.name, (exc.name, None))

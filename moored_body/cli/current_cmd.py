@@ -26,7 +26,17 @@ from ..current import (
 )
 from ..frequency_domain import CDA_A
 from ..units import ANGLE, FORCE, LENGTH, SPEED
-from .common import CliError, add_case_options, case_from_args, describe_case, emit_json, parse_float
+from .common import (
+    CliError,
+    add_case_options,
+    case_from_args,
+    describe_case,
+    emit_json,
+    nonnegative_option,
+    parse_float,
+    positive_option,
+    table,
+)
 
 _SOURCE_HELP = ("mass properties in the stability equations: 'table' (Table 5's m', I', x'_G, the report's set) or "
                 "'case' (the case's own)")
@@ -116,19 +126,14 @@ def _velocity_amplitude(args, case) -> tuple[float, str, dict]:
         raise CliError(f"{given[0]}: allowed without {' or '.join(given[1:])}. Got: {' and '.join(given)}")
     cda = None
     if args.cda is not None:
-        c = args.cda
-        if math.isnan(c) or c < 0 or math.isinf(c):
-            raise CliError(f"--cda: allowed [0, inf) {LENGTH.unit(s)}. Got: {c:g} {LENGTH.unit(s)}")
+        cda = nonnegative_option(args, "cda", args.cda, LENGTH)
         if args.wave_amplitude is None and args.hs is None:
             raise CliError("--cda: allowed only with --wave-amplitude or --hs. Got: --cda alone")
-        cda = LENGTH.to_si(c, s)
     if args.oscillation_velocity is not None:
         return _speed_si(args, args.oscillation_velocity, "--oscillation-velocity", allow_inf=False), "given", {}
     if args.hs is not None:
         h = args.hs
-        if math.isnan(h) or not (0 < h < math.inf):
-            raise CliError(f"--hs: allowed (0, inf) {LENGTH.unit(s)}. Got: {h:g} {LENGTH.unit(s)}")
-        hs = LENGTH.to_si(h, s)
+        hs = positive_option(args, "hs", h, LENGTH)
         if args.damping == "stochastic" and cda is not None:
             raise CliError(f"--cda: allowed only with --damping equivalent (stochastic damping uses the body's "
                            f"C_D). Got: {args.cda:g} {LENGTH.unit(s)} with --damping stochastic")
@@ -146,13 +151,12 @@ def _velocity_amplitude(args, case) -> tuple[float, str, dict]:
     if args.wave_amplitude is None:
         return 0.0, "no waves", {}
     a = args.wave_amplitude
-    if math.isnan(a) or a < 0 or math.isinf(a):
-        raise CliError(f"--wave-amplitude: allowed [0, inf) {LENGTH.unit(s)}. Got: {a:g} {LENGTH.unit(s)}")
+    amplitude = nonnegative_option(args, "wave-amplitude", a, LENGTH)
     w = args.omega
     if w is None or math.isnan(w) or not (0 < w < math.inf):
         got = "missing" if w is None else f"{w:g} rad/s"
         raise CliError(f"--omega: allowed (0, inf) rad/s with --wave-amplitude. Got: {got}")
-    vel = oscillation_velocity(case, omega=[w], amplitude=LENGTH.to_si(a, s), cda=cda)
+    vel = oscillation_velocity(case, omega=[w], amplitude=amplitude, cda=cda)
     return float(vel["max"][0]), f"zero-current RAOs at omega {w:g} rad/s, A {a:g} {LENGTH.unit(s)}", {}
 
 
@@ -166,8 +170,7 @@ def _tension_cases(args, base):
                        "and --tensions")
     cases = []
     for t in args.tensions:
-        if math.isnan(t) or not (0 < t < math.inf):
-            raise CliError(f"--tensions: allowed (0, inf) {FORCE.unit(s)}. Got: {t:g} {FORCE.unit(s)}")
+        positive_option(args, "tensions", t, FORCE)
         one = argparse.Namespace(**{**vars(args), "tension": t})
         try:
             cases.append(case_from_args(one))
@@ -227,9 +230,7 @@ def _print_block(res: dict, s: str) -> None:
             for u, p, h, z, d, t, c in zip(res["speed"], res["equilibrium_pitch"], res["equilibrium_heading"],
                                            res["zero_heading_stable"], res["cable_deflection"],
                                            res["static_tension"], reg["condition"])]
-    widths = [max(len(r[i]) for r in [head] + rows) for i in range(len(head))]
-    for r in [head] + rows:
-        print("  ".join(c.rjust(w) for c, w in zip(r, widths)))
+    print(table(head, rows))
     print(f"Oscillation velocity {_fmt(reg['oscillation_velocity'], SPEED, s)} {su} ({reg['source']})")
     if reg.get("converged") is False:
         print("  warning: the damping fixed point was not reached for this sea state; the velocity is not final")

@@ -12,7 +12,17 @@ from ..hydrodynamics import DOF, coefficients, excitation
 from ..seaway import CDA_ENVELOPE, OMEGA_BAND, significant
 from ..units import ANGLE, ANGLE_PER_LENGTH, FORCE, FORCE_PER_LENGTH, FREQUENCY, FT, LENGTH
 from ..waves import omega_from_wavelength, pm_characteristics
-from .common import CliError, add_case_options, add_units_option, case_from_args, emit_json, parse_float
+from .common import (
+    CliError,
+    add_case_options,
+    add_units_option,
+    case_from_args,
+    emit_json,
+    nonnegative_option,
+    parse_float,
+    positive_option,
+    table,
+)
 
 #: per-unit-amplitude quantities of each mode: (quantity for display, SI unit of |xi|/A)
 _RAO_Q = {"surge": (LENGTH, "m/m"), "sway": (LENGTH, "m/m"), "pitch": (ANGLE_PER_LENGTH, "rad/m"),
@@ -23,26 +33,12 @@ _SIG_Q = {"surge": LENGTH, "sway": LENGTH, "pitch": ANGLE, "yaw": ANGLE, "tensio
 _WAVELENGTHS_FT = (200.0, 2000.0)
 
 
-def _positive(args, name: str, value: float, unit_q, allow_inf: bool = False) -> float:
-    if not (value > 0) or (math.isinf(value) and not allow_inf):
-        u = unit_q.unit(args.units)
-        raise CliError(f"--{name}: allowed (0, inf) {u}. Got: {value:g} {u}")
-    return unit_q.to_si(value, args.units)
+def _positive(args, name: str, value: float, unit_q) -> float:
+    return positive_option(args, name, value, unit_q)
 
 
 def _cda(args) -> float:
-    if args.cda is None:
-        return CDA_A
-    if not (args.cda >= 0) or math.isinf(args.cda):
-        u = LENGTH.unit(args.units)
-        raise CliError(f"--cda: allowed [0, inf) {u}. Got: {args.cda:g} {u}")
-    return LENGTH.to_si(args.cda, args.units)
-
-
-def _table(headers: list[str], rows: list[list]) -> str:
-    cells = [[h for h in headers]] + [[(f"{v:.5g}" if isinstance(v, float) else str(v)) for v in r] for r in rows]
-    widths = [max(len(r[i]) for r in cells) for i in range(len(headers))]
-    return "\n".join("  ".join(c.rjust(w) for c, w in zip(r, widths)) for r in cells)
+    return CDA_A if args.cda is None else nonnegative_option(args, "cda", args.cda, LENGTH)
 
 
 # -- natural-frequencies ----------------------------------------------------------------
@@ -54,7 +50,7 @@ def _natural(args) -> int:
         emit_json(payload, {k: "rad/s" for k in payload}, case)
         return 0
     print("Natural frequencies (rad/s): the report's uncoupled formulas (Table 2) and the coupled eigenfrequencies")
-    print(_table(["mode", "report formula", "coupled"],
+    print(table(["mode", "report formula", "coupled"],
                  [["pitch", float(nf.pitch[0]), float(nf.coupled[0, 1])],
                   ["surge", float(nf.surge[0]), float(nf.coupled[0, 0])],
                   ["sway-yaw", float(nf.sway_yaw[0]), float(nf.coupled[0, 3])]]))
@@ -104,7 +100,7 @@ def _rao(args) -> int:
         rows.append([float(LENGTH.from_si(r.wavelength[0, j], s)), float(r.omega[0, j])]
                     + [float(_RAO_Q[m][0].from_si(amps[m][0, j], s)) for m in MODES] + [fl or "-"])
     print(f"Response amplitude operators per unit wave amplitude, C_D A = {LENGTH.from_si(cda, s):g} {LENGTH.unit(s)}")
-    print(_table(heads, rows))
+    print(table(heads, rows))
     print("flags at A = C_D A / C_D: T tension limit (Eq. 11), A angle > 30 deg, X excursion > cable/2, "
           "! not converged")
     return 0
@@ -162,10 +158,10 @@ def _seaway(args) -> int:
                                                       for m in MODES]
                     + [float(FORCE.from_si(sw.most_probable_max["tension"][0, 0, j], s)),
                        float(sw.slack_rate[0, 0, j]), fl or "-"])
-    print(_table(heads, rows))
+    print(table(heads, rows))
     if args.envelope:
         print(f"C_D A envelope {CDA_ENVELOPE[0] / FT:g}..{CDA_ENVELOPE[1] / FT:g} ft:")
-        print(_table(heads[:6], [[float(LENGTH.from_si(h, s))] + [
+        print(table(heads[:6], [[float(LENGTH.from_si(h, s))] + [
             f"{_SIG_Q[m].from_si(payload['envelope'][m]['min'][j], s):.4g}-"
             f"{_SIG_Q[m].from_si(payload['envelope'][m]['max'][j], s):.4g}" for m in MODES]
             for j, h in enumerate(hs)]))
