@@ -637,9 +637,8 @@ def oscillation_velocity_irregular(case: Case, hs, *, cda: float | None = None, 
     the report's Reference 3; e.g. Ochi, "Ocean Waves", 1998, sec. 3), and ``L/2`` times that of
     the angular rate for pitch and yaw, as the report's summary compares ``xi_1dot``, ``xi_2dot``,
     ``L/2 xi_5dot``, ``L/2 xi_6dot`` with ``U_0`` ("Wave-current interactions").  It is obtained
-    from :func:`moored_body.seaway.significant`'s statistics, ``2 sqrt(m2) = A_1/3 2 pi / T_z``
-    (``A_1/3 = 2 sqrt(m0)``, ``T_z = 2 pi sqrt(m0/m2)``); a mode the sea does not excite
-    (``A_1/3 = 0``, e.g. sway in head seas) has velocity 0.
+    from :func:`moored_body.seaway.significant`'s ``significant_velocity``; a mode the sea does
+    not excite (e.g. sway in head seas) has velocity 0.
 
     Parameters
     ----------
@@ -668,9 +667,7 @@ def oscillation_velocity_irregular(case: Case, hs, *, cda: float | None = None, 
     half = 0.5 * case.body.hull.length
     out: dict[str, np.ndarray] = {}
     for mode in ("surge", "sway", "pitch", "yaw"):
-        a13 = sea.significant[mode][0, 0]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            v = np.where(a13 > 0, a13 * 2.0 * np.pi / sea.zero_crossing_period[mode][0, 0], 0.0)  # 2 sqrt(m2)
+        v = sea.significant_velocity[mode][0, 0]  # 2 sqrt(m2)
         out[mode] = half * v if mode in ("pitch", "yaw") else v  # L/2 xi_5dot, L/2 xi_6dot (report summary)
     out["max"] = np.maximum.reduce([out["surge"], out["sway"], out["pitch"], out["yaw"]])
     out["converged"] = np.asarray(sea.converged[0, 0], dtype=bool)

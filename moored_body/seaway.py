@@ -76,6 +76,8 @@ class Seaway:
         ``A_1/3 = 2 sqrt(m0)``, Eq. (12).
     most_probable_max : dict mode -> array, same units, in ``duration``
     zero_crossing_period : dict mode -> array, s
+    significant_velocity : dict mode -> array, m/s (surge, sway), rad/s (pitch, yaw), N/s (tension)
+        ``2 sqrt(m2)``: Eq. (12) applied to the velocity (rate) response.
     slack_rate : array, 1/h
     flags : dict of bool arrays: tension_limit (significant T_3 >= min(T_s, T_snap - T_s),
         Eq. 11), angle_limit (significant pitch, yaw above 30 deg), excursion_limit
@@ -93,6 +95,7 @@ class Seaway:
     significant: dict
     most_probable_max: dict
     zero_crossing_period: dict
+    significant_velocity: dict
     slack_rate: np.ndarray
     flags: dict
     converged: np.ndarray
@@ -134,6 +137,7 @@ def _summary(cases, m0: dict, m2: dict, *, hs, omega, cda, converged, duration,
         "excursion_limit": np.maximum(sig["surge"], sig["sway"]) > EXCURSION_LIMIT * hb,
     }
     return Seaway(hs=hs, cda=cda, omega=omega, significant=sig, most_probable_max=mpm, zero_crossing_period=tz,
+                  significant_velocity={mode: 2.0 * np.sqrt(m2[mode]) for mode in MODES},
                   slack_rate=slack, flags=flags, converged=converged, duration=float(duration),
                   damping_velocity_std=damping_velocity_std)
 
