@@ -37,9 +37,9 @@ from pathlib import Path
 from xml.dom.minidom import parseString
 from xml.etree import ElementTree as ET
 
-from ..archive import atomic_write
-from ..errors import MooredBodyError
-from ..units import DEG, FT, KNOT, LBF, SLUG
+from ..model.errors import MooredBodyError
+from ..model.units import DEG, FT, KNOT, LBF, SLUG
+from ..studies.archive import atomic_write
 
 logger = logging.getLogger(__name__)
 
@@ -79,11 +79,15 @@ def _hash(files: Mapping[str, bytes]) -> str:
 
 
 def core_sources(package_dir: Path | None = None) -> dict[str, bytes]:
-    """The ``moored_body`` core modules to bundle: ``*.py`` of the package (no cli, fmu, tui)."""
+    """The ``moored_body`` physics to bundle: the package's own modules and the physics layers the time-domain
+    model imports (model, frequency, current, time_domain), keyed by their path in the package."""
     if package_dir is None:
         package_dir = Path(importlib.import_module("moored_body").__file__).resolve().parent
-    files = {p.name: p.read_bytes() for p in sorted(Path(package_dir).glob("*.py"))}
-    if "time_domain.py" not in files:
+    root = Path(package_dir)
+    paths = sorted(root.glob("*.py")) + sorted(p for layer in ("model", "frequency", "current", "time_domain")
+                                              for p in (root / layer).glob("*.py"))
+    files = {p.relative_to(root).as_posix(): p.read_bytes() for p in paths}
+    if "time_domain/simulator.py" not in files:
         raise FmuBuildError(f"{package_dir}: moored_body.time_domain is missing; the FMU needs the time-domain model")
     absolute = re.compile(rb"^\s*(from|import)\s+moored_body\b", re.MULTILINE)
     for name, text in files.items():
@@ -230,7 +234,8 @@ def _build(slave: Path, module_base: str, dest: Path, bundle: Mapping[str, bytes
             pkg = stage / package
             pkg.mkdir()
             for name, text in bundle.items():
-                (pkg / name).write_bytes(_minimal_init(text) if name == "__init__.py" else text)
+                (pkg / name).parent.mkdir(parents=True, exist_ok=True)
+                (pkg / name).write_bytes(_minimal_init(bundle["version.py"]) if name == "__init__.py" else text)
             project_files.append(pkg)
         out = Path(tmp) / "out"
         try:

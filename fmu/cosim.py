@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import MooredBodyError
+from ..model.errors import MooredBodyError
 
 logger = logging.getLogger(__name__)
 

@@ -47,8 +47,8 @@ _PACKAGE = "moored_body"
 
 _pkg = importlib.import_module(_PACKAGE)
 _td = importlib.import_module(_PACKAGE + ".time_domain")
-_body = importlib.import_module(_PACKAGE + ".body")
-_errors = importlib.import_module(_PACKAGE + ".errors")
+_body = importlib.import_module(_PACKAGE + ".model.body")
+_errors = importlib.import_module(_PACKAGE + ".model.errors")
 
 logger = logging.getLogger(__name__)
 

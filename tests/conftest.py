@@ -9,6 +9,8 @@ import numpy as np
 import pytest
 from hypothesis import settings
 
+from moored_body.report import tables
+
 # CI runs the property tests on a fixed, reproducible set of examples (a failure there is then
 # reproducible locally with HYPOTHESIS_PROFILE=ci); developers' runs keep exploring at random.
 settings.register_profile("ci", derandomize=True, deadline=None, print_blob=True)
@@ -19,11 +21,12 @@ DATA = Path(__file__).parent / "data"
 
 @pytest.fixture(scope="session")
 def table2() -> np.ndarray:
-    """Table 2 of the report: tension lbf, cable ft, zg ft, pitch, surge, sway-yaw rad/s."""
-    return np.loadtxt(DATA / "table2.txt")
+    """Table 2 of the report (package data, the file the summary reads): tension lbf, cable ft, zg ft, pitch,
+    surge, sway-yaw rad/s."""
+    return tables.table2()
 
 
 @pytest.fixture(scope="session")
 def table3() -> np.ndarray:
     """Table 3 of the report (Pierson-Moskowitz characteristics)."""
-    return np.loadtxt(DATA / "table3.txt")
+    return tables.table3()

@@ -14,12 +14,12 @@ import h5py
 import numpy as np
 import pytest
 
-from moored_body import archive as arc
-from moored_body import executors as ex
-from moored_body import study as S
 from moored_body.cli.main import main
-from moored_body.errors import ArchiveError
-from moored_body.units import DEG, FT, KNOT, LBF
+from moored_body.model.errors import ArchiveError
+from moored_body.model.units import DEG, FT, KNOT, LBF
+from moored_body.studies import archive as arc
+from moored_body.studies import definition as S
+from moored_body.studies import runner as ex
 
 
 def every_analysis_study() -> S.Study:
@@ -27,7 +27,7 @@ def every_analysis_study() -> S.Study:
                 S.SeawayAnalysis(hs=(5 * FT, 20 * FT), cda=(0.2 * FT, 2 * FT)), S.SpectrumAnalysis(),
                 S.CurrentAnalysis(speeds=(0.0, 1.0 * KNOT, 2.0 * KNOT))]
     try:
-        from moored_body.time_domain import simulate  # noqa: F401
+        from moored_body.time_domain.simulator import simulate  # noqa: F401
 
         analyses.append(S.TimeDomainAnalysis(duration=10.0, dt=0.05, record_every=20,
                                              waves={"kind": "regular", "amplitude": 1.0 * FT, "omega": 0.5}))
@@ -50,7 +50,7 @@ def test_round_trip_of_every_analysis_is_bit_for_bit(every):
     back = arc.load(path, "every")
     assert set(back.analyses) == set(res.analyses) >= {"natural_frequencies", "rao", "seaway", "spectrum", "current"}
     assert arc.compare(back, res) == []
-    assert back.study() == every_analysis_study()
+    assert S.study_of(back) == every_analysis_study()
     for kind, ds in res.analyses.items():
         for name, v in ds.data_vars.items():
             b = back.analyses[kind].data_vars[name]
@@ -179,9 +179,11 @@ def test_leftover_of_a_dead_writer_is_removed(tmp_path, every):
 
 WRITER = r"""
 import sys
-from moored_body import archive as arc, executors as ex, study as S
+from moored_body.studies import archive as arc
+from moored_body.studies import runner as ex
+from moored_body.studies import definition as S
 import numpy as np
-from moored_body.units import FT
+from moored_body.model.units import FT
 s = S.Study(name="w", axes=(S.SweepAxis(name="zg", values=tuple(np.linspace(-0.25, -0.15, 40) * FT)),),
             analyses=(S.RAOAnalysis(values=tuple(np.linspace(0.2, 1.4, 800)), cda=(0.5 * FT, FT)),))
 res = ex.run(s)

@@ -11,7 +11,7 @@ import sys
 import pytest
 
 from moored_body.cli import main
-from moored_body.units import FT, LBF
+from moored_body.model.units import FT, LBF
 
 
 def run_json(capsys, *argv):

@@ -11,26 +11,29 @@ import math
 
 import numpy as np
 import pytest
+from helpers import assert_all, assert_equal_elements
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from moored_body import scheme_a
 from moored_body.cli.main import main
-from moored_body.current import (
+from moored_body.current.regimes import (
     REGIMES,
+    RegimeThresholds,
+    classify_regime,
+    oscillation_velocity,
+    oscillation_velocity_irregular,
+)
+from moored_body.current.statics import (
     TABLE_4,
     TABLE_5,
-    RegimeThresholds,
     StaticCoefficients,
     bifurcation_speed,
     cable_state,
-    classify_regime,
     heading_equilibria,
     hydrodynamic_moment_coefficient,
     lateral_force,
     moment_slope,
-    oscillation_velocity,
-    oscillation_velocity_irregular,
     pitch_equilibria,
     pitch_moment,
     pitch_moment_coefficient,
@@ -39,11 +42,11 @@ from moored_body.current import (
     yaw_moment,
     yaw_moment_coefficient,
 )
-from moored_body.errors import ParameterError
-from moored_body.frequency_domain import rao
-from moored_body.seaway import default_omega, significant
-from moored_body.units import DEG, FT, KNOT, LBF, RHO_SEA
-from moored_body.waves import pm_spectrum, wavelength_from_omega
+from moored_body.frequency.rao import rao
+from moored_body.frequency.seaway import default_omega, significant
+from moored_body.model.errors import ParameterError
+from moored_body.model.units import DEG, FT, KNOT, LBF, RHO_SEA
+from moored_body.model.waves import pm_spectrum, wavelength_from_omega
 
 INF = math.inf
 
@@ -86,7 +89,8 @@ def test_pitch_and_yaw_curves_coincide_at_infinite_speed():
     xg = case.body.x_g / case.body.hull.length
     printed = (TABLE_4.m_w + xg * TABLE_4.z_w) * np.cos(a) * np.sin(a) + (TABLE_4.m_ww + xg * TABLE_4.z_ww) * \
         np.sin(a) * np.abs(np.sin(a))
-    assert np.max(np.abs(printed - yaw_moment_coefficient(case, a))) > 1e-3  # the printed sign disagrees
+    diff = np.max(np.abs(printed - yaw_moment_coefficient(case, a)))
+    assert diff > 1e-3, f"the printed +x_G Z agrees with (15b) to {diff}"  # the printed sign disagrees
 
 
 def test_dimensional_moments_match_coefficients():
@@ -140,10 +144,13 @@ def test_three_pitch_equilibria_above_about_two_knots():
     assert pitch_equilibria(case, ub * (1 - 1e-6)).size == 1
     assert pitch_equilibria(case, ub * (1 + 1e-6)).size == 3
     for u in (2.5, 3.0, 5.0, 50.0):
-        assert pitch_equilibria(case, u * KNOT).size == 3
+        assert pitch_equilibria(case, u * KNOT).size == 3, f"u = {u} knot"
     # the non-zero roots grow from 0 at the bifurcation towards the infinite-speed root
-    roots = [pitch_equilibria(case, u * KNOT)[-1] for u in (2.3, 3.0, 5.0, 50.0)]
-    assert np.all(np.diff(roots) > 0) and roots[-1] < pitch_equilibria(case, INF)[-1]
+    knots = np.array([2.3, 3.0, 5.0, 50.0])
+    roots = np.array([pitch_equilibria(case, u * KNOT)[-1] for u in knots])
+    assert_all(np.diff(roots) > 0, "non-zero pitch root grows with speed", u_knot=knots[1:], root_deg=roots[1:] / DEG,
+               previous_deg=roots[:-1] / DEG)
+    assert roots[-1] < pitch_equilibria(case, INF)[-1]
 
 
 @settings(max_examples=60, deadline=None)
@@ -154,9 +161,11 @@ def test_pitch_equilibria_are_roots_complete_and_symmetric(speed, tension, zg, c
                     depth=120 * FT if cable < INF else INF)
     eq = pitch_equilibria(case, speed)
     scale = 0.5 * RHO_SEA * case.body.hull.length**3 * speed**2 + abs(restoring_moment(case))
-    assert np.all(np.abs(pitch_moment(case, eq, speed)) < 1e-11 * scale)  # they are roots
+    moment = pitch_moment(case, eq, speed)
+    assert_all(np.abs(moment) < 1e-11 * scale, "pitch moment zero at the equilibria", angle=eq, moment=moment,
+               bound=1e-11 * scale)  # they are roots
     np.testing.assert_allclose(eq, -eq[::-1], atol=0)  # symmetric in +-angle
-    assert np.all(np.diff(eq) > 1e-9)  # no duplicates
+    assert_all(np.diff(eq) > 1e-9, "equilibria distinct", angle=eq[1:], previous=eq[:-1])  # no duplicates
     root = closed_form_root(case, speed)  # complete: the closed form finds the same set
     if math.isnan(root):
         assert eq.size == 1
@@ -183,9 +192,12 @@ def test_cable_at_one_knot_report():
     printed 23 deg).  "Virtually the same": within 3 %.  The report's conclusions say "less than
     10 degrees" instead; that is not consistent with Table 4 (documented here: 10 < theta < 20)."""
     case = scheme_a()
-    cs = cable_state(case, np.array([0.25, 0.5, 0.75, 1.0]) * KNOT)
-    assert np.all(cs.deflection < 20 * DEG)
-    assert np.all(np.abs(cs.tension / (60 * LBF) - 1) < 0.03)
+    knots = np.array([0.25, 0.5, 0.75, 1.0])
+    cs = cable_state(case, knots * KNOT)
+    assert_all(cs.deflection < 20 * DEG, "cable deflection below 20 deg", u_knot=knots,
+               deflection_deg=cs.deflection / DEG)
+    assert_all(np.abs(cs.tension / (60 * LBF) - 1) < 0.03, "static tension within 3 % of 60 lbf", u_knot=knots,
+               tension_lbf=cs.tension / LBF)
     assert 10 * DEG < cs.deflection[-1] < 20 * DEG  # conclusions' "< 10 deg" is not reproduced
     at23 = cable_state(case, 1.0 * KNOT, heading=23 * DEG)
     assert 10 * DEG < float(at23.deflection) < 20 * DEG
@@ -199,9 +211,15 @@ def test_cable_state_force_balance_families():
     assert cs.deflection.shape == (13, 3)
     np.testing.assert_allclose(np.tan(cs.deflection) * cs.net_buoyancy, cs.lateral_force, rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(cs.tension**2, cs.net_buoyancy**2 + cs.lateral_force**2, rtol=1e-12)
-    assert np.all(np.diff(cs.deflection, axis=0) > 0 - 1e-15)  # grows with speed
-    assert np.all(np.diff(cs.deflection[1:], axis=1) < 0)  # smaller for a larger net buoyancy
-    assert np.all(cs.deflection[0] == 0) and np.allclose(cs.tension[0], nb[0])
+    axes = ("speed", "net_buoyancy")
+    assert_all(np.diff(cs.deflection, axis=0) > 0 - 1e-15, "deflection grows with speed", axes=axes,
+               u_knot=u[1:] / KNOT, nb_lbf=nb / LBF, step=np.diff(cs.deflection, axis=0))  # grows with speed
+    assert_all(np.diff(cs.deflection[1:], axis=1) < 0, "deflection smaller for a larger net buoyancy", axes=axes,
+               u_knot=u[1:] / KNOT, nb_lbf=nb[:, 1:] / LBF,
+               step=np.diff(cs.deflection[1:], axis=1))  # smaller for a larger net buoyancy
+    np.testing.assert_array_equal(cs.deflection[0], 0, err_msg="deflection at zero speed")
+    np.testing.assert_allclose(cs.tension[0], nb[0], rtol=1e-5, atol=1e-8, equal_nan=False,
+                               err_msg="tension at zero speed = net buoyancy")
     # small speeds: theta ~ Y / (B - W) ~ U^2
     small = cable_state(case, np.array([1e-3, 2e-3]))
     assert small.deflection[1] / small.deflection[0] == pytest.approx(4.0, rel=1e-5)
@@ -257,8 +275,9 @@ def test_regime_of_a_long_wave_below_one_knot():
     for w in (0.3, 0.4, 0.5):
         a = float(np.ravel(wavelength_from_omega(w, case.mooring.depth))[0]) / 100.0
         vel = oscillation_velocity(case, omega=[w], amplitude=a)
-        assert vel["max"][0] > 1.0 * KNOT
-        assert np.all(classify_regime(np.array([0.25, 0.5, 0.9]) * KNOT, vel["max"][0]) == 4)
+        assert vel["max"][0] > 1.0 * KNOT, f"omega = {w} rad/s: {vel['max'][0] / KNOT} knot"
+        np.testing.assert_array_equal(classify_regime(np.array([0.25, 0.5, 0.9]) * KNOT, vel["max"][0]), 4,
+                                      err_msg=f"regime at omega = {w} rad/s, V = {vel['max'][0] / KNOT} knot")
     zero = oscillation_velocity(case, omega=[0.5], amplitude=0.0)
     assert zero["max"][0] == 0.0 and classify_regime(0.5, zero["max"][0]) == 1
 
@@ -298,11 +317,13 @@ def test_irregular_velocity_is_two_sqrt_m2_of_the_rao(heading):
     for mode in ("surge", "sway", "pitch", "yaw"):
         np.testing.assert_allclose(got[mode], ref[mode], rtol=1e-9, atol=1e-12, err_msg=mode)
     np.testing.assert_allclose(got["max"], np.maximum.reduce([ref[m] for m in ("surge", "sway", "pitch", "yaw")]))
-    assert got["converged"].all()
+    assert_all(got["converged"], "irregular velocity converged", hs_ft=hs / FT)
     if heading == math.pi:  # head seas excite no sway or yaw: exactly 0, not NaN
-        assert np.all(got["sway"] == 0.0) and np.all(got["yaw"] == 0.0)
+        np.testing.assert_array_equal(got["sway"], 0.0, err_msg="sway velocity, head seas")
+        np.testing.assert_array_equal(got["yaw"], 0.0, err_msg="yaw velocity, head seas")
     else:
-        assert np.all(got["sway"] > 0) and np.all(got["yaw"] > 0)
+        assert_all(got["sway"] > 0, "sway velocity positive", hs_ft=hs / FT, velocity=got["sway"])
+        assert_all(got["yaw"] > 0, "yaw velocity positive", hs_ft=hs / FT, velocity=got["yaw"])
     fine = np.linspace(0.25, 1.4, 801)
     got_f = oscillation_velocity_irregular(case, hs, cda=0.6 * FT, omega=fine)
     ref_f = _direct_velocity(case, hs, fine, 0.6 * FT, simpson)
@@ -342,13 +363,15 @@ def test_report_below_one_knot_velocities_exceed_the_current():
     hs = np.array([10.0, 15.0, 20.0, 25.0]) * FT
     nominal = oscillation_velocity_irregular(scheme_a(), hs)
     np.testing.assert_allclose(nominal["max"] / KNOT, [0.56, 1.24, 2.06, 2.98], atol=0.01)  # pinned, ours
-    assert np.all(nominal["max"] == nominal["surge"])  # surge dominates in head seas
-    assert np.all(nominal["max"][1:] > 1.0 * KNOT)  # literal V > U_0 below 1 knot for 15-25 ft
-    assert np.all(classify_regime(speeds[:, None], nominal["max"][None, :]) == 4)
+    assert_equal_elements(nominal["max"], nominal["surge"], "largest velocity is the surge")  # in head seas
+    assert_all(nominal["max"][1:] > 1.0 * KNOT, "V > 1 knot", hs_ft=hs[1:] / FT,
+               v_knot=nominal["max"][1:] / KNOT)  # literal V > U_0 below 1 knot for 15-25 ft
+    np.testing.assert_array_equal(classify_regime(speeds[:, None], nominal["max"][None, :]), 4,
+                                  err_msg="regime (speed x h_1/3), nominal case")
     deep = oscillation_velocity_irregular(scheme_a(depth=INF, cable_length=INF), hs)
     np.testing.assert_allclose(deep["max"] / KNOT, [0.35, 0.73, 1.26, 1.99], atol=0.01)  # pinned, ours
     regime = classify_regime(speeds[:, None], deep["max"][None, :])
-    assert np.all(regime[:, 1:] == 4)
+    np.testing.assert_array_equal(regime[:, 1:], 4, err_msg="regime (speed x h_1/3 15-25 ft), deep case")
     np.testing.assert_array_equal(regime[:, 0], [4, 4, 4, 3, 3, 3])  # 10 ft, deep: not condition 4 above 0.7 kn
 
 
@@ -448,9 +471,10 @@ def test_cli_current_tension_families(capsys):
                                 "--tension", str(t)])
         for k in ("cable_deflection", "static_tension", "equilibrium_heading", "zero_heading_stable"):
             assert d[k][i] == one[k], (k, t)
-        assert d["bifurcation_speed"][i] == one["bifurcation_speed"]
-        assert d["regime"]["oscillation_velocity"][i] == one["regime"]["oscillation_velocity"]
-        assert d["regime"]["condition"][i] == one["regime"]["condition"]
+        assert d["bifurcation_speed"][i] == one["bifurcation_speed"], f"bifurcation_speed, tension {t} lbf"
+        assert d["regime"]["oscillation_velocity"][i] == one["regime"]["oscillation_velocity"], \
+            f"oscillation_velocity, tension {t} lbf"
+        assert d["regime"]["condition"][i] == one["regime"]["condition"], f"condition, tension {t} lbf"
 
 
 def test_cli_current_single_tension_is_backward_compatible(capsys):

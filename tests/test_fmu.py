@@ -29,8 +29,8 @@ from fmpy.validation import validate_fmu  # noqa: E402
 from moored_body.fmu import build  # noqa: E402
 
 from moored_body import scheme_a  # noqa: E402
-from moored_body.time_domain import Simulator, TimeDomainSettings, WaveField  # noqa: E402
-from moored_body.units import DEG, FT, LBF, SLUG  # noqa: E402
+from moored_body.model.units import DEG, FT, LBF, SLUG  # noqa: E402
+from moored_body.time_domain.simulator import Simulator, TimeDomainSettings, WaveField  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
 #: Simulator.outputs key of every FMI output (the adapter's table)
@@ -194,7 +194,8 @@ def test_bundle_has_core_sources_under_a_hashed_name(body_fmu):
     digest = slave.rsplit("_", 1)[1]
     assert f"resources/{slave}.py" in names
     pkg = f"resources/moored_body_{digest}/"
-    for module in ("time_domain.py", "body.py", "hydrodynamics.py", "units.py", "__init__.py"):
+    for module in ("time_domain/simulator.py", "model/body.py", "model/hydrodynamics.py", "model/units.py",
+                   "__init__.py"):
         assert pkg + module in names
     assert not any("/cli/" in n or "/tui/" in n or "test" in n.split("/")[-1] for n in names)
     assert "binaries/linux64/MooredBody.so" in names and "resources/pythonfmu/fmi2slave.py" in names
@@ -386,12 +387,12 @@ def test_two_different_builds_in_one_process_each_run_their_own_sources(body_fmu
     import moored_body
     src = Path(moored_body.__file__).parent
     variant = tmp_path / "variant" / "moored_body"
-    variant.mkdir(parents=True)
-    for f in src.glob("*.py"):
-        (variant / f.name).write_bytes(f.read_bytes())
-    body_py = (variant / "body.py").read_text()
+    for f in src.rglob("*.py"):
+        (variant / f.relative_to(src)).parent.mkdir(parents=True, exist_ok=True)
+        (variant / f.relative_to(src)).write_bytes(f.read_bytes())
+    body_py = (variant / "model" / "body.py").read_text()
     assert body_py.count("TENSION_A = 60.0 * LBF") == 1
-    (variant / "body.py").write_text(body_py.replace("TENSION_A = 60.0 * LBF", "TENSION_A = 61.0 * LBF"))
+    (variant / "model" / "body.py").write_text(body_py.replace("TENSION_A = 60.0 * LBF", "TENSION_A = 61.0 * LBF"))
     other = build.build_fmu(tmp_path / "out", package_dir=variant)
     other_md = read_model_description(str(other))
     assert float({v.name: v for v in other_md.modelVariables}["case.static_tension"].start) == pytest.approx(61 * LBF)

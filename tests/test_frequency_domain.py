@@ -6,12 +6,13 @@ import math
 
 import numpy as np
 import pytest
+from helpers import assert_all
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from moored_body import ParameterError, coefficients, excitation, natural_frequencies, rao, scheme_a
-from moored_body.frequency_domain import EQ_LIN
-from moored_body.units import FT, LBF, RHO_SEA
+from moored_body.frequency.rao import EQ_LIN
+from moored_body.model.units import FT, LBF, RHO_SEA
 
 
 def _table2_case(row):
@@ -30,8 +31,11 @@ def test_table2_all_rows_within_3_percent(table2):
     ours = np.stack([nf.pitch, nf.surge, nf.sway_yaw], axis=1)
     ref = table2[:, 3:6]
     finite = ref > 0
-    assert np.all(np.abs(ours[finite] / ref[finite] - 1) < 0.03)
-    assert np.all(ours[~finite] == 0.0)  # infinite cable: no surge or sway restoring
+    axes = ("row", "column")  # columns: pitch, surge, sway-yaw
+    assert_all(~finite | (np.abs(ours / np.where(finite, ref, 1.0) - 1) < 0.03), "within 3 % of Table 2",
+               axes=axes, ours=ours, table2=ref)
+    assert_all(ours[~finite] == 0.0, "zero natural frequency where Table 2 has none",
+               row=np.nonzero(~finite)[0], column=np.nonzero(~finite)[1], ours=ours[~finite])  # infinite cable
 
 
 def test_coupled_eigenfrequencies_near_uncoupled():
@@ -61,8 +65,8 @@ def test_figure3_pitch_resonance_location():
     peak by 0.8 %).  Tolerance: 2 % on the frequency, 5 % on the wavelength ("about")."""
     for cda in (0.2, 1.0, 2.0):
         lam, w, _ = _peak(cda)
-        assert lam == pytest.approx(1100.0, rel=0.05)
-        assert w == pytest.approx(0.325, rel=0.02)
+        assert lam == pytest.approx(1100.0, rel=0.05), f"C_D A = {cda} ft"
+        assert w == pytest.approx(0.325, rel=0.02), f"C_D A = {cda} ft"
 
 
 def test_figure3_damping_matters_only_near_resonance():
@@ -70,7 +74,7 @@ def test_figure3_damping_matters_only_near_resonance():
     lo = rao(scheme_a(), wavelength=lam, cda=0.2 * FT).amplitudes()
     hi = rao(scheme_a(), wavelength=lam, cda=2.0 * FT).amplitudes()
     for m in ("surge", "pitch", "tension"):
-        assert np.allclose(lo[m], hi[m], rtol=0.01), m
+        np.testing.assert_allclose(lo[m], hi[m], rtol=0.01, atol=1e-8, equal_nan=False, err_msg=m)
 
 
 def test_figure4_peak_scales_roughly_as_inverse_sqrt_of_cda():
@@ -134,19 +138,19 @@ def test_fixed_point_verified_by_substitution(method, heading):
     case = scheme_a(heading=heading)
     omega = np.linspace(0.15, 1.2, 40)
     r = rao(case, omega=omega, cda=0.6 * FT, method=method)
-    assert r.converged.all()
+    assert_all(r.converged, "RAO fixed point converged", axes=("case", "omega"), omega=r.omega)
     x = _direct(case, omega, 0.6 * FT, r)
     for i, m in enumerate(("surge", "sway", "pitch", "yaw", "tension")):
         got = getattr(r, m)[0]
-        assert np.allclose(got, x[i], rtol=1e-8, atol=1e-12 * np.abs(x[i]).max()), m
+        np.testing.assert_allclose(got, x[i], rtol=1e-8, atol=1e-12 * np.abs(x[i]).max(), equal_nan=False, err_msg=m)
 
 
 def test_closed_form_and_iteration_agree():
     lam = np.linspace(300, 2000, 80) * FT
     a = rao(scheme_a(), wavelength=lam, method="auto")
     b = rao(scheme_a(), wavelength=lam, method="iterate")
-    assert np.allclose(a.pitch, b.pitch, rtol=1e-8)
-    assert np.allclose(a.tension, b.tension, rtol=1e-8)
+    np.testing.assert_allclose(a.pitch, b.pitch, rtol=1e-8, atol=1e-8, equal_nan=False, err_msg="pitch")
+    np.testing.assert_allclose(a.tension, b.tension, rtol=1e-8, atol=1e-8, equal_nan=False, err_msg="tension")
 
 
 def test_surge_drag_reduces_surge_near_resonance():
@@ -154,15 +158,18 @@ def test_surge_drag_reduces_surge_near_resonance():
     w = np.array([0.18, 0.19])
     free = rao(case, omega=w)
     damped = rao(case.replace(surge_drag=50.0), omega=w)
-    assert damped.converged.all()
-    assert np.all(np.abs(damped.surge) < np.abs(free.surge))
+    assert_all(damped.converged, "RAO fixed point converged", axes=("case", "omega"), omega=damped.omega)
+    assert_all(np.abs(damped.surge) < np.abs(free.surge), "surge drag reduces |surge|", axes=("case", "omega"),
+               damped=np.abs(damped.surge), free=np.abs(free.surge))
 
 
 def test_short_and_long_wave_limits():
     # short waves: excitation ~ exp(-K d) -> responses vanish
     r = rao(scheme_a(), wavelength=np.array([15.0, 300.0]) * FT)  # e^{-K d} = 8e-19 at 15 ft
-    assert np.all(np.abs(r.pitch[0, 0]) < 1e-15 * np.abs(r.pitch[0, 1]))
-    assert np.all(np.abs(r.tension[0, 0]) < 1e-15 * np.abs(r.tension[0, 1]))
+    assert_all(np.abs(r.pitch[0, 0]) < 1e-15 * np.abs(r.pitch[0, 1]), "pitch at 15 ft below 1e-15 of 300 ft",
+               short=np.abs(r.pitch[0, 0]), long=np.abs(r.pitch[0, 1]))
+    assert_all(np.abs(r.tension[0, 0]) < 1e-15 * np.abs(r.tension[0, 1]), "tension at 15 ft below 1e-15 of 300 ft",
+               short=np.abs(r.tension[0, 0]), long=np.abs(r.tension[0, 1]))
     # long waves in deep water: the body follows the water particles, |surge|/A -> gamma ~ 1 ... but
     # with the cable restoring it is quasi-static: xi_1 -> F1 / (T_s/h_B) as omega -> 0
     case = scheme_a()
@@ -180,7 +187,7 @@ def test_heading_symmetry():
     a = rao(scheme_a(heading=math.radians(40)), wavelength=lam).amplitudes()
     b = rao(scheme_a(heading=math.radians(-40)), wavelength=lam).amplitudes()
     for m in a:
-        assert np.allclose(a[m], b[m], rtol=1e-9), m
+        np.testing.assert_allclose(a[m], b[m], rtol=1e-9, atol=1e-8, equal_nan=False, err_msg=m)
 
 
 def test_validity_flags():
@@ -211,8 +218,9 @@ def test_property_finite_nonnegative_converged(p):
                     heading=math.radians(p["heading_deg"]), zg=p["zg_ft"] * FT)
     r = rao(case, omega=np.linspace(0.1, 1.5, 15), cda=p["cda_ft"] * FT)
     for m, a in r.amplitudes().items():
-        assert np.all(np.isfinite(a)) and np.all(a >= 0), m
-    assert r.converged.all()
+        assert_all(np.isfinite(a), f"{m} amplitude finite", axes=("case", "omega"), amplitude=a)
+        assert_all(a >= 0, f"{m} amplitude non-negative", axes=("case", "omega"), amplitude=a)
+    assert_all(r.converged, "RAO fixed point converged", axes=("case", "omega"), omega=r.omega)
 
 
 @pytest.mark.parametrize("kw", [

@@ -10,8 +10,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from moored_body import Body, HullProfile, ParameterError, scheme_a_hull
-from moored_body.geometry import LCB_A, VOLUME_A
-from moored_body.units import FT, LBF, RHO_SEA, SLUG, G
+from moored_body.model.geometry import LCB_A, VOLUME_A
+from moored_body.model.units import FT, LBF, RHO_SEA, SLUG, G
 
 
 def test_fitted_hull_matches_table1_volume_and_lcb():
@@ -20,7 +20,7 @@ def test_fitted_hull_matches_table1_volume_and_lcb():
     assert h.volume == pytest.approx(VOLUME_A, rel=1e-8)
     assert h.volume / FT**3 == pytest.approx(43.40, abs=0.01)
     assert h.lcb_from_nose == pytest.approx(LCB_A, abs=1e-6)
-    # REPORT-NOTES: a straight taper of about 3.2 ft down to about 0.24 ft satisfies both
+    # docs/theory.md#geometry: a straight taper of about 3.2 ft down to about 0.24 ft satisfies both
     assert h.tail_length / FT == pytest.approx(3.2, rel=0.05)
     assert h.tail_radius / FT == pytest.approx(0.24, rel=0.05)
 

@@ -6,11 +6,12 @@ import math
 
 import numpy as np
 import pytest
+from helpers import assert_all
 
 from moored_body import coefficients, excitation, scheme_a
-from moored_body.hydrodynamics import spheroid_added_mass_coefficient
-from moored_body.units import FT, RHO_SEA, G
-from moored_body.waves import depth_factors, wavenumber
+from moored_body.model.hydrodynamics import spheroid_added_mass_coefficient
+from moored_body.model.units import FT, RHO_SEA, G
+from moored_body.model.waves import depth_factors, wavenumber
 
 
 def test_spheroid_added_mass_limits():
@@ -26,7 +27,7 @@ def test_added_mass_matrix_symmetric_and_strip_values():
     case = scheme_a()
     c = coefficients(case)
     a = c.added_mass_matrix()[0]
-    assert np.allclose(a, a.T)
+    np.testing.assert_allclose(a, a.T, rtol=1e-5, atol=1e-8, equal_nan=False, err_msg="added mass matrix symmetric")
     vol = case.body.hull.volume
     # a22 = rho pi R^2 (1 + R^2 / 2 h_c^2): within R0^2/2h_c^2 = 0.09 % of rho V
     assert c.a22[0] == pytest.approx(RHO_SEA * vol, rel=1e-3) and c.a22[0] > RHO_SEA * vol
@@ -34,7 +35,8 @@ def test_added_mass_matrix_symmetric_and_strip_values():
     assert c.a26[0] == pytest.approx(RHO_SEA * vol * case.body.x_b, rel=2e-3)
     # eigenvalues of the total inertia are positive
     m = c.mass_matrix()[0] + a
-    assert np.all(np.linalg.eigvalsh(m) > 0)
+    ev = np.linalg.eigvalsh(m)
+    assert_all(ev > 0, "eigenvalues of the total inertia positive", eigenvalue=ev)
 
 
 def _surface_froude_krylov(case, omega):
@@ -113,8 +115,10 @@ def test_heading_symmetry_of_excitation():
     w = np.linspace(0.25, 1.4, 20)
     a = excitation(scheme_a(heading=math.radians(60)), w)[0]
     b = excitation(scheme_a(heading=math.radians(-60)), w)[0]
-    assert np.allclose(a[:, [0, 2, 3]], b[:, [0, 2, 3]], rtol=1e-12)
-    assert np.allclose(a[:, [1, 4]], -b[:, [1, 4]], rtol=1e-12)
+    np.testing.assert_allclose(a[:, [0, 2, 3]], b[:, [0, 2, 3]], rtol=1e-12, atol=1e-8, equal_nan=False,
+                               err_msg="surge, heave, pitch excitation (columns 0, 2, 3) even in heading")
+    np.testing.assert_allclose(a[:, [1, 4]], -b[:, [1, 4]], rtol=1e-12, atol=1e-8, equal_nan=False,
+                               err_msg="sway, yaw excitation (columns 1, 4) odd in heading")
 
 
 def test_deep_water_limit_matches_infinite_depth():
@@ -122,9 +126,10 @@ def test_deep_water_limit_matches_infinite_depth():
     deep = scheme_a(depth=math.inf, cable_length=math.inf, submergence=100 * FT)
     fin = scheme_a(depth=20000 * FT, cable_length=19900 * FT)
     fd, ff = excitation(deep, w)[0], excitation(fin, w)[0]
-    assert np.allclose(fd, ff, rtol=1e-6, atol=1e-12 * np.abs(fd).max())
+    np.testing.assert_allclose(fd, ff, rtol=1e-6, atol=1e-12 * np.abs(fd).max(), equal_nan=False,
+                               err_msg="excitation, infinite depth against 20000 ft")
 
 
 def test_short_waves_die_out():
     f = excitation(scheme_a(), np.array([6.0]))[0, 0]  # lambda ~ 1.7 m at 30 m depth: e^-110
-    assert np.all(np.abs(f) < 1e-30)
+    assert_all(np.abs(f) < 1e-30, "excitation at omega = 6 rad/s below 1e-30", force=f)

@@ -8,14 +8,14 @@ import math
 import numpy as np
 import pytest
 
-from moored_body import archive as arc
 from moored_body import natural_frequencies, rao, scheme_a
-from moored_body import study as S
 from moored_body.cli.main import main
-from moored_body.reproduce import TABLE_2, report_studies, reproduce
-from moored_body.units import DEG, FT, KNOT, LBF
-
-pytest.importorskip("moored_body.stability")
+from moored_body.model.units import DEG, FT, KNOT, LBF
+from moored_body.report.cases import report_studies
+from moored_body.report.reproduce import reproduce
+from moored_body.report.tables import table2
+from moored_body.studies import archive as arc
+from moored_body.studies import definition as S
 
 
 @pytest.fixture(scope="module")
@@ -25,10 +25,11 @@ def done(tmp_path_factory):
     return path, summary
 
 
-def _row(summary, start: str, source: str | None = None):
-    rows = [r for r in summary.rows if r.quantity.startswith(start) and (source is None or r.source == source)]
-    assert rows, start
-    return rows[0]
+def _row(summary, key: str):
+    """The summary row with this key (keys are stable; labels may be reworded)."""
+    rows = {r.key: r for r in summary.rows}
+    assert key in rows, f"no summary row {key!r}; keys: {sorted(rows)}"
+    return rows[key]
 
 
 def test_archive_holds_the_whole_case_set(done):
@@ -49,12 +50,14 @@ def test_table2_rows_come_from_the_archive_and_match_the_report(done):
     _, summary = done
     t2 = [r for r in summary.rows if r.source == "Table 2"]
     assert len(t2) == 48
-    for i, row in enumerate(TABLE_2):
+    for i, row in enumerate(table2()):
         ts, hb, zg = row[:3]
         c = scheme_a(static_tension=ts * LBF, cable_length=hb * FT, depth=math.inf if math.isinf(hb) else 120 * FT,
                      zg=zg * FT)
         nf = natural_frequencies(c)
-        assert t2[3 * i].ours == nf.pitch[0] and t2[3 * i + 1].ours == nf.surge[0]
+        for mode, ours in (("pitch", nf.pitch[0]), ("surge", nf.surge[0]), ("sway_yaw", nf.sway_yaw[0])):
+            key = f"table2.{mode}.row{i + 1:02d}"
+            assert _row(summary, key).ours == ours, f"{key}: archive {_row(summary, key).ours!r}, direct {ours!r}"
     for r in t2:
         if r.report == 0:
             assert r.ours == 0
@@ -65,12 +68,12 @@ def test_table2_rows_come_from_the_archive_and_match_the_report(done):
 def test_regular_wave_numbers(done):
     _, s = done
     # Figure 3 text: "about 1100 feet ... 0.325 radians/sec": 5 % on the wavelength ("about"), 2 % on omega
-    assert _row(s, "pitch resonance wavelength").ratio == pytest.approx(1.0, abs=0.05)
-    assert _row(s, "pitch resonance frequency").ratio == pytest.approx(1.0, abs=0.02)
+    assert _row(s, "fig03.pitch_resonance_wavelength").ratio == pytest.approx(1.0, abs=0.05)
+    assert _row(s, "fig03.pitch_resonance_frequency").ratio == pytest.approx(1.0, abs=0.02)
     # Figure 4: "roughly proportional to the inverse square root": slope within 0.1 of -1/2
-    assert _row(s, "slope of log peak").ours == pytest.approx(-0.5, abs=0.1)
+    assert _row(s, "fig04.peak_pitch_slope").ours == pytest.approx(-0.5, abs=0.1)
     # Figure 10 text, "about 17 pounds/foot" read off a plot: 5 %
-    t = _row(s, "tension RAO")
+    t = _row(s, "fig10.tension_rao_400ft_depth_600ft_wavelength")
     assert t.ratio == pytest.approx(1.0, abs=0.05)
     direct = rao(scheme_a(depth=400 * FT, cable_length=300 * FT), wavelength=np.array([600.0]) * FT)
     assert t.ours == pytest.approx(abs(direct.tension[0, 0]), rel=1e-12)
@@ -79,18 +82,18 @@ def test_regular_wave_numbers(done):
 def test_seaway_numbers(done):
     _, s = done
     # Conclusion 6, "about 170 pounds at h_1/3 = 25 feet": 10 % (a number read off Figure 26)
-    assert _row(s, "significant T_3 at h_1/3 = 25 ft").ratio == pytest.approx(1.0, abs=0.10)
+    assert _row(s, "conclusion6.significant_tension_25ft").ratio == pytest.approx(1.0, abs=0.10)
     # Figure 26 text, "h_1/3 > 10 feet for the 400 foot" case: 10 %
-    assert _row(s, "h_1/3 where significant T_3").ratio == pytest.approx(1.0, abs=0.10)
+    assert _row(s, "fig26.hs_where_tension_reaches_static_400ft").ratio == pytest.approx(1.0, abs=0.10)
     # Conclusion 6 bounds: pitch < 10 deg and yaw < 1 deg hold; surge and sway exceed 2 ft by
     # 10-15 % in our model and pitch at 20 ft is 29 deg, not "in excess of 30": reported, not hidden
-    for q in ("max significant pitch", "max significant yaw"):
+    for q in ("conclusion6.max_significant_pitch_below_13ft", "conclusion6.max_significant_yaw_below_13ft"):
         assert _row(s, q).holds is True
     for r in s.rows:
         if r.relation in "<>":
             assert r.holds == (r.ours < r.report if r.relation == "<" else r.ours > r.report)
-    assert 0.85 < _row(s, "significant pitch at h_1/3 = 20 ft").ratio < 1.2
-    for q in ("max significant surge", "max significant sway"):
+    assert 0.85 < _row(s, "conclusion6.significant_pitch_20ft").ratio < 1.2
+    for q in ("conclusion6.max_significant_surge_below_13ft", "conclusion6.max_significant_sway_below_13ft"):
         assert _row(s, q).ratio < 1.25
 
 
@@ -105,16 +108,16 @@ def test_table3_numbers(done):
 def test_current_numbers(done):
     _, s = done
     # "U_0 < 2.4 knots", "U_o < 1.75 knots", "U_o < 1.10 knots": printed to 2-3 digits, 3 %
-    for q in ("critical speed, zero pitch (Eq. 16)", "critical speed, zero pitch (quartic",
-              "critical speed, zero heading, h_B 20 ft", "critical speed, zero heading, h_B 50 ft"):
+    for q in ("current.critical_speed_pitch_eq16_inf", "current.critical_speed_pitch_quartic_20ft",
+              "current.critical_speed_heading_20ft", "current.critical_speed_heading_50ft"):
         assert _row(s, q).ratio == pytest.approx(1.0, abs=0.03), q
-    assert _row(s, "critical speed, zero heading, h_B inf").ours == 0.0  # "unstable at all current speeds"
+    assert _row(s, "current.critical_speed_heading_inf").ours == 0.0  # "unstable at all current speeds"
     # +-23 deg: current.py takes the computed root (21.9 deg with the corrected Eq. 15a), 10 %
-    assert _row(s, "pitch equilibrium at infinite speed").ours == pytest.approx(23 * DEG, rel=0.1)
-    assert _row(s, "stable heading").ours == pytest.approx(23 * DEG, rel=0.1)
+    assert _row(s, "current.pitch_equilibrium_infinite_speed").ours == pytest.approx(23 * DEG, rel=0.1)
+    assert _row(s, "current.stable_heading").ours == pytest.approx(23 * DEG, rel=0.1)
     # "approximately two knots": 15 %
-    assert _row(s, "non-zero pitch equilibria").ours == pytest.approx(2 * KNOT, rel=0.15)
-    assert _row(s, "static cable tension at 1 kn").ratio == pytest.approx(1.0, abs=0.05)
+    assert _row(s, "current.bifurcation_speed").ours == pytest.approx(2 * KNOT, rel=0.15)
+    assert _row(s, "current.static_tension_1kn").ratio == pytest.approx(1.0, abs=0.05)
 
 
 def test_summary_table_and_cli(done, tmp_path, capsys):
@@ -130,7 +133,7 @@ def test_summary_table_and_cli(done, tmp_path, capsys):
 
 def test_figures_redrawn_from_the_archive(done, tmp_path):
     pytest.importorskip("matplotlib")
-    from moored_body.figures import draw_all
+    from moored_body.report.figures import draw_all
 
     path, _ = done
     files = draw_all(path, tmp_path / "figs")

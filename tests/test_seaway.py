@@ -6,11 +6,12 @@ import math
 
 import numpy as np
 import pytest
+from helpers import assert_all
 
 from moored_body import ParameterError, rao, scheme_a
-from moored_body.seaway import CDA_ENVELOPE, GAUSS_LIN, default_omega, significant
-from moored_body.units import DEG, FT, LBF
-from moored_body.waves import pm_spectrum
+from moored_body.frequency.seaway import CDA_ENVELOPE, GAUSS_LIN, default_omega, significant
+from moored_body.model.units import DEG, FT, LBF
+from moored_body.model.waves import pm_spectrum
 
 HORIZONTAL_WORST = dict(depth=120 * FT, cable_length=20 * FT)  # Conclusions 5: surge, sway, yaw
 VERTICAL_WORST = dict(depth=400 * FT, cable_length=300 * FT)  # pitch, tension (100 ft submergence)
@@ -45,9 +46,9 @@ def test_conclusion6_surge_sway_two_feet_differs_and_is_pinned():
     sway = significant(scheme_a(**HORIZONTAL_WORST, heading=math.pi / 2), hs * FT, cda=ENV).envelope("sway")[1][0]
     h_surge = np.interp(2 * FT, surge, hs)
     h_sway = np.interp(2 * FT, sway, hs)
-    for h in (h_surge, h_sway):
-        assert h == pytest.approx(13.0, rel=0.15)
-        assert h < 13.0  # the difference is real and documented
+    for mode, h in (("surge", h_surge), ("sway", h_sway)):
+        assert h == pytest.approx(13.0, rel=0.15), f"{mode}: 2 ft reached at h_1/3 = {h} ft"
+        assert h < 13.0, f"{mode}: 2 ft reached at h_1/3 = {h} ft"  # the difference is real and documented
 
 
 def test_conclusion6_tension_exceeds_static_in_sea_state_5_and_170_lbf_at_25ft():
@@ -62,7 +63,7 @@ def test_conclusion6_tension_exceeds_static_in_sea_state_5_and_170_lbf_at_25ft()
     hs = np.linspace(6.0, 14.0, 161)
     t = significant(case, hs * FT, cda=ENV).envelope("tension")[1][0]
     assert np.interp(60 * LBF, t, hs) == pytest.approx(10.0, rel=0.10)
-    assert significant(case, np.array([12.0]) * FT).flags["tension_limit"].all()
+    assert_all(significant(case, np.array([12.0]) * FT).flags["tension_limit"], "tension limit flagged at 12 ft")
 
 
 def test_conclusion6_pitch_near_30_degrees_at_20ft():
@@ -84,7 +85,7 @@ def test_figure21_damping_envelope_opens_only_in_high_seas():
     assert width[0] < 0.02 and width[1] < 0.02 and width[2] > 0.2 and width[3] > 0.3
     # surge is undamped (no X_uu): no envelope at all
     lo, hi = s.envelope("surge")  # only the weak pitch coupling feels the damping
-    assert np.allclose(lo, hi, rtol=2e-3)
+    np.testing.assert_allclose(lo, hi, rtol=2e-3, atol=1e-8, equal_nan=False, err_msg="surge envelope lower/upper edge")
 
 
 def test_eq12_against_direct_quadrature():
@@ -96,20 +97,20 @@ def test_eq12_against_direct_quadrature():
         spec = pm_spectrum(omega, h * FT)
         m0 = np.sum(0.5 * (np.abs(r.pitch[0, 1:]) ** 2 * spec[1:] + np.abs(r.pitch[0, :-1]) ** 2 * spec[:-1])
                     * np.diff(omega))
-        assert s.significant["pitch"][0, 0, j] == pytest.approx(2 * math.sqrt(m0), rel=1e-12)
+        assert s.significant["pitch"][0, 0, j] == pytest.approx(2 * math.sqrt(m0), rel=1e-12), f"h_1/3 = {h} ft"
 
 
 def test_stochastic_linearisation_is_a_fixed_point():
     case = scheme_a(heading=math.radians(150))
     hs = np.array([10.0, 25.0]) * FT
     s = significant(case, hs, damping="stochastic")
-    assert s.converged.all()
+    assert_all(s.converged, "stochastic linearisation converged", axes=("case", "cda", "hs"), hs_ft=hs / FT)
     # at the fixed point the velocity sigma each mode's drag was linearised with equals the
     # response's own sqrt(m2) = sqrt(m0) 2 pi / T_z (computed independently from the outputs)
     for m in ("sway", "pitch", "yaw"):
         m0 = (s.significant[m] / 2) ** 2
         sigma_v = np.sqrt(m0) * 2 * np.pi / s.zero_crossing_period[m]
-        assert np.allclose(s.damping_velocity_std[m], sigma_v, rtol=1e-7), m
+        np.testing.assert_allclose(s.damping_velocity_std[m], sigma_v, rtol=1e-7, atol=1e-8, equal_nan=False, err_msg=m)
     # and the answer is more damped than the report's lower envelope edge in high seas, because the
     # Gaussian velocity includes the whole wave-frequency response
     lo, hi = significant(case, hs, cda=ENV).envelope("pitch")
@@ -144,6 +145,6 @@ def test_bad_seaway_inputs():
 def test_stochastic_unexcited_modes_have_zero_sigma_not_a_placeholder():
     # head seas excite no sway or yaw: their linearised drag velocity must be exactly 0
     s = significant(scheme_a(), np.array([10.0]) * FT, damping="stochastic")
-    assert s.converged.all()
+    assert_all(s.converged, "stochastic linearisation converged", axes=("case", "cda", "hs"))
     assert s.damping_velocity_std["sway"][0, 0, 0] == 0.0 and s.damping_velocity_std["yaw"][0, 0, 0] == 0.0
     assert s.damping_velocity_std["pitch"][0, 0, 0] > 0

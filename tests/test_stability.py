@@ -11,13 +11,14 @@ import math
 
 import numpy as np
 import pytest
+from helpers import assert_all
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from moored_body import scheme_a
-from moored_body import stability as S
-from moored_body.current import TABLE_5, StabilityDerivatives, moment_slope
-from moored_body.units import DEG, FT, KNOT, LBF, RHO_SEA, G
+from moored_body.current import stability as S
+from moored_body.current.statics import TABLE_5, StabilityDerivatives, moment_slope
+from moored_body.model.units import DEG, FT, KNOT, LBF, RHO_SEA, G
 
 INF = math.inf
 
@@ -85,10 +86,11 @@ def test_vertical_equilibria_stability_report():
     assert [(e.angle, e.stable, e.stable_simplified) for e in low] == [(0.0, True, True)]
     for u in (3.0 * KNOT, 10.0 * KNOT, INF):
         eq = S.vertical_equilibria(case, u)
-        assert [e.stable for e in eq] == [True, False, True]
-        assert [e.stable_simplified for e in eq] == [True, False, True]
-        assert eq[0].assumption and "slope" in eq[0].assumption and eq[1].assumption is None
-        assert eq[1].derivative == TABLE_5.m_w and eq[2].derivative < TABLE_5.m_w  # the slope estimate of M'_w
+        assert [e.stable for e in eq] == [True, False, True], f"u = {u / KNOT} knot"
+        assert [e.stable_simplified for e in eq] == [True, False, True], f"u = {u / KNOT} knot"
+        assert eq[0].assumption and "slope" in eq[0].assumption and eq[1].assumption is None, f"u = {u / KNOT} knot"
+        assert eq[1].derivative == TABLE_5.m_w, f"u = {u / KNOT} knot: M'_w at zero pitch {eq[1].derivative}"
+        assert eq[2].derivative < TABLE_5.m_w, f"u = {u / KNOT} knot: slope estimate {eq[2].derivative}"
     inf_eq = S.vertical_equilibria(case, INF)
     assert abs(inf_eq[2].angle / DEG - 23) < 1.5 and inf_eq[2].derivative < 0
     # "For static angles of attack greater than approximately 10 degrees, the slope ... becomes negative":
@@ -105,7 +107,7 @@ def test_vertical_slope_estimate_at_zero_angle():
     case = vertical_case()
     slope0 = float(moment_slope(case, 0.0))
     assert slope0 == pytest.approx(TABLE_5.m_w, rel=0.2) and abs(slope0 / TABLE_5.m_w - 1) > 0.1
-    from moored_body.current import bifurcation_speed
+    from moored_body.current.statics import bifurcation_speed
 
     assert bifurcation_speed(case) < S.vertical_critical_speeds(case)[0]
 
@@ -141,8 +143,8 @@ def test_table5_rounding_sensitivity():
         for f in dataclasses.fields(StabilityDerivatives):
             d = dataclasses.replace(TABLE_5, **{f.name: getattr(TABLE_5, f.name) + 5e-6})
             total += abs(S.horizontal_critical_speed(case, derivatives=d) - base)
-        assert total / KNOT < bound  # 0.010 and 0.006 knot
-        assert total / KNOT + 0.005 < H_TOL_KNOT
+        assert total / KNOT < bound, f"h_B = {hb} ft: {total / KNOT} knot"  # 0.010 and 0.006 knot
+        assert total / KNOT + 0.005 < H_TOL_KNOT, f"h_B = {hb} ft: {total / KNOT} knot"
 
 
 def test_horizontal_infinite_cable_unstable_at_every_speed():
@@ -150,16 +152,21 @@ def test_horizontal_infinite_cable_unstable_at_every_speed():
     negative, thus indicating the body to be unstable at all current speeds.\""""
     case = cable_case(INF)
     assert S.horizontal_critical_speed(case) is None
-    p = S.horizontal_cubic(case, np.array([0.1, 1.0, 10.0]))
-    assert np.all(p[:, 3] == 0.0) and np.all(p[:, 2] / p[:, 0] < 0)
+    u = np.array([0.1, 1.0, 10.0])
+    p = S.horizontal_cubic(case, u)
+    np.testing.assert_array_equal(p[:, 3], 0.0, err_msg="constant term of the cubic, infinite cable")
+    assert_all(p[:, 2] / p[:, 0] < 0, "third term of the quadratic negative, infinite cable", speed=u,
+               ratio=p[:, 2] / p[:, 0])
     assert S.eq17_coefficients(case)["c0"] < 0
     assert S.horizontal_stability(case, 1.0).critical_speed is None
 
 
 def test_horizontal_shorter_cable_more_stable():
     """(b) "As the cable length increases the stable speed range at zero heading is reduced"."""
-    speeds = [S.horizontal_critical_speed(cable_case(hb)) for hb in (10.0, 20.0, 50.0, 100.0, 300.0)]
-    assert np.all(np.diff(speeds) < 0)
+    hbs = np.array([10.0, 20.0, 50.0, 100.0, 300.0])
+    speeds = np.array([S.horizontal_critical_speed(cable_case(hb)) for hb in hbs])
+    assert_all(np.diff(speeds) < 0, "critical speed falls as the cable lengthens", h_b_ft=hbs[1:],
+               speed_knot=speeds[1:] / KNOT, previous_knot=speeds[:-1] / KNOT)
 
 
 @pytest.mark.parametrize("hb", [10.0, 20.0, 50.0, INF])
@@ -170,8 +177,9 @@ def test_headings_23_deg_stable_for_all_conditions(hb, tension):
     case = cable_case(hb, static_tension=tension * LBF)
     for u in (0.05, 0.5, 1.0, 2.0, 5.0, 20.0, INF):
         eq = S.horizontal_equilibria(case, u)
-        assert len(eq) == 3
-        assert eq[0].stable and eq[2].stable and eq[2].derivative > 0 and "slope" in eq[2].assumption
+        assert len(eq) == 3, f"u = {u} m/s"
+        assert eq[0].stable and eq[2].stable and eq[2].derivative > 0 and "slope" in eq[2].assumption, \
+            f"u = {u} m/s: {eq}"
 
 
 def test_eq17_reproduced_from_c12():
@@ -207,8 +215,8 @@ def test_mass_properties_choice():
         case = cable_case(hb)
         table = S.horizontal_critical_speed(case, source="table") / KNOT
         own = S.horizontal_critical_speed(case, source="case") / KNOT
-        assert abs(table - report) < abs(own - report) < 0.05
-        assert own > table  # the lighter case body is stable up to a higher speed (1.78, 1.13 knot)
+        assert abs(table - report) < abs(own - report) < 0.05, f"h_B = {hb} ft: table {table}, case {own} knot"
+        assert own > table, f"h_B = {hb} ft"  # the lighter case body is stable up to a higher speed (1.78, 1.13 knot)
     mp = S.mass_properties(scheme_a(), "case")
     assert mp.m == pytest.approx(TABLE_5.m_prime, rel=0.03) and mp.i_z == pytest.approx(TABLE_5.i_prime, rel=0.03)
     # the vertical limit does not depend on it (the restoring uses the case's weight)
@@ -237,10 +245,10 @@ def test_polynomials_are_the_characteristic_polynomials_of_the_systems(hb):
     for u in (0.3, 1.0, 3.0):
         ev = S.vertical_eigenvalues(case, u, alpha0=0.1, m_w=0.002)
         roots = np.roots(S.vertical_polynomial(case, u, alpha0=0.1, m_w=0.002))
-        np.testing.assert_allclose(_sorted(ev), _sorted(roots), rtol=1e-8, atol=1e-10)
+        np.testing.assert_allclose(_sorted(ev), _sorted(roots), rtol=1e-8, atol=1e-10, err_msg=f"vertical, u = {u}")
         ev = S.horizontal_eigenvalues(case, u)
         roots = np.roots(S.horizontal_cubic(case, u))
-        np.testing.assert_allclose(_sorted(ev), _sorted(roots), rtol=1e-8, atol=1e-10)
+        np.testing.assert_allclose(_sorted(ev), _sorted(roots), rtol=1e-8, atol=1e-10, err_msg=f"horizontal, u = {u}")
 
 
 def test_routh_hurwitz_determinants_known_polynomials():
@@ -263,22 +271,25 @@ def test_verdicts_agree_with_eigenvalues(speed, hb, tension, n_v, m_w, alpha0):
     ev = S.horizontal_eigenvalues(case, speed, n_v=n_v)
     ev = ev[np.argsort(np.abs(ev))[n0:]]
     assume(np.min(np.abs(ev.real)) > 1e-7)
-    assert S.hurwitz_stable(S.horizontal_cubic(case, speed, n_v=n_v)) == bool(np.all(ev.real < 0))
+    assert S.hurwitz_stable(S.horizontal_cubic(case, speed, n_v=n_v)) == bool(np.all(ev.real < 0)), \
+        f"horizontal: Routh-Hurwitz disagrees with the eigenvalues {ev}"
     ev = S.vertical_eigenvalues(case, speed, alpha0=alpha0, m_w=m_w)
     ev = ev[np.argsort(np.abs(ev))[2 * n0:]]  # free surge drift: two zero roots with an infinite cable
     assume(np.min(np.abs(ev.real)) > 1e-7)
-    assert S.hurwitz_stable(S.vertical_polynomial(case, speed, alpha0=alpha0, m_w=m_w)) == bool(np.all(ev.real < 0))
+    assert S.hurwitz_stable(S.vertical_polynomial(case, speed, alpha0=alpha0, m_w=m_w)) == bool(np.all(ev.real < 0)), \
+        f"vertical: Routh-Hurwitz disagrees with the eigenvalues {ev}"
 
 
 @settings(max_examples=40, deadline=None)
 @given(speed=st.floats(0.1, 20.0), hb=st.sampled_from([20.0, 50.0, INF]))
 def test_symmetric_in_angle(speed, hb):
     case = cable_case(hb, zg=-0.19 * FT)
-    for eqs in (S.vertical_equilibria(case, speed), S.horizontal_equilibria(case, speed)):
+    for plane, eqs in (("vertical", S.vertical_equilibria(case, speed)),
+                       ("horizontal", S.horizontal_equilibria(case, speed))):
         angles = np.array([e.angle for e in eqs])
-        np.testing.assert_allclose(angles, -angles[::-1], atol=0)
-        assert [e.stable for e in eqs] == [e.stable for e in eqs[::-1]]
-        assert [e.derivative for e in eqs] == [e.derivative for e in eqs[::-1]]
+        np.testing.assert_allclose(angles, -angles[::-1], atol=0, err_msg=plane)
+        assert [e.stable for e in eqs] == [e.stable for e in eqs[::-1]], plane
+        assert [e.derivative for e in eqs] == [e.derivative for e in eqs[::-1]], f"{plane}: derivatives not symmetric"
     a = 0.3
     np.testing.assert_array_equal(S.vertical_polynomial(case, speed, alpha0=a, m_w=float(moment_slope(case, a))),
                                   S.vertical_polynomial(case, speed, alpha0=-a, m_w=float(moment_slope(case, -a))))
@@ -295,10 +306,11 @@ def test_earth_kinematics_zero_heading_diverges(hb):
     for u in (0.1, 0.5, 1.0, 3.0):
         ev = S.horizontal_eigenvalues(case, u, kinematics="earth")
         real_pos = ev[(np.abs(ev.imag) < 1e-12) & (ev.real > 0)]
-        assert real_pos.size == 1
+        assert real_pos.size == 1, f"u = {u} m/s: eigenvalues {ev}"
     assert S.horizontal_critical_speed(case, kinematics="earth") is None
     # the report's kinematics: stable at 0.5 knot
-    assert np.all(S.horizontal_eigenvalues(case, 0.5 * KNOT).real < 0)
+    ev = S.horizontal_eigenvalues(case, 0.5 * KNOT)
+    assert_all(ev.real < 0, "report's kinematics stable at 0.5 knot", eigenvalue=ev)
 
 
 def test_steady_attitude_against_speed():

@@ -11,11 +11,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from moored_body import archive as arc
-from moored_body import executors as ex
 from moored_body import natural_frequencies, rao, scheme_a
-from moored_body import study as S
-from moored_body.units import DEG, FT, LBF
+from moored_body.model.units import DEG, FT, LBF
+from moored_body.studies import archive as arc
+from moored_body.studies import definition as S
+from moored_body.studies import runner as ex
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "docs" / "examples"
 
@@ -152,7 +152,7 @@ def test_batched_runner_equals_direct_vectorised_calls_bit_for_bit():
             np.testing.assert_array_equal(got, getattr(direct, m))
     nf = natural_frequencies(cases)
     np.testing.assert_array_equal(res.analyses["natural_frequencies"].data_vars["pitch"].data.ravel(), nf.pitch)
-    from moored_body.seaway import significant
+    from moored_body.frequency.seaway import significant
 
     sw = significant(cases, np.asarray(s.analysis("seaway").hs), cda=np.asarray(s.analysis("seaway").cda))
     np.testing.assert_array_equal(res.analyses["seaway"].data_vars["significant_pitch"].data.reshape(6, 2, 3),
@@ -215,9 +215,6 @@ def test_estimate_is_positive_and_scales_with_cases():
 
 
 def test_time_domain_study_runs_and_round_trips(tmp_path):
-    td = pytest.importorskip("moored_body.time_domain")
-    if not hasattr(td, "simulate"):
-        pytest.skip("time_domain.simulate not available yet")
     s = S.Study(name="td", axes=(S.SweepAxis(name="static_tension", values=(60 * LBF, 120 * LBF)),),
                 analyses=(S.TimeDomainAnalysis(duration=20.0, dt=0.05, record_every=10,
                                                waves={"kind": "regular", "amplitude": 1.0 * FT, "omega": 0.5}),))
@@ -229,7 +226,6 @@ def test_time_domain_study_runs_and_round_trips(tmp_path):
 
 def test_time_domain_runs_identical_in_process_and_in_workers():
     """Workers run with single-threaded BLAS, this process maybe not: results must not differ."""
-    pytest.importorskip("moored_body.time_domain")
     s = S.Study(name="tdw", axes=(S.SweepAxis(name="heading", values=(120 * DEG, 180 * DEG)),),
                 analyses=(S.TimeDomainAnalysis(duration=60.0, dt=0.05, record_every=20,
                                                waves={"kind": "irregular", "hs": 10 * FT, "n_components": 50}),))

@@ -18,15 +18,18 @@ import math
 
 import numpy as np
 import pytest
+from helpers import assert_all, assert_equal_elements
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as hst
 
-from moored_body import current as cur
 from moored_body import rao, scheme_a
-from moored_body import stability as stab
-from moored_body.errors import MooredBodyError, ParameterError
-from moored_body.seaway import significant
-from moored_body.time_domain import (
+from moored_body.current import stability as stab
+from moored_body.current import statics as cur
+from moored_body.frequency.seaway import significant
+from moored_body.model.errors import MooredBodyError, ParameterError
+from moored_body.model.units import DEG, FT, KNOT, LBF
+from moored_body.model.waves import omega_from_wavelength, pm_spectrum
+from moored_body.time_domain.simulator import (
     OUTPUT_KEYS,
     SimulationError,
     Simulator,
@@ -34,8 +37,6 @@ from moored_body.time_domain import (
     WaveField,
     simulate,
 )
-from moored_body.units import DEG, FT, KNOT, LBF
-from moored_body.waves import omega_from_wavelength, pm_spectrum
 
 CASE = scheme_a()
 HEAD, BEAM = CASE, CASE.replace(heading=math.pi / 2)
@@ -130,11 +131,12 @@ def test_irregular_three_hours_matches_stochastic_seaway():
         got = 2 * x.std()
         var = np.array([np.mean(b**2) for b in np.array_split(x, 12)])
         rel_se = var.std(ddof=1) / math.sqrt(len(var)) / var.mean() / 2.0  # of 2 sigma
-        assert rel_se < 0.03
+        assert rel_se < 0.03, (m, rel_se)
         want = float(sea.significant[m][0, 0, 0])
         assert abs(got / want - 1) < 3 * rel_se + 0.02, (m, got, want, rel_se)
         if m == "pitch":
-            assert abs(got / float(report.significant[m][0, 0, 0]) - 1) > 3 * rel_se + 0.02
+            assert abs(got / float(report.significant[m][0, 0, 0]) - 1) > 3 * rel_se + 0.02, \
+                (m, got, float(report.significant[m][0, 0, 0]), rel_se)
     # the wave record itself: sigma of the elevation = sqrt(m0) of the band's P-M energy
     eta = ts["wave_elevation"][sel]
     w = np.linspace(0.25, 1.4, 4000)
@@ -146,7 +148,8 @@ def test_irregular_components_do_not_repeat():
     w, a, ph = WaveField(kind="irregular", n_components=200, seed=3).components()
     dw = (1.6 - 0.2) / 200
     edges = 0.2 + dw * np.arange(201)
-    assert np.all((w >= edges[:-1]) & (w <= edges[1:]))  # one per band
+    assert_all((w >= edges[:-1]) & (w <= edges[1:]), "one component per band", axes=("band",), omega=w,
+               low=edges[:-1], high=edges[1:])  # one per band
     # jittered: the spacing is not constant, so the sum has no period 2 pi / d omega
     assert np.std(np.diff(w)) > 0.2 * dw
     t = 2 * math.pi / dw  # the repeat time of an equally spaced grid (~15 min)
@@ -154,8 +157,10 @@ def test_irregular_components_do_not_repeat():
     zt = a * np.exp(1j * ph - 1j * w * t)
     assert np.abs(zt - z0).sum() > 0.5 * np.abs(z0).sum()
     # same seed, same sea; another seed, another sea
-    assert np.array_equal(WaveField(kind="irregular", seed=3).components()[2], ph)
-    assert not np.array_equal(WaveField(kind="irregular", seed=4).components()[2], ph)
+    assert_equal_elements(WaveField(kind="irregular", seed=3).components()[2], ph, "phases, seed 3 again",
+                          axes=("component",))
+    assert not np.array_equal(WaveField(kind="irregular", seed=4).components()[2], ph), \
+        "seed 4 gives the phases of seed 3"
 
 
 # -- elastic cable -------------------------------------------------------------------------
@@ -172,7 +177,8 @@ def test_elastic_cable_converges_to_taut():
                                                     ramp_time=100.0), duration=500.0, dt=0.1)
         errs.append(max(abs(abs(first_harmonic(ts, k, omega, 300.0)) / abs(first_harmonic(ref, k, omega, 300.0)) - 1)
                         for k in ("surge", "pitch", "tension_oscillatory")))
-        assert np.max(np.abs(ts["heave"])) < 2e-3  # the stiff cable keeps the heave at mm
+        assert_all(np.abs(ts["heave"]) < 2e-3, f"heave below 2 mm, EA = {ea} N", axes=("sample",), t=ts.t,
+                   heave=ts["heave"])  # the stiff cable keeps the heave at mm
     assert errs[0] > errs[1] > errs[2]
     assert errs[1] / errs[2] == pytest.approx(10.0, rel=0.2)  # ~ 1/EA
     assert errs[2] < 1e-3
@@ -246,10 +252,10 @@ def test_current_pitch_settles_where_stability_analysis_says():
     report = cur.pitch_equilibria(DEEP, high)
     for sign in (1.0, -1.0):
         eq = _pitch_equilibrium_with_keel_moment(CASE, high, sign)
-        assert abs(eq - sign * report[-1]) < 1.2 * DEG
+        assert abs(eq - sign * report[-1]) < 1.2 * DEG, f"sign {sign}: {eq / DEG} deg, (15a) {report[-1] / DEG} deg"
         out = _current_run(CASE, high, pitch0=sign * 0.5 * DEG)
-        assert out["pitch"] == pytest.approx(eq, abs=0.1 * DEG)
-        assert abs(out["yaw"]) < 1e-9  # a head current does not seed the yaw
+        assert out["pitch"] == pytest.approx(eq, abs=0.1 * DEG), f"sign {sign}"
+        assert abs(out["yaw"]) < 1e-9, f"sign {sign}: yaw {out['yaw']}"  # a head current does not seed the yaw
 
 
 def test_current_heading_leaves_zero_and_settles_at_table4_equilibrium():
@@ -288,11 +294,11 @@ def test_state_save_restore_is_bit_exact():
     tail = _drive(a, 300)
     b = Simulator(FULL["case"], FULL["waves"], FULL["settings"])
     b.set_state(saved)
-    assert np.array_equal(b.get_state(), saved)
-    assert np.array_equal(_drive(b, 300), tail)
+    assert_equal_elements(b.get_state(), saved, "state restored into a new simulator", axes=("state",))
+    assert_equal_elements(_drive(b, 300), tail, "run continued in a new simulator", axes=("step", "state"))
     # and a restore into the same object rewinds it
     a.set_state(saved)
-    assert np.array_equal(_drive(a, 300), tail)
+    assert_equal_elements(_drive(a, 300), tail, "run continued after rewinding", axes=("step", "state"))
 
 
 @pytest.mark.parametrize("cable", ["taut", "elastic"])
@@ -311,7 +317,8 @@ def test_communication_step_split_within_tolerance(cable):
         for k in ("surge", "pitch", "tension"):
             a, b = ts[k][::every], ref[k]
             n = min(a.size, b.size)
-            assert np.max(np.abs(a[:n] - b[:n])) <= tol * np.ptp(b), (dt, k)
+            assert_all(np.abs(a[:n] - b[:n]) <= tol * np.ptp(b), f"{k}, dt = {dt} s against 0.3 s, bound {tol} x range",
+                       axes=("sample",), t=ref.t[:n], got=a[:n], ref=b[:n], bound=tol * np.ptp(b))
 
 
 def test_outputs_cover_the_contract_and_rest_is_rest():
@@ -320,13 +327,14 @@ def test_outputs_cover_the_contract_and_rest_is_rest():
     for k in ("surge", "sway", "heave", "pitch", "yaw", "surge_velocity", "sway_velocity", "heave_velocity",
               "pitch_rate", "yaw_rate", "tension", "tension_oscillatory", "cable_angle", "slack", "slack_count",
               "snap_count", "wave_elevation", "tension_limit", "angle_limit"):
-        assert isinstance(out[k], float)
+        assert isinstance(out[k], float), (k, type(out[k]))
     assert set(OUTPUT_KEYS) == set(out)
     for _ in range(50):
         sim.step(0.37)
     out = sim.outputs()
     assert out["tension"] == CASE.body.static_tension
-    assert all(out[k] == 0.0 for k in ("surge", "pitch", "yaw", "wave_elevation", "slack"))
+    moved = {k: out[k] for k in ("surge", "pitch", "yaw", "wave_elevation", "slack") if not out[k] == 0.0}
+    assert not moved, f"not at rest: {moved}"
     assert sim.t == pytest.approx(50 * 0.37)
     # an external force moves it the right way: surge force -> surge, static c11 x = F
     sim.step(1.0, external_force=(10.0, 0, 0, 0, 0))
@@ -377,8 +385,8 @@ def test_orbital_velocity_interpolation_matches_direct_formula():
     z = sim._wave_z(123.4)
     got = sim._orb_lag @ (sim._orb_c @ z).real
     # direct: u = g K/omega gamma A e^{i K x cos beta}, w = -i g K/omega delta A e^{...}
-    from moored_body.units import G
-    from moored_body.waves import depth_factors, wavenumber
+    from moored_body.model.units import G
+    from moored_body.model.waves import depth_factors, wavenumber
     w = sim._omega_k
     k = wavenumber(w, DEPTH)
     gam, dlt = depth_factors(k, DEPTH, HEAD.h_c, HEAD.axis_depth)
@@ -386,7 +394,9 @@ def test_orbital_velocity_interpolation_matches_direct_formula():
     vy = (ph * (G * k / w * gam * math.sin(HEAD.heading)) @ z).real
     vz = (ph * (-1j * G * k / w * dlt) @ z).real
     want = np.concatenate([vy, vz])
-    assert np.max(np.abs(got - want)) < 1e-6 * np.max(np.abs(want))
+    bound = 1e-6 * np.max(np.abs(want))
+    assert_all(np.abs(got - want) < bound, "interpolated orbital velocity (y then z at the strips)", got=got,
+               want=want, bound=bound)
 
 
 def test_harmonic_integral_exact_far_from_and_at_resonance():
@@ -396,7 +406,7 @@ def test_harmonic_integral_exact_far_from_and_at_resonance():
     from scipy.integrate import quad_vec
     from scipy.linalg import expm
 
-    from moored_body.integrator import ExponentialIntegrator
+    from moored_body.time_domain.integrator import ExponentialIntegrator
 
     w0 = 0.7
     lin = np.array([[0.0, 1.0], [-w0**2, 0.0]])
@@ -408,11 +418,14 @@ def test_harmonic_integral_exact_far_from_and_at_resonance():
     for k in range(3):
         want = quad_vec(lambda s, k=k: expm(lin * (h - s)) @ b[:, k] * np.exp(-1j * omega[k] * s), 0.0, h,
                         epsabs=1e-14)[0]
-        assert np.allclose(got[:, k], want, rtol=1e-10, atol=1e-13)
+        np.testing.assert_allclose(got[:, k], want, rtol=1e-10, atol=1e-13, equal_nan=False,
+                                   err_msg=f"harmonic integral at omega = {omega[k]} rad/s")
     e, p1, p2h = it.phi(h)
-    assert np.allclose(e, expm(lin * h))
-    assert np.allclose(p1, quad_vec(lambda s: expm(lin * s), 0.0, h, epsabs=1e-14)[0])
-    assert np.allclose(p2h * h, quad_vec(lambda s: expm(lin * (h - s)) * s, 0.0, h, epsabs=1e-14)[0])
+    np.testing.assert_allclose(e, expm(lin * h), rtol=1e-5, atol=1e-8, equal_nan=False, err_msg="phi_0 = exp(L h)")
+    np.testing.assert_allclose(p1, quad_vec(lambda s: expm(lin * s), 0.0, h, epsabs=1e-14)[0], rtol=1e-5, atol=1e-8,
+                               equal_nan=False, err_msg="phi_1 = integral of exp(L s)")
+    np.testing.assert_allclose(p2h * h, quad_vec(lambda s: expm(lin * (h - s)) * s, 0.0, h, epsabs=1e-14)[0],
+                               rtol=1e-5, atol=1e-8, equal_nan=False, err_msg="phi_2 h = integral of exp(L (h - s)) s")
 
 
 def test_any_step_size_sequence():
@@ -493,11 +506,11 @@ def test_property_restore_reproduces_any_run(cable, damping, kind, dts, speed, d
     for dt in dts[:half]:
         a.step(dt, current_speed=speed, current_direction=direction, external_force=ext)
     saved = a.get_state()
-    assert np.all(np.isfinite(saved))
+    assert_all(np.isfinite(saved), "saved state finite", axes=("state",), state=saved)
     b = Simulator(HEAD, wf, st)
     b.set_state(saved)
-    for dt in dts[half:]:
+    for j, dt in enumerate(dts[half:], start=half):
         a.step(dt, current_speed=speed, current_direction=direction, external_force=ext)
         b.step(dt, current_speed=speed, current_direction=direction, external_force=ext)
-        assert np.array_equal(a.get_state(), b.get_state())
-        assert a.outputs() == b.outputs()
+        assert_equal_elements(b.get_state(), a.get_state(), f"restored run's state after step {j}", axes=("state",))
+        assert a.outputs() == b.outputs(), f"outputs after step {j}"

@@ -28,7 +28,7 @@ from textual.widgets import Checkbox, DataTable, Input, Select, Static  # noqa: 
 from tui_helpers import settle  # noqa: E402
 
 from moored_body import archive, natural_frequencies, rao, scheme_a  # noqa: E402
-from moored_body.units import FT, KNOT, LBF  # noqa: E402
+from moored_body.model.units import FT, KNOT, LBF  # noqa: E402
 
 SIZE = (160, 50)
 
@@ -174,14 +174,14 @@ def test_preset_overlays_the_family():
 
 
 def test_current_tab_shows_the_librarys_stability_summary():
-    stability = pytest.importorskip("moored_body.stability")
+    from moored_body.current import stability
 
     async def body(app, pilot):
         app.action_show_tab("tab-current")
         await settle(pilot)
         t = app.query_one("#cur-table", DataTable)
         rows = {str(t.get_row_at(i)[0]): str(t.get_row_at(i)[1]) for i in range(t.row_count)}
-        crit = stability.summary(scheme_a())["vertical critical speed, quartic (m/s)"]
+        crit = stability.summary(scheme_a()).vertical_critical_speed
         shown = rows["vertical critical speed, quartic"]
         assert shown == f"{crit / KNOT:.3g} knot"
         # the report's conclusion 1: stable at zero pitch below about 2.4 knots
@@ -441,8 +441,8 @@ def test_time_domain_shows_slack_events():
 def test_browse_a_library_written_seaway_study(tmp_path):
     """An archive written by the library's runner (no TUI involved) is browsed: the table's
     A_1/3 column is the stored significant amplitude, maximised over h_1/3 and C_D A, in deg."""
-    from moored_body import executors
-    from moored_body.study import SeawayAnalysis, Study, SweepAxis
+    from moored_body.studies import runner as executors
+    from moored_body.studies.definition import SeawayAnalysis, Study, SweepAxis
 
     st = Study(name="sea", axes=(SweepAxis(name="heading", values=(math.pi, math.pi / 2)),),
                analyses=(SeawayAnalysis(),))
@@ -476,7 +476,7 @@ def _only(app, *boxes: str) -> None:
 def test_time_domain_study_matches_the_library():
     """A small time-domain study from the Study tab: the table's max |pitch(t)| and slack
     events and the plotted pitch(t) curves are those of executors.run on the same Study."""
-    from moored_body import executors
+    from moored_body.studies import runner as executors
 
     async def body(app, pilot):
         view = app.query_one(StudyView)
@@ -536,7 +536,7 @@ def test_current_study_matches_the_library():
     """A current study from the Study tab (speeds in knots): critical speeds, stable heading and
     the largest pitch equilibrium in the table, cable tension against speed in the plot, all
     equal to executors.run on the same Study."""
-    from moored_body import executors
+    from moored_body.studies import runner as executors
 
     async def body(app, pilot):
         view = app.query_one(StudyView)
@@ -596,8 +596,8 @@ def test_current_speeds_follow_the_units_switch():
 def _two_archives(tmp_path):
     """Two archives written by the library: study 's' over cable lengths 10, 20 ft in the first,
     10, 30 ft in the second (also holding 't', the first's 's' under another name)."""
-    from moored_body import executors
-    from moored_body.study import NaturalFrequencyAnalysis, RAOAnalysis, Study, SweepAxis
+    from moored_body.studies import runner as executors
+    from moored_body.studies.definition import NaturalFrequencyAnalysis, RAOAnalysis, Study, SweepAxis
 
     def study(name, lengths):
         return Study(name=name, axes=(SweepAxis(name="cable_length", values=tuple(v * FT for v in lengths)),),
@@ -649,8 +649,8 @@ def test_browse_a_library_written_zip_current_study(tmp_path):
     """A zip-mode study (axes in lockstep, case parameters as auxiliary coordinates) with the
     current analysis, written by the library: the table lists both case parameters and the
     critical speeds; the tension curves are those of each case's own net buoyancy family."""
-    from moored_body import executors
-    from moored_body.study import CurrentAnalysis, Study, SweepAxis
+    from moored_body.studies import runner as executors
+    from moored_body.studies.definition import CurrentAnalysis, Study, SweepAxis
 
     st = Study(name="zc", mode="zip", axes=(SweepAxis(name="cable_length", values=(20 * FT, 50 * FT)),
                                             SweepAxis(name="static_tension", values=(20 * LBF, 120 * LBF))),

@@ -9,7 +9,7 @@ pytest.importorskip("textual")
 from moored_body.tui import app as tui_app  # noqa: E402
 
 from moored_body.cli.main import main  # noqa: E402
-from moored_body.units import FT, LBF  # noqa: E402
+from moored_body.model.units import FT, LBF  # noqa: E402
 
 
 @pytest.fixture

@@ -21,7 +21,7 @@ from moored_body.tui.model import (
 from moored_body.tui.study_jobs import case_count, parse_values
 
 from moored_body import natural_frequencies, scheme_a
-from moored_body.units import FT, LBF
+from moored_body.model.units import FT, LBF
 
 
 @pytest.mark.parametrize("system", ["si", "us"])
@@ -148,8 +148,15 @@ def test_run_study_is_the_librarys_runner_bit_for_bit():
     executors.run: archive.compare finds no difference at zero tolerance."""
     from moored_body.tui.study_jobs import run_study
 
-    from moored_body import archive, executors
-    from moored_body.study import CurrentAnalysis, NaturalFrequencyAnalysis, Study, SweepAxis, TimeDomainAnalysis
+    from moored_body.studies import archive
+    from moored_body.studies import runner as executors
+    from moored_body.studies.definition import (
+        CurrentAnalysis,
+        NaturalFrequencyAnalysis,
+        Study,
+        SweepAxis,
+        TimeDomainAnalysis,
+    )
 
     st = Study(name="mix", axes=(SweepAxis(name="cable_length", values=(3.0, 15.0)),),
                analyses=(NaturalFrequencyAnalysis(), TimeDomainAnalysis(duration=30.0, dt=0.1, record_every=3),

@@ -20,8 +20,8 @@ from textual.containers import Horizontal
 from textual.widgets import Footer, Header, TabbedContent, TabPane
 from textual.worker import get_current_worker
 
-from moored_body.body import Case
-from moored_body.errors import MooredBodyError
+from moored_body.model.body import Case
+from moored_body.model.errors import MooredBodyError
 
 from .archive_tab import ArchiveView
 from .case_panel import CasePanel

@@ -13,7 +13,7 @@ from textual.app import ComposeResult
 from textual.containers import Horizontal, Vertical
 from textual.widgets import Button, DataTable, Input, Label, Static
 
-from moored_body.errors import ArchiveError, MooredBodyError
+from moored_body.model.errors import ArchiveError, MooredBodyError
 
 from .file_picker import FilePicker
 from .messages import JobFinished
@@ -22,7 +22,7 @@ from .study_results import show_result
 
 
 class ArchiveView(Vertical):
-    """Browse a moored-body HDF5 archive (``moored_body.archive``)."""
+    """Browse a moored-body HDF5 archive (``moored_body.studies.archive``)."""
 
     def __init__(self, **kw) -> None:
         super().__init__(**kw)
@@ -78,7 +78,7 @@ class ArchiveView(Vertical):
 
     @work(thread=True, exclusive=True, group="archive")
     def _list(self, path: Path) -> None:
-        from moored_body import archive
+        from moored_body.studies import archive
 
         try:
             studies = archive.list_studies(path)
@@ -89,7 +89,7 @@ class ArchiveView(Vertical):
 
     @work(thread=True, exclusive=True, group="archive")
     def _load(self, path: Path, name: str) -> None:
-        from moored_body import archive
+        from moored_body.studies import archive
 
         try:
             res = archive.load(path, name)
@@ -100,7 +100,7 @@ class ArchiveView(Vertical):
 
     @work(thread=True, exclusive=True, group="archive")
     def _compare(self, path: Path, a: str, b: str) -> None:
-        from moored_body import archive
+        from moored_body.studies import archive
 
         try:
             # same-named comparison of the two studies' analyses
@@ -158,7 +158,7 @@ class ArchiveView(Vertical):
 
     @work(thread=True, exclusive=True, group="archive")
     def _compare_files(self, path: Path, a: str, other: Path, b: str | None) -> None:
-        from moored_body import archive
+        from moored_body.studies import archive
 
         try:
             names = [s.name for s in archive.list_studies(other)]
@@ -196,7 +196,7 @@ class ArchiveView(Vertical):
 
     @work(thread=True, group="archive-export")
     def _export(self, target: str, loaded) -> None:
-        from moored_body import archive
+        from moored_body.studies import archive
 
         try:
             if target.endswith(".csv"):

@@ -7,8 +7,8 @@ from textual.app import ComposeResult
 from textual.containers import Horizontal, VerticalScroll
 from textual.widgets import Button, Input, Label, RadioButton, RadioSet, Select, Static
 
-from moored_body.body import Case, scheme_a
-from moored_body.units import LENGTH
+from moored_body.model.body import Case, scheme_a
+from moored_body.model.units import LENGTH
 
 from .messages import CaseApplied, CaseInvalid, UnitsChanged
 from .model import (
@@ -28,7 +28,7 @@ from .model import (
 
 
 class CasePanel(VerticalScroll):
-    """Form over :class:`~moored_body.body.Case` (defaults: the report's Scheme A).
+    """Form over :class:`~moored_body.model.body.Case` (defaults: the report's Scheme A).
 
     Posts :class:`CaseApplied` for a valid form (Enter in any field, or Apply) and
     :class:`CaseInvalid` with the core's message restated in the user's units otherwise.

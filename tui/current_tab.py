@@ -1,5 +1,5 @@
 """Current tab: steady-current attitude, cable and stability summary (issue 3's
-``moored_body.current`` and ``moored_body.stability``; no physics here).
+``moored_body.current`` and ``moored_body.current.stability``; no physics here).
 
 Shows the stable pitch and heading, the cable deflection and tension against current speed
 (Figures 34-36), the critical speeds (Eq. 16, C12-C13) and the coefficient tables
@@ -18,11 +18,12 @@ from textual.app import ComposeResult
 from textual.containers import Horizontal, Vertical
 from textual.widgets import DataTable, Static
 
-from moored_body import current, stability
-from moored_body.body import Case, scheme_a
-from moored_body.errors import MooredBodyError
-from moored_body.frequency_domain import ANGLE_LIMIT
-from moored_body.units import ANGLE, FORCE, SPEED
+from moored_body.current import stability
+from moored_body.current import statics as current
+from moored_body.frequency.rao import ANGLE_LIMIT
+from moored_body.model.body import Case, scheme_a
+from moored_body.model.errors import MooredBodyError
+from moored_body.model.units import ANGLE, FORCE, SPEED
 
 from .messages import JobFinished
 from .plots import LinePlot
@@ -40,7 +41,7 @@ class CurrentSummary:
     """What the current tab shows (SI), or the library's ``error`` for this case."""
 
     attitude: object | None = None
-    stability: dict | None = None
+    stability: stability.StabilitySummary | None = None
     bifurcation_speed: float | None = None
     tables: tuple = ()
     error: str = ""
@@ -115,14 +116,12 @@ class CurrentView(Vertical):
         if d.error:
             rows.append(("error", d.error))
         if d.stability:
-            for k, v in d.stability.items():
-                if "(m/s)" in k:
-                    rows.append((k.replace(" (m/s)", ""), _speed_text(v, s)))
-                elif "(deg)" in k and s == "si" and isinstance(v, str) and v:
-                    rows.append((k.replace("(deg)", "(rad)"),
-                                 ", ".join(f"{math.radians(float(x)):.4g}" for x in v.split(","))))
-                else:
-                    rows.append((k, str(v)))
+            st = d.stability
+            rows += [("vertical critical speed, quartic", _speed_text(st.vertical_critical_speed, s)),
+                     ("vertical critical speed, Eq. 16", _speed_text(st.vertical_critical_speed_eq16, s)),
+                     ("horizontal critical speed, C12-C13", _speed_text(st.horizontal_critical_speed, s)),
+                     (f"stable pitch at infinite speed ({ANGLE.unit(s)})",
+                      ", ".join(f"{ANGLE.from_si(a, s):.4g}" for a in st.stable_pitch_infinite_speed))]
         if d.bifurcation_speed is not None:
             rows.append(("pitch bifurcation speed (Eqs. 14-15)", _speed_text(d.bifurcation_speed, s)))
         for title, tab in d.tables:

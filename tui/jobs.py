@@ -15,11 +15,11 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from moored_body import seaway
-from moored_body.body import Case
-from moored_body.frequency_domain import MODES, RAO, NaturalFrequencies, natural_frequencies, rao
-from moored_body.units import FT, LENGTH
-from moored_body.waves import wavelength_from_omega
+from moored_body.frequency import seaway
+from moored_body.frequency.rao import MODES, RAO, NaturalFrequencies, natural_frequencies, rao
+from moored_body.model.body import Case
+from moored_body.model.units import FT, LENGTH
+from moored_body.model.waves import wavelength_from_omega
 
 log = logging.getLogger(__name__)
 

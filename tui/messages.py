@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 from textual.message import Message
 
-from moored_body.body import Case
+from moored_body.model.body import Case
 
 
 class CaseApplied(Message):

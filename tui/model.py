@@ -1,8 +1,8 @@
 """The case form's model: fields, units, presets, and turning text into a :class:`Case`.
 
 No physics here: every number that reaches the core is converted with
-:mod:`moored_body.units` and validated by the core itself (``Body``/``Mooring``/``Case``
-raise :class:`~moored_body.errors.ParameterError`); this module only restates those
+:mod:`moored_body.model.units` and validated by the core itself (``Body``/``Mooring``/``Case``
+raise :class:`~moored_body.model.errors.ParameterError`); this module only restates those
 messages in the user's units and against the form field that caused them.
 """
 
@@ -13,13 +13,13 @@ import re
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-from moored_body.body import Case, scheme_a
-from moored_body.errors import MooredBodyError, ParameterError
-from moored_body.frequency_domain import CDA_A
-from moored_body.units import ANGLE, DIMENSIONLESS, FORCE, FT, INERTIA, LBF, LENGTH, SLUG, Quantity
+from moored_body.frequency.rao import CDA_A
+from moored_body.model.body import Case, scheme_a
+from moored_body.model.errors import MooredBodyError, ParameterError
+from moored_body.model.parameters import CASE_PARAMETERS
+from moored_body.model.units import FT, LBF, LENGTH, Quantity
 
 #: axial drag X_uu: kg/m in SI, slug/ft in US units
-DRAG_PER_LENGTH = Quantity("kg/m", "slug/ft", SLUG / FT)
 
 
 @dataclass(frozen=True)
@@ -38,20 +38,9 @@ class Field:
     help: str = ""
 
 
-FIELDS: tuple[Field, ...] = (
-    Field("depth", "Water depth h", LENGTH, allow_inf=True, help="inf for deep water"),
-    Field("cable_length", "Cable length h_B", LENGTH, allow_inf=True, help="bottom to baseline; inf with depth inf"),
-    Field("submergence", "Submergence", LENGTH, optional=True,
-          help="baseline depth; only with infinite depth (blank: depth - cable)"),
-    Field("static_tension", "Static tension T_s", FORCE, help="net buoyancy B - W (Eq. 1)"),
-    Field("snap_tension", "Snap tension", FORCE, allow_inf=True, help="cable breaking tension (Eq. 9)"),
-    Field("heading", "Wave heading beta", ANGLE, help="180 deg = head seas"),
-    Field("zg", "Vertical CG z_G", LENGTH, help="relative to the axis (Table 1: -0.1917 ft)"),
-    Field("attachment_offset", "Attachment ahead of CG", LENGTH, help="report: 2 ft"),
-    Field("inertia_cg", "Inertia about CG I_G", INERTIA, optional=True, help="blank: Table 1 interpolation"),
-    Field("drag_coefficient", "Cross-flow C_D", DIMENSIONLESS, help="report: 0.4 to 1.2"),
-    Field("surge_drag", "Axial drag X_uu", DRAG_PER_LENGTH, help="report: 0"),
-)
+#: the case form's fields: the library's one parameter table (moored_body.model.parameters), in its order
+FIELDS: tuple[Field, ...] = tuple(Field(p.name, p.label, p.quantity, optional=p.optional, allow_inf=p.allow_inf,
+                                        help=p.hint) for p in CASE_PARAMETERS)
 FIELD_BY_NAME: dict[str, Field] = {f.name: f for f in FIELDS}
 
 #: The report's damping-factor envelope, 0.2 <= C_D A <= 2.0 ft, and its nominal 1.0 ft.

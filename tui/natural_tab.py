@@ -8,7 +8,7 @@ from textual.app import ComposeResult
 from textual.containers import Vertical
 from textual.widgets import DataTable, Static
 
-from moored_body.units import LENGTH
+from moored_body.model.units import LENGTH
 
 from .jobs import Results
 

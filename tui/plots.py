@@ -1,7 +1,7 @@
 """Terminal line plots (textual-plotext), one widget class per kind of plot.
 
 The widgets only draw arrays they are given; units are converted with
-:mod:`moored_body.units` for display.
+:mod:`moored_body.model.units` for display.
 """
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ from collections.abc import Sequence
 import numpy as np
 from textual_plotext import PlotextPlot
 
-from moored_body.units import (
+from moored_body.model.units import (
     ANGLE,
     ANGLE_PER_LENGTH,
     DIMENSIONLESS,

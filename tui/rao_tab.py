@@ -8,8 +8,8 @@ from textual.app import ComposeResult
 from textual.containers import Horizontal, Vertical
 from textual.widgets import Label, RadioButton, RadioSet, Select, Static
 
-from moored_body.frequency_domain import MODES
-from moored_body.units import FREQUENCY, LENGTH
+from moored_body.frequency.rao import MODES
+from moored_body.model.units import FREQUENCY, LENGTH
 
 from .jobs import Results, mode_values
 from .plots import RAO_QUANTITY, RaoPlot, unit_label

@@ -8,8 +8,8 @@ from textual.app import ComposeResult
 from textual.containers import Horizontal, Vertical
 from textual.widgets import Label, Select, Static
 
-from moored_body.frequency_domain import MODES
-from moored_body.units import LENGTH, TIME
+from moored_body.frequency.rao import MODES
+from moored_body.model.units import LENGTH, TIME
 
 from .jobs import Results
 from .plots import AMPLITUDE_QUANTITY, SeawayPlot

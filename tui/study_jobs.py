@@ -1,6 +1,6 @@
-"""Running a :class:`moored_body.study.Study` from the TUI: progress, ETA and cancellation.
+"""Running a :class:`moored_body.studies.definition.Study` from the TUI: progress, ETA and cancellation.
 
-The study layer (``moored_body.study``) defines studies and ``moored_body.executors`` runs
+The study layer (``moored_body.studies.definition``) defines studies and ``moored_body.studies.runner`` runs
 them in work units with a progress hook and a cancel check; this module parses the study
 form's values and adapts the runner's hooks to the TUI's worker.
 """
@@ -12,7 +12,7 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from moored_body.body import Case
+from moored_body.model.body import Case
 
 from .model import case_values
 
@@ -72,8 +72,8 @@ def case_count(lengths: Sequence[int], mode: str = "grid") -> int:
 
 def run_study(study, *, progress: Callable[[float, int], None] | None = None,
               cancelled: Callable[[], bool] = lambda: False):
-    """Run ``study`` with the library's runner (:func:`moored_body.executors.run`, serial, in
-    this worker thread); return its :class:`moored_body.archive.StudyResult`.
+    """Run ``study`` with the library's runner (:func:`moored_body.studies.runner.run`, serial, in
+    this worker thread); return its :class:`moored_body.studies.archive.StudyResult`.
 
     ``progress(done, total)`` counts cases x analyses and is called after every work unit and,
     inside a time-domain run, about a hundred times per case (``done`` then fractional).
@@ -81,7 +81,7 @@ def run_study(study, *, progress: Callable[[float, int], None] | None = None,
     time-domain run at its next progress point, and :class:`StudyCancelled` is raised
     (nothing partial is returned).
     """
-    from moored_body import executors
+    from moored_body.studies import runner as executors
 
     ex = _WorkerExecutor(progress, cancelled)
 
@@ -97,18 +97,18 @@ def run_study(study, *, progress: Callable[[float, int], None] | None = None,
 
 
 class _WorkerExecutor:
-    """The runner's serial executor (:func:`moored_body.executors.compute_unit` for every work
+    """The runner's serial executor (:func:`moored_body.studies.runner.compute_unit` for every work
     unit, in this thread), except that a time-domain unit passes a progress hook to
     :func:`moored_body.time_domain.simulate` so that a long run reports progress and can be
     cancelled half-way.  Its arrays are those of ``compute_unit`` (same call, same packing;
-    checked bit for bit against :func:`moored_body.executors.run` in the tests)."""
+    checked bit for bit against :func:`moored_body.studies.runner.run` in the tests)."""
 
     def __init__(self, progress, cancelled) -> None:
         self.progress, self.cancelled = progress, cancelled
         self.done, self.total = 0, 0
 
     def map_units(self, study, todo):
-        from moored_body import executors
+        from moored_body.studies import runner as executors
 
         for u in todo:
             if u.kind == "time_domain":
@@ -117,11 +117,7 @@ class _WorkerExecutor:
                 yield u, executors.compute_unit(study, u.kind, u.start, u.stop)
 
     def _time_unit(self, study, u) -> dict[str, np.ndarray]:
-        from moored_body import executors
-        from moored_body.time_domain import simulate
-
-        a = study.analysis("time_domain")
-        waves, settings = a.build()
+        from moored_body.studies.analyses import time_domain
 
         def hook(fraction: float) -> None:
             if self.cancelled():
@@ -129,21 +125,16 @@ class _WorkerExecutor:
             if self.progress is not None:
                 self.progress(self.done + fraction * u.size, self.total)
 
-        ts = simulate(study.cases(u.start, u.stop)[0], waves, settings, duration=a.duration, dt=a.dt,
-                      record_every=a.record_every, current_speed=a.current_speed,
-                      current_direction=a.current_direction, progress=hook)
-        out = {"time": np.asarray(ts.t, float)[None]}  # as executors.compute_unit packs a time-domain unit
-        for k in executors._series_keys(ts):
-            out[k] = np.asarray(getattr(ts, k) if hasattr(ts, k) else ts[k], float)[None]
-        return out
+        return time_domain.compute(study, study.analysis("time_domain"), u.start, u.stop, progress=hook)
 
     def close(self) -> None:
         pass
 
 
 def make_study(spec: dict):
-    """A :class:`moored_body.study.Study` from :meth:`StudyView.form_spec` (validated by the study layer)."""
-    from moored_body import study as st
+    """A :class:`moored_body.studies.definition.Study` from :meth:`StudyView.form_spec` (validated by the study
+    layer)."""
+    from moored_body.studies import definition as st
 
     kinds = {"natural_frequencies": st.NaturalFrequencyAnalysis, "rao": st.RAOAnalysis,
              "seaway": st.SeawayAnalysis, "time_domain": st.TimeDomainAnalysis, "current": st.CurrentAnalysis}

@@ -1,5 +1,5 @@
 """Study results for display: the table (swept parameters, natural frequencies, RAO peaks,
-seaway maxima) and the overlaid curves of a :class:`moored_body.archive.StudyResult`,
+seaway maxima) and the overlaid curves of a :class:`moored_body.studies.archive.StudyResult`,
 shared by the Study and Archive tabs.  Unit conversion only, no physics."""
 
 from __future__ import annotations
@@ -8,8 +8,8 @@ import numpy as np
 from rich.text import Text
 from textual.widgets import DataTable
 
-from moored_body.study import CASE_PARAMETERS
-from moored_body.units import ANGLE, FORCE, FREQUENCY, LENGTH, SPEED, TIME
+from moored_body.model.units import ANGLE, FORCE, FREQUENCY, LENGTH, SPEED, TIME
+from moored_body.studies.definition import CASE_PARAMETERS
 
 from .model import fmt
 from .plots import AMPLITUDE_QUANTITY, RAO_QUANTITY, StudyPlot, unit_label
@@ -19,7 +19,7 @@ MAX_CURVES = 9
 
 
 def study_parameters() -> dict:
-    """The study layer's case parameters and their quantities (``moored_body.study.CASE_PARAMETERS``)."""
+    """The study layer's case parameters and their quantities (``moored_body.studies.definition.CASE_PARAMETERS``)."""
     return dict(CASE_PARAMETERS)
 
 
@@ -51,7 +51,7 @@ def _labels(params, pick, quantities, system: str) -> list[str]:
 
 
 def show_result(result, table: DataTable, plot: StudyPlot, system: str, mode: str = "pitch") -> None:
-    """Fill ``table`` and ``plot`` from a :class:`moored_body.archive.StudyResult`.
+    """Fill ``table`` and ``plot`` from a :class:`moored_body.studies.archive.StudyResult`.
 
     Table: swept parameters (display units), natural frequencies (rad/s), the peak |RAO| of
     ``mode`` over the grid and damping factors, the largest significant amplitude of ``mode``

@@ -14,10 +14,10 @@ from textual.containers import Horizontal, Vertical
 from textual.widgets import Button, Checkbox, DataTable, Input, Label, ProgressBar, Select, Static
 from textual.worker import Worker, get_current_worker
 
-from moored_body.body import Case, scheme_a
-from moored_body.errors import MooredBodyError
-from moored_body.frequency_domain import MODES
-from moored_body.units import SPEED
+from moored_body.frequency.rao import MODES
+from moored_body.model.body import Case, scheme_a
+from moored_body.model.errors import MooredBodyError
+from moored_body.model.units import SPEED
 
 from .messages import JobFinished, JobProgress
 from .model import fmt
@@ -309,7 +309,7 @@ class StudyView(Vertical):
 
     @work(thread=True, group="study-save")
     def _save(self, path: str, result) -> None:
-        from moored_body import archive
+        from moored_body.studies import archive
 
         try:
             archive.write(path, [result], history=f"TUI saved study {result.name}")  # atomic

@@ -13,10 +13,10 @@ from textual.containers import Horizontal, Vertical
 from textual.widgets import Button, Input, Label, ProgressBar, Select, Static
 from textual.worker import Worker, get_current_worker
 
-from moored_body import time_domain as td
-from moored_body.body import Case, scheme_a
-from moored_body.errors import MooredBodyError
-from moored_body.units import FREQUENCY, LENGTH, TIME
+from moored_body.model.body import Case, scheme_a
+from moored_body.model.errors import MooredBodyError
+from moored_body.model.units import FREQUENCY, LENGTH, TIME
+from moored_body.time_domain import simulator as td
 
 from .messages import JobFinished, JobProgress
 from .model import FormError, fmt

@@ -2,7 +2,7 @@
 
 Every subcommand module exposes ``register(subparsers)``; each parser it adds sets
 ``func`` to a handler ``handler(args) -> int``.  Handlers raise
-:class:`~moored_body.errors.MooredBodyError` (or :class:`CliError`) for bad input; ``main``
+:class:`~moored_body.model.errors.MooredBodyError` (or :class:`CliError`) for bad input; ``main``
 turns those into one line on stderr and exit status 2, never a traceback.
 
 JSON output is always SI, one object, with a ``units`` object naming the unit of every
@@ -20,9 +20,10 @@ from typing import Any
 
 import numpy as np
 
-from ..body import Case, scheme_a
-from ..errors import MooredBodyError, ParameterError
-from ..units import ANGLE, FORCE, LENGTH, MASS
+from ..model.body import Case, scheme_a
+from ..model.errors import MooredBodyError, ParameterError
+from ..model.parameters import CASE_PARAMETERS
+from ..model.units import ANGLE, FORCE, LENGTH, MASS
 
 #: units of the echoed case fields (SI)
 CASE_UNITS = {
@@ -69,16 +70,9 @@ def add_case_options(p: argparse.ArgumentParser) -> None:
     add_units_option(p)
 
 
-_CASE_OPTS = {  # option dest -> (case field, quantity, option name)
-    "depth": ("depth", LENGTH, "--depth"),
-    "cable_length": ("cable_length", LENGTH, "--cable-length"),
-    "submergence": ("submergence", LENGTH, "--submergence"),
-    "tension": ("static_tension", FORCE, "--tension"),
-    "snap_tension": ("snap_tension", FORCE, "--snap-tension"),
-    "heading": ("heading", ANGLE, "--heading"),
-    "zg": ("zg", LENGTH, "--zg"),
-    "attachment_offset": ("attachment_offset", LENGTH, "--attachment-offset"),
-}
+#: option dest -> (case field, quantity, option name): the case parameters that have a CLI option with a unit
+_CASE_OPTS = {p.cli[2:].replace("-", "_"): (p.name, p.quantity, p.cli) for p in CASE_PARAMETERS
+              if p.cli and p.name != "drag_coefficient"}
 _FIELD_TO_OPT = {v[0]: (v[2], v[1]) for v in _CASE_OPTS.values()} | {"drag_coefficient": ("--cd", None)}
 
 

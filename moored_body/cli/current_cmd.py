@@ -15,17 +15,17 @@ import math
 
 import numpy as np
 
-from .. import stability as st
-from ..current import (
+from ..current import stability as st
+from ..current.regimes import (
     REGIMES,
     RegimeThresholds,
-    bifurcation_speed,
     classify_regime,
     oscillation_velocity,
     oscillation_velocity_irregular,
 )
-from ..frequency_domain import CDA_A
-from ..units import ANGLE, FORCE, LENGTH, SPEED
+from ..current.statics import bifurcation_speed
+from ..frequency.rao import CDA_A
+from ..model.units import ANGLE, FORCE, LENGTH, SPEED
 from .common import (
     CliError,
     add_case_options,

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..units import ANGLE, FORCE, LENGTH, SPEED
+from ..model.units import ANGLE, FORCE, LENGTH, SPEED
 from .common import CliError, add_units_option, emit_json, parse_float
 
 

@@ -12,7 +12,7 @@ import importlib
 import logging
 import sys
 
-from ..errors import MooredBodyError
+from ..model.errors import MooredBodyError
 
 _MODULES = (
     "moored_body.cli.waves_cmd",  # natural-frequencies, rao, seaway, spectrum, coefficients

@@ -11,7 +11,7 @@ import time
 
 import numpy as np
 
-from .. import archive as arc
+from ..studies import archive as arc
 from .common import CliError, jsonable
 
 #: serial estimate (s) above which ``study run`` without --workers uses one worker process per core
@@ -89,8 +89,8 @@ def _fmt_s(s: float) -> str:
 
 # -- study run --------------------------------------------------------------------------------
 def _study_run(args) -> int:
-    from ..executors import estimate, run_to_archive
-    from ..study import load_many
+    from ..studies.definition import load_many
+    from ..studies.runner import estimate, run_to_archive
 
     if args.scheduler is not None and args.workers is not None and args.scheduler != "local":
         raise CliError(f"--workers: allowed only without --scheduler ADDRESS (or with --scheduler local). "
@@ -289,7 +289,7 @@ def _archive_compare(args) -> int:
 
 # -- reproduce --------------------------------------------------------------------------------
 def _reproduce(args) -> int:
-    from ..reproduce import reproduce
+    from ..report.reproduce import reproduce
 
     workers = _workers(args)
     bar = ProgressBar(enabled=not args.quiet)

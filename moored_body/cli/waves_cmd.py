@@ -7,11 +7,11 @@ import math
 
 import numpy as np
 
-from ..frequency_domain import CDA_A, MODES, natural_frequencies, rao
-from ..hydrodynamics import DOF, coefficients, excitation
-from ..seaway import CDA_ENVELOPE, OMEGA_BAND, significant
-from ..units import ANGLE, ANGLE_PER_LENGTH, FORCE, FORCE_PER_LENGTH, FREQUENCY, FT, LENGTH
-from ..waves import omega_from_wavelength, pm_characteristics
+from ..frequency.rao import CDA_A, MODES, natural_frequencies, rao
+from ..frequency.seaway import CDA_ENVELOPE, OMEGA_BAND, significant
+from ..model.hydrodynamics import DOF, coefficients, excitation
+from ..model.units import ANGLE, ANGLE_PER_LENGTH, FORCE, FORCE_PER_LENGTH, FREQUENCY, FT, LENGTH
+from ..model.waves import omega_from_wavelength, pm_characteristics
 from .common import (
     CliError,
     add_case_options,

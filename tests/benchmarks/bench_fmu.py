@@ -28,7 +28,7 @@ from fmpy.fmi2 import FMU2Slave
 from moored_body.fmu import build_fmu
 
 from moored_body import scheme_a
-from moored_body.time_domain import Simulator, TimeDomainSettings, WaveField
+from moored_body.time_domain.simulator import Simulator, TimeDomainSettings, WaveField
 
 N_IN, N_OUT = 7, 14
 

@@ -14,8 +14,8 @@ import time
 import numpy as np
 
 from moored_body import frequency_domain, rao, scheme_a
-from moored_body.seaway import CDA_ENVELOPE, significant
-from moored_body.units import FT, LBF
+from moored_body.frequency.seaway import CDA_ENVELOPE, significant
+from moored_body.model.units import FT, LBF
 
 
 def study_cases(n_side: int = 10):

@@ -11,8 +11,8 @@ import time
 import numpy as np
 
 from moored_body import scheme_a
-from moored_body import stability as S
-from moored_body.units import KNOT
+from moored_body.current import stability as S
+from moored_body.model.units import KNOT
 
 
 def loop_margin(case, u):
@@ -25,8 +25,8 @@ def loop_margin(case, u):
 
 def main() -> None:
     case = scheme_a()
-    u = S._t_to_u(np.linspace(S.T_MIN, 1.0, S.N_SPEED_GRID))
-    vec = S._horizontal_margin(case, {})
+    u = S.speed_from_grid(np.linspace(S.T_MIN, 1.0, S.N_SPEED_GRID))
+    vec = S.horizontal_margin(case, {})
     reps = 5
     t0 = time.perf_counter()
     for _ in range(reps):
@@ -35,7 +35,8 @@ def main() -> None:
     for _ in range(reps):
         b = loop_margin(case, u)
     t2 = time.perf_counter()
-    assert np.allclose(a, b, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-12, equal_nan=False,
+                               err_msg="horizontal margin: batched eigenvalues against the numpy.roots loop")
     tv, tl = (t1 - t0) / reps, (t2 - t1) / reps
     print(f"horizontal margin on {u.size} speeds: batched {tv * 1e3:.2f} ms, loop {tl * 1e3:.2f} ms, "
           f"ratio {tl / tv:.1f}x")

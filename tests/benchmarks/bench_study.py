@@ -17,10 +17,10 @@ import time
 
 import numpy as np
 
-from moored_body import archive as arc
-from moored_body import executors as ex
-from moored_body import study as S
-from moored_body.units import DEG, FT, LBF
+from moored_body.model.units import DEG, FT, LBF
+from moored_body.studies import archive as arc
+from moored_body.studies import definition as S
+from moored_body.studies import runner as ex
 
 
 def rao_study(scale: int = 1) -> S.Study:

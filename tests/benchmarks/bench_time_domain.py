@@ -24,8 +24,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from moored_body import scheme_a
-from moored_body.time_domain import Simulator, TimeDomainSettings, WaveField, _ramp, simulate
-from moored_body.units import FT, KNOT
+from moored_body.model.units import FT, KNOT
+from moored_body.time_domain.simulator import Simulator, TimeDomainSettings, WaveField, ramp, simulate
 
 CASE = scheme_a()
 SEA = WaveField(kind="irregular", hs=10 * FT, n_components=200, seed=1)
@@ -102,7 +102,7 @@ def _rhs(sim: Simulator):
         y = np.zeros(10)
         y[idx] = ya
         z = sim._wave_z(t)
-        rr = _ramp(t, sim._ramp_t)
+        rr = ramp(t, sim._ramp_t)
         force = sim._force(y, z, rr, 1 if sim._cable.stretch(y) > 0 else 0)[0] + (sim._fk @ z).real * rr
         if sim._cable.stretch(y) <= 0:
             force = force - sim._kc @ y  # slack: the linear part below must not hold the cable

@@ -1,0 +1,60 @@
+"""Unit conversion at the edges of the library.
+
+Everything inside :mod:`moored_body` is SI (m, kg, s, N, rad).  The report works in
+US customary units; its UNITS table rounds the factors to four digits (1 ft = 0.3048 m,
+1 lbf = 4.448 N, 1 slug = 14.59 kg, 1 knot = 0.5144 m/s).  We use the exact definitions
+below, which agree with that table to its printed precision.
+
+Units and constants (g, the sea-water density of Table 1): docs/theory.md#units.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+FT = 0.3048  #: m per international foot (exact)
+LBF = 4.4482216152605  #: N per pound-force (exact)
+G_STD_FT = 32.174  #: ft/s^2, the report's gravity
+SLUG = LBF / FT  #: kg per slug (lbf s^2/ft)
+KNOT = 1852.0 / 3600.0  #: m/s per knot (exact)
+DEG = math.pi / 180.0  #: rad per degree
+
+#: The report's gravity, g = 32.174 ft/s^2, in SI.
+G = G_STD_FT * FT
+#: Sea water, rho = 1.9905 slug/ft^3 (reproduces Table 1, docs/theory.md#units), in SI.
+RHO_SEA = 1.9905 * SLUG / FT**3
+
+
+@dataclass(frozen=True)
+class Quantity:
+    """A physical kind with its SI unit and its unit in the report's US system."""
+
+    si: str
+    us: str
+    factor: float  #: SI value = US value * factor
+
+    def to_si(self, value, system: str):
+        return value if system == "si" else value * self.factor
+
+    def from_si(self, value, system: str):
+        return value if system == "si" else value / self.factor
+
+    def unit(self, system: str) -> str:
+        return self.si if system == "si" else self.us
+
+
+LENGTH = Quantity("m", "ft", FT)
+FORCE = Quantity("N", "lbf", LBF)
+FORCE_PER_LENGTH = Quantity("N/m", "lbf/ft", LBF / FT)
+MASS = Quantity("kg", "slug", SLUG)
+INERTIA = Quantity("kg m2", "slug ft2", SLUG * FT**2)
+SPEED = Quantity("m/s", "knot", KNOT)
+ANGLE = Quantity("rad", "deg", DEG)
+ANGLE_PER_LENGTH = Quantity("rad/m", "deg/ft", DEG / FT)
+FREQUENCY = Quantity("rad/s", "rad/s", 1.0)
+TIME = Quantity("s", "s", 1.0)
+DIMENSIONLESS = Quantity("1", "1", 1.0)
+PER_HOUR = Quantity("1/h", "1/h", 1.0)
+
+UNIT_SYSTEMS = ("si", "us")

@@ -1,0 +1,122 @@
+"""The ``time_domain`` analysis: one time-domain run per case (:func:`moored_body.time_domain.simulate`),
+recorded every ``record_every`` steps."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ...model.errors import ParameterError
+from ...model.units import ANGLE, FORCE, FREQUENCY, LENGTH, SPEED, TIME
+from ...time_domain import TimeDomainSettings, WaveField, simulate
+from ..archive import Dataset, Variable
+from ..spec import StudyError, check_value, parameter_message
+from .base import Layout, one_per_case
+
+KIND = "time_domain"
+QUANTITIES = {"duration": TIME, "dt": TIME, "current_speed": SPEED, "current_direction": ANGLE}
+#: units of the keys of the ``waves`` and ``settings`` tables in a study file
+WAVE_QUANTITIES = {"amplitude": LENGTH, "omega": FREQUENCY, "hs": LENGTH, "omega_min": FREQUENCY,
+                   "omega_max": FREQUENCY}
+SETTINGS_QUANTITIES = {"cda": LENGTH, "axial_stiffness": FORCE, "ramp_time": TIME}
+TIME_SERIES_UNITS = {
+    "surge": "m", "sway": "m", "heave": "m", "pitch": "rad", "yaw": "rad", "surge_velocity": "m/s",
+    "sway_velocity": "m/s", "heave_velocity": "m/s", "pitch_rate": "rad/s", "yaw_rate": "rad/s",
+    "tension": "N", "tension_oscillatory": "N", "cable_angle": "rad", "slack": "1", "slack_count": "1",
+    "snap_count": "1", "wave_elevation": "m", "tension_limit": "1", "angle_limit": "1",
+}
+work_units = one_per_case
+
+
+@dataclass(frozen=True, kw_only=True)
+class Spec:
+    """Time-domain runs, :func:`moored_body.time_domain.simulate` (one run per case).
+
+    Parameters
+    ----------
+    waves : dict
+        :class:`~moored_body.time_domain.WaveField` keywords (SI).
+    settings : dict
+        :class:`~moored_body.time_domain.TimeDomainSettings` keywords (SI).
+    duration, dt : float, s
+    record_every : int
+    current_speed : float, m/s
+    current_direction : float, rad
+    """
+
+    kind: str = field(default=KIND, init=False)
+    waves: Mapping[str, Any] = field(default_factory=dict)
+    settings: Mapping[str, Any] = field(default_factory=dict)
+    duration: float = 600.0
+    dt: float = 0.05
+    record_every: int = 10
+    current_speed: float = 0.0
+    current_direction: float = 0.0
+
+    def __post_init__(self) -> None:
+        check_value("analyses.time_domain.duration", self.duration, 0.0, 1e7, "s", lo_open=True)
+        check_value("analyses.time_domain.dt", self.dt, 0.0, self.duration, "s", lo_open=True)
+        if not (isinstance(self.record_every, int) and self.record_every >= 1):
+            raise StudyError(f"analyses.time_domain.record_every: allowed an integer >= 1. Got: {self.record_every!r}")
+        check_value("analyses.time_domain.current_speed", self.current_speed, 0.0, 50.0, "m/s")
+        check_value("analyses.time_domain.current_direction", self.current_direction, -2 * math.pi, 2 * math.pi,
+                    "rad")
+        object.__setattr__(self, "waves", dict(self.waves))
+        object.__setattr__(self, "settings", dict(self.settings))
+        self.build()  # validate the wave field and settings now, not when the runs start
+
+    def __hash__(self) -> int:
+        return hash((repr(sorted(self.waves.items())), repr(sorted(self.settings.items())), self.duration, self.dt,
+                     self.record_every, self.current_speed, self.current_direction))
+
+    def build(self) -> tuple[WaveField, TimeDomainSettings]:
+        """The :class:`WaveField` and :class:`TimeDomainSettings` (validates them)."""
+        out = []
+        for key, cls, kw in (("waves", WaveField, self.waves), ("settings", TimeDomainSettings, self.settings)):
+            allowed = {f.name for f in dataclasses.fields(cls)}
+            unknown = sorted(set(kw) - allowed)
+            if unknown:
+                raise StudyError(f"analyses.time_domain.{key}.{unknown[0]}: allowed keys {', '.join(sorted(allowed))}. "
+                                 f"Got: {unknown[0]!r}")
+            try:
+                out.append(cls(**kw))
+            except ParameterError as exc:
+                raise StudyError(f"analyses.time_domain.{key}.{exc.name}: {parameter_message(exc)}") from None
+            except (TypeError, ValueError) as exc:
+                raise StudyError(f"analyses.time_domain.{key}: {exc}") from None
+        return tuple(out)
+
+
+def series_keys(ts) -> list[str]:
+    if hasattr(ts, "__dataclass_fields__"):
+        keys = [k for k in ts.__dataclass_fields__ if k != "t"]
+        data = getattr(ts, "data", None)
+        if isinstance(data, dict):
+            return [k for k in data]
+        return [k for k in keys if np.ndim(getattr(ts, k)) == 1]
+    return [k for k in ts if k != "t"]
+
+
+def compute(study, spec: Spec, start: int, stop: int, progress=None) -> dict[str, np.ndarray]:
+    """The run of case ``start`` (``progress(fraction)`` is called during the run, as by ``simulate``)."""
+    waves, settings = spec.build()
+    ts = simulate(study.cases(start, stop)[0], waves, settings, duration=spec.duration, dt=spec.dt,
+                  record_every=spec.record_every, current_speed=spec.current_speed,
+                  current_direction=spec.current_direction, progress=progress)
+    out = {"time": np.asarray(ts.t, float)[None]}
+    for k in series_keys(ts):
+        out[k] = np.asarray(getattr(ts, k) if hasattr(ts, k) else ts[k], float)[None]
+    return out
+
+
+def dataset(spec: Spec, d: dict[str, np.ndarray], layout: Layout) -> Dataset:
+    d = dict(d)
+    t = d.pop("time")
+    coords = {"time": Variable(t[0], ("time",), "s")}
+    dv = {k: layout.variable(v, ("time",), TIME_SERIES_UNITS.get(k, "1")) for k, v in d.items()}
+    return layout.dataset(KIND, coords, dv)

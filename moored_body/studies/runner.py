@@ -1,0 +1,418 @@
+"""Running a :class:`~moored_body.studies.definition.Study`: work units, executors, checkpoints.
+
+A study is cut into work units ``(analysis, start, stop)``: frequency-domain analyses take
+``batch_size`` cases per unit and evaluate them in one vectorised call; time-domain runs are
+one case per unit.  The cut depends on the study only, so every executor computes the
+same units with the same function and the results are identical bit for bit:
+
+* ``serial``: in this process;
+* ``processes``: a :class:`concurrent.futures.ProcessPoolExecutor` (``workers``);
+* ``dask``: a ``distributed`` cluster (``scheduler`` address, or a LocalCluster).
+
+Finished units are checkpointed (one ``.npz`` per unit, each written atomically) in a
+sidecar folder ``<archive>.parts``; a re-run of the same study skips them.  The runner
+reports ``progress(done, total, message)`` (units of cases x analyses) and stops at the
+next unit boundary when ``cancel`` is set (or ``progress`` returns ``False``), raising
+:class:`Cancelled` with the finished units kept for resumption.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import logging
+import math
+import os
+import shutil
+import time
+import uuid
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..model.errors import MooredBodyError
+from ..version import __version__
+from .analyses import REGISTRY, Layout
+from .archive import Dataset, StudyResult, Variable, atomic_write, list_studies, write
+from .definition import Study, dumps
+
+log = logging.getLogger(__name__)
+
+Progress = Callable[[int, int, str], "bool | None"]
+
+
+
+class Cancelled(MooredBodyError):
+    """The study was cancelled; finished work units are kept for resumption."""
+
+
+@dataclass(frozen=True)
+class Unit:
+    kind: str
+    start: int
+    stop: int
+
+    @property
+    def key(self) -> str:
+        return f"{self.kind}-{self.start:09d}-{self.stop:09d}"
+
+    @property
+    def size(self) -> int:
+        return self.stop - self.start
+
+
+def units(study: Study) -> list[Unit]:
+    """The study's work units, in a fixed order."""
+    return [Unit(a.kind, s, e) for a in study.analyses for s, e in REGISTRY[a.kind].work_units(study, a)]
+
+
+# -- compute one unit (runs in workers: module-level, picklable arguments) ------------------
+def compute_unit(study: Study, kind: str, start: int, stop: int) -> dict[str, np.ndarray]:
+    """Arrays of one work unit, leading axis over cases ``start:stop`` (SI)."""
+    if kind not in REGISTRY:
+        raise MooredBodyError(f"analysis: allowed {', '.join(REGISTRY)}. Got: {kind!r}")
+    return REGISTRY[kind].compute(study, study.analysis(kind), start, stop)
+
+
+# -- executors ---------------------------------------------------------------------------------
+class _Serial:
+    def map_units(self, study: Study, todo: list[Unit]):
+        for u in todo:
+            yield u, compute_unit(study, u.kind, u.start, u.stop)
+
+    def close(self) -> None:
+        pass
+
+
+#: BLAS/OpenMP thread variables set to 1 for worker processes (the workers are the parallelism;
+#: threaded OpenBLAS on the time-domain model's small matrices was measured 4x slower, see bench_study.py)
+_THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+class _SingleThreadedChildren:
+    """Set the thread variables (unless the user did) while workers are started; restore after."""
+
+    def __enter__(self):
+        self.saved = {k: os.environ.get(k) for k in _THREAD_VARS}
+        for k in _THREAD_VARS:
+            os.environ.setdefault(k, "1")
+        return self
+
+    def __exit__(self, *exc) -> None:
+        for k, v in self.saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+
+
+class _Processes:
+    def __init__(self, workers: int) -> None:
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor
+
+        self.pool = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"))
+        with _SingleThreadedChildren():  # start every worker now, with single-threaded BLAS
+            list(self.pool.map(_noop, range(workers)))
+
+    def map_units(self, study: Study, todo: list[Unit]):
+        from concurrent.futures import as_completed
+
+        futs = {self.pool.submit(compute_unit, study, u.kind, u.start, u.stop): u for u in todo}
+        try:
+            for f in as_completed(futs):
+                yield futs[f], f.result()
+        finally:
+            for f in futs:
+                f.cancel()
+
+    def close(self) -> None:
+        self.pool.shutdown(wait=True, cancel_futures=True)
+
+
+class _Dask:
+    def __init__(self, scheduler: str | None, workers: int) -> None:
+        try:
+            from distributed import Client, LocalCluster
+        except ImportError:  # pragma: no cover - optional extra
+            raise MooredBodyError("--scheduler: allowed with the dask extra installed "
+                                  "(pip install 'moored-body[dask]'). Got: distributed not importable") from None
+        self.cluster = None
+        if scheduler in (None, "", "local"):
+            with _SingleThreadedChildren():
+                self.cluster = LocalCluster(n_workers=max(1, workers), threads_per_worker=1, processes=True,
+                                            host="127.0.0.1", dashboard_address=None)
+            self.client = Client(self.cluster)
+        else:
+            try:
+                self.client = Client(scheduler, timeout=10)
+            except OSError as exc:
+                raise MooredBodyError(f"--scheduler: allowed a reachable dask scheduler address. "
+                                      f"Got: {scheduler!r} ({exc})") from None
+
+    def map_units(self, study: Study, todo: list[Unit]):
+        from distributed import as_completed
+
+        s = self.client.scatter(study, broadcast=True)
+        tag = uuid.uuid4().hex
+        futs = [self.client.submit(compute_unit, s, u.kind, u.start, u.stop, pure=False, key=f"{u.key}-{tag}")
+                for u in todo]
+        by_key = dict(zip((f.key for f in futs), todo))
+        try:
+            for f in as_completed(futs):
+                yield by_key[f.key], f.result()
+        finally:
+            for f in futs:
+                f.cancel()
+
+    def close(self) -> None:
+        self.client.close()
+        if self.cluster is not None:
+            self.cluster.close()
+
+
+def _noop(i: int) -> int:
+    return i
+
+
+def make_executor(*, workers: int = 1, scheduler: str | None = None, kind: str | None = None):
+    """An executor: ``serial`` (workers 1), ``processes`` (workers > 1) or ``dask``."""
+    kind = kind or ("dask" if scheduler is not None else "processes" if workers > 1 else "serial")
+    if kind == "serial":
+        return _Serial()
+    if kind == "processes":
+        return _Processes(workers)
+    if kind == "dask":
+        return _Dask(scheduler, workers)
+    raise MooredBodyError(f"executor: allowed serial, processes or dask. Got: {kind!r}")
+
+
+# -- checkpoints -------------------------------------------------------------------------------
+class Checkpoint:
+    """Finished work units of one study in a sidecar folder (each file written atomically)."""
+
+    def __init__(self, folder: str, study: Study) -> None:
+        self.folder = folder
+        self.definition = dumps(study)
+        self.digest = hashlib.sha256(self.definition.encode()).hexdigest()[:16]
+        self.dir = os.path.join(folder, f"{study.name}-{self.digest}")
+
+    def open(self) -> None:
+        # parts of an earlier definition of the same study can never be resumed: drop them
+        if os.path.isdir(self.folder):
+            prefix = os.path.basename(self.dir).rsplit("-", 1)[0] + "-"
+            for n in os.listdir(self.folder):
+                p = os.path.join(self.folder, n)
+                if n.startswith(prefix) and p != self.dir and len(n) == len(prefix) + len(self.digest):
+                    log.info("removing checkpoints of an earlier definition: %s", p)
+                    shutil.rmtree(p, ignore_errors=True)
+        os.makedirs(self.dir, exist_ok=True)
+        for n in os.listdir(self.dir):
+            if n.endswith(".tmp"):
+                try:
+                    os.unlink(os.path.join(self.dir, n))
+                except OSError:
+                    pass
+
+    def done(self) -> set[str]:
+        if not os.path.isdir(self.dir):
+            return set()
+        return {n[:-4] for n in os.listdir(self.dir) if n.endswith(".npz")}
+
+    def save(self, unit: Unit, arrays: dict[str, np.ndarray]) -> None:
+        def write(tmp: str) -> None:
+            with open(tmp, "wb") as fh:  # a file object: np.savez would append ".npz" to a name
+                np.savez(fh, **arrays)
+
+        atomic_write(os.path.join(self.dir, unit.key + ".npz"), write)
+
+    def load(self, unit: Unit) -> dict[str, np.ndarray] | None:
+        p = os.path.join(self.dir, unit.key + ".npz")
+        try:
+            with np.load(p) as z:
+                return {k: z[k] for k in z.files}
+        except (OSError, ValueError, EOFError) as exc:  # a damaged part is recomputed
+            log.warning("checkpoint %s unreadable (%s): recomputing", p, exc)
+            return None
+
+    def remove(self) -> None:
+        shutil.rmtree(self.dir, ignore_errors=True)
+        try:
+            os.rmdir(self.folder)
+        except OSError:
+            pass
+
+
+def checkpoint_folder(archive_path) -> str:
+    """The sidecar folder of finished work units for an archive path."""
+    p = os.path.abspath(os.fspath(archive_path))
+    return os.path.join(os.path.dirname(p), f".{os.path.basename(p)}.parts")
+
+
+def estimate(study: Study, *, sample: int = 32) -> float:
+    """Estimated serial run time (s): one small unit of every analysis timed and scaled.
+
+    Frequency-domain units are timed on ``min(sample, batch_size)`` cases and scaled by
+    the case count; a time-domain run is timed over a tenth of its duration (at most 30 s
+    of simulated time) and scaled by duration and case count.
+    """
+    total = 0.0
+    for a in study.analyses:
+        n = study.n_cases
+        if a.kind == "time_domain":
+            import dataclasses as _dc
+
+            short = min(a.duration, max(a.dt * 20, min(30.0, a.duration / 10)))
+            sub = study.replace(analyses=(_dc.replace(a, duration=short),))
+            t0 = time.perf_counter()
+            compute_unit(sub, a.kind, 0, 1)
+            total += (time.perf_counter() - t0) * a.duration / short * n
+            continue
+        m = 1 if a.kind in ("spectrum", "current") else min(sample, study.batch_size, n)
+        n = 1 if a.kind == "spectrum" else n
+        t0 = time.perf_counter()
+        compute_unit(study, a.kind, 0, m)
+        total += (time.perf_counter() - t0) * n / m
+    return total
+
+
+# -- the runner --------------------------------------------------------------------------------
+def run(study: Study, *, workers: int = 1, scheduler: str | None = None, executor=None,
+        progress: Progress | None = None, cancel=None, checkpoint: str | None = None) -> StudyResult:
+    """Run every analysis of a study and return its :class:`~moored_body.studies.archive.StudyResult`.
+
+    Parameters
+    ----------
+    study : Study
+    workers : int
+        Local worker processes (1: in this process), or LocalCluster workers with ``scheduler="local"``.
+    scheduler : str or None
+        Dask scheduler address (``tcp://host:port``) or ``"local"`` for a LocalCluster.
+    executor : optional
+        A ready executor from :func:`make_executor` (not closed here).
+    progress : callable ``(done, total, message)``, optional
+        Called after every unit; ``done``/``total`` count cases x analyses.  Returning ``False`` cancels.
+    cancel : threading.Event or callable returning bool, optional
+        Checked between units; when set, :class:`Cancelled` is raised.
+    checkpoint : str or None
+        Folder for finished units (see :func:`checkpoint_folder`); a re-run skips them.
+
+    Run statistics are in ``result.attrs`` (``units``, ``computed``, ``resumed``, ``elapsed`` s).
+    """
+    t0 = time.perf_counter()
+    todo_all = units(study)
+    total = sum(u.size for u in todo_all)
+    ck = Checkpoint(checkpoint, study) if checkpoint else None
+    parts: dict[Unit, dict[str, np.ndarray]] = {}
+    if ck is not None:
+        ck.open()
+        have = ck.done()
+        for u in todo_all:
+            if u.key in have:
+                arr = ck.load(u)
+                if arr is not None:
+                    parts[u] = arr
+    resumed = len(parts)
+    done = sum(u.size for u in parts)
+    todo = [u for u in todo_all if u not in parts]
+    if resumed:
+        log.info("%s: resuming, %d of %d work units already done", study.name, resumed, len(todo_all))
+    if progress is not None:
+        progress(done, total, f"{study.name}: resumed {resumed} units" if resumed else f"{study.name}: start")
+
+    def cancelled() -> bool:
+        if cancel is None:
+            return False
+        return bool(cancel.is_set() if hasattr(cancel, "is_set") else cancel())
+
+    own = executor is None
+    ex = make_executor(workers=workers, scheduler=scheduler) if own and todo else executor
+    try:
+        if todo:
+            if cancelled():
+                raise Cancelled(f"{study.name}: cancelled before start")
+            for u, arrays in ex.map_units(study, todo):
+                parts[u] = arrays
+                if ck is not None:
+                    ck.save(u, arrays)
+                done += u.size
+                keep = progress(done, total, f"{study.name}: {u.kind} {u.start}-{u.stop}") if progress else None
+                if keep is False or cancelled():
+                    raise Cancelled(f"{study.name}: cancelled after {len(parts)} of {len(todo_all)} work units "
+                                    "(finished units kept; run again to resume)")
+    finally:
+        if own and ex is not None:
+            ex.close()
+    elapsed = time.perf_counter() - t0
+    result = assemble(study, parts, elapsed=elapsed)
+    result.attrs.update({"units": len(todo_all), "computed": len(todo_all) - resumed, "resumed": resumed})
+    return result
+
+
+def _concat(kind: str, parts: dict[Unit, dict[str, np.ndarray]]) -> dict[str, np.ndarray]:
+    mine = sorted((u for u in parts if u.kind == kind), key=lambda u: u.start)
+    if not mine:
+        return {}
+    return {k: np.concatenate([parts[u][k] for u in mine]) for k in parts[mine[0]]}
+
+
+def layout(study: Study) -> Layout:
+    """The study's case coordinates (grid: one per axis; zip: a case index with the axes as auxiliary variables)."""
+    if study.mode == "grid" and study.axes:
+        coords = {a.name: Variable(np.asarray(a.values), (a.name,), a.unit) for a in study.axes}
+        return Layout(coords, {}, (), study.shape, study.dims)
+    n = study.n_cases
+    coords = {"case": Variable(np.arange(n, dtype=np.int64), ("case",), "1", "case index")}
+    aux = {a.name: Variable(np.asarray(a.values), ("case",), a.unit) for a in study.axes}
+    return Layout(coords, aux, tuple(aux), study.shape, study.dims)
+
+
+def assemble(study: Study, parts: dict[Unit, dict[str, np.ndarray]], *, elapsed: float = math.nan) -> StudyResult:
+    """Turn the arrays of all work units into a :class:`StudyResult` (case dims reshaped)."""
+    lay = layout(study)
+    analyses: dict[str, Dataset] = {a.kind: REGISTRY[a.kind].dataset(a, _concat(a.kind, parts), lay)
+                                    for a in study.analyses}
+    attrs = {
+        "title": study.title, "n_cases": study.n_cases, "mode": study.mode,
+        "dims": np.array(study.dims, dtype=object), "shape": np.array(study.shape, dtype=np.int64),
+        "elapsed": float(elapsed), "software_version": __version__,
+        "created": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+        "case_parameters": " ".join(a.name for a in study.axes),
+        "base": " ".join(f"{k}={v!r}" for k, v in study.base.items()),
+    }
+    return StudyResult(name=study.name, definition=dumps(study), analyses=analyses, attrs=attrs)
+
+
+__all__ = ["estimate", "run", "assemble", "layout", "units", "compute_unit", "make_executor", "checkpoint_folder",
+           "Checkpoint", "Cancelled", "Unit", "run_to_archive"]
+
+
+def run_to_archive(studies, path, *, title: str = "", definition: str = "", workers: int = 1,
+                   scheduler: str | None = None, progress: Progress | None = None, cancel=None,
+                   resume: bool = True, compression: str = "auto") -> list[StudyResult]:
+    """Run studies and write them (with any other studies already there) to one archive, atomically.
+
+    Finished work units are checkpointed beside the archive (:func:`checkpoint_folder`)
+    and removed once the archive is written; a run that was killed or cancelled resumes
+    from them (``resume=False`` discards them).
+    """
+    studies = [studies] if isinstance(studies, Study) else list(studies)
+    if os.path.exists(path):
+        list_studies(path)  # an existing file must be a readable archive: fail before computing
+    folder = checkpoint_folder(path)
+    if not resume:
+        shutil.rmtree(folder, ignore_errors=True)
+    results = []
+    ex = make_executor(workers=workers, scheduler=scheduler) if (workers > 1 or scheduler) else None
+    try:
+        for st in studies:
+            results.append(run(st, executor=ex, progress=progress, cancel=cancel, checkpoint=folder))
+    finally:
+        if ex is not None:
+            ex.close()
+    names = ", ".join(s.name for s in studies)
+    write(path, results, title=title, definition=definition or dumps(studies), compression=compression,
+          history=f"ran {names}")
+    for st in studies:
+        Checkpoint(folder, st).remove()
+    return results

@@ -1,0 +1,44 @@
+"""What every study analysis shares: the study error and the checks of analysis settings (key, value, allowed
+range and unit in every message)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..model.errors import MooredBodyError, ParameterError, check_range
+
+
+class StudyError(MooredBodyError, ValueError):
+    """A study definition is invalid (message names the key, the value and what is allowed)."""
+
+
+def parameter_message(exc: ParameterError) -> str:
+    """``allowed ... Got: ...`` of a :class:`ParameterError`, for a message that names a study key."""
+    u = f" {exc.unit}" if exc.unit and exc.unit != "1" else ""
+    return f"allowed {exc.allowed}{u}. Got: {exc.value!r}{u}"
+
+
+def check_value(name, value, lo, hi, unit, **kw) -> float:
+    """:func:`~moored_body.model.errors.check_range` raising :class:`StudyError`."""
+    try:
+        return check_range(name, value, lo, hi, unit, **kw)
+    except ParameterError as exc:
+        raise StudyError(str(exc)) from None
+
+
+def positive_tuple(name: str, values, unit: str, *, zero: bool = False) -> tuple[float, ...]:
+    """A non-empty tuple of finite positive (``zero``: non-negative) floats, or :class:`StudyError`."""
+    try:
+        arr = np.atleast_1d(np.asarray(values, dtype=float))
+    except (TypeError, ValueError):
+        raise StudyError(f"{name}: allowed a list of numbers. Got: {values!r}") from None
+    if arr.ndim != 1 or arr.size == 0:
+        raise StudyError(f"{name}: allowed a non-empty list of numbers. Got: {values!r}")
+    bad = ~np.isfinite(arr) | ((arr < 0) if zero else (arr <= 0))
+    if bad.any():
+        lo = "[0" if zero else "(0"
+        raise StudyError(f"{name}: allowed {lo}, inf) {unit}. Got: {float(arr[bad][0])!r} {unit}")
+    return tuple(arr.tolist())
+
+
+__all__ = ["StudyError", "parameter_message", "check_value", "positive_tuple"]

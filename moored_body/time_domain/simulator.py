@@ -1,0 +1,641 @@
+"""Time-domain model of the moored body: a stepping simulator shared by the FMU, studies and TUI.
+
+Solves ``(M + A) q'' + B q' + C q = F_w(t) + F_nl(q, q', t)`` about O for surge, sway, heave, pitch
+and yaw: the rigid-body mass and the strip added inertia (B1, B2), the restoring of Eqs. (5)-(8),
+the wave excitation (A14) of every wave component, ramped in over ``ramp_time``, and the explicit
+forces ``F_nl`` (drag, cable nonlinearity, current, input).
+
+* cable ``taut`` (the report: heave restrained, tension from Eq. 10 generalised, slack flagged by
+  Eq. 9) or ``elastic`` (:mod:`moored_body.time_domain.cable`);
+* damping ``linear`` (the equivalent coefficients (B3) of the converged RAO, or of the stochastic
+  seaway linearisation) or ``quadratic`` (strip cross-flow drag, :mod:`moored_body.time_domain.loads`,
+  with the ``sin`` pitch restoring of Eq. 14a);
+* current: Table 4 static loads and Table 5 velocity derivatives; a current-only run settles at the
+  equilibria of Eqs. (15a)-(15b), off (15a) by the keel moment of the horizontal cable force;
+* stepping: :mod:`moored_body.time_domain.integrator`, a step ``dt`` split into
+  ``ceil(dt / max_step)`` equal sub-steps.
+
+Equations, accuracy and errata: docs/theory.md#time-domain.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..frequency.rao import ANGLE_LIMIT, CDA_A, tension_margin
+from ..model.body import Case
+from ..model.errors import MooredBodyError, ParameterError, check_range
+from ..model.hydrodynamics import coefficients, excitation
+from ..model.units import G
+from ..model.waves import depth_factors, wavenumber
+from .cable import ElasticCable
+from .damping import linear_damping, stochastic_damping
+from .integrator import ExponentialIntegrator
+from .loads import CurrentLoads, StripDrag
+from .wave_field import WaveField
+
+log = logging.getLogger(__name__)
+
+#: Default axial stiffness EA of the elastic cable (N): a 1/4 in steel wire rope,
+#: E ~ 100 GPa on a metallic area ~ 3e-5 m^2 (order of magnitude; a user parameter).
+EA_DEFAULT = 3.0e6
+#: Default smooth start of the wave excitation (s), about 1.5 pitch resonance periods.
+RAMP_DEFAULT = 30.0
+#: Default largest internal sub-step (s).
+MAX_STEP_DEFAULT = 0.05
+
+DAMPINGS = ("linear", "quadratic")
+CABLES = ("taut", "elastic")
+STATE_VERSION = 1.0
+#: Elastic cable: largest sub-step times the heave frequency on the cable (explicit
+#: geometric coupling stays stable and accurate; measured in bench_time_domain.py).
+CABLE_STEP_FACTOR = 0.25
+#: Chebyshev points for the orbital velocity along the hull.
+ORBITAL_POINTS = 9
+
+OUTPUT_KEYS = ("surge", "sway", "heave", "pitch", "yaw", "surge_velocity", "sway_velocity",
+               "heave_velocity", "pitch_rate", "yaw_rate", "tension", "tension_oscillatory",
+               "cable_angle", "slack", "slack_count", "snap_count", "overload_count",
+               "wave_elevation", "tension_limit", "angle_limit")
+
+
+class SimulationError(MooredBodyError, RuntimeError):
+    """A time step failed (non-finite state, impossible input)."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class TimeDomainSettings:
+    """Model choices of the time-domain simulation.
+
+    Parameters
+    ----------
+    damping : "linear" | "quadratic"
+    cda : float, m
+        Damping factor ``C_D A`` for ``damping="linear"`` in regular waves (as in
+        ``frequency_domain.rao``); an irregular sea uses the stochastic linearisation instead.
+    cable : "taut" | "elastic"
+    axial_stiffness : float, N
+        ``EA`` of the elastic cable.
+    orbital_velocity : bool
+        Include the wave orbital velocity in the quadratic drag (the report neglects it).
+    ramp_time : float, s
+        Length of the smooth ``(1 - cos)/2`` start of the wave excitation (0: none).
+    max_step : float, s
+        Largest internal sub-step.
+    """
+
+    damping: str = "quadratic"
+    cda: float = CDA_A
+    cable: str = "taut"
+    axial_stiffness: float = EA_DEFAULT
+    orbital_velocity: bool = False
+    ramp_time: float = RAMP_DEFAULT
+    max_step: float = MAX_STEP_DEFAULT
+
+    def __post_init__(self) -> None:
+        if self.damping not in DAMPINGS:
+            raise ParameterError("damping", self.damping, "one of " + ", ".join(DAMPINGS))
+        if self.cable not in CABLES:
+            raise ParameterError("cable", self.cable, "one of " + ", ".join(CABLES))
+        check_range("cda", self.cda, 0.0, 100.0, "m")
+        check_range("axial_stiffness", self.axial_stiffness, 0.0, None, "N", lo_open=True)
+        check_range("ramp_time", self.ramp_time, 0.0, None, "s")
+        check_range("max_step", self.max_step, 0.0, 10.0, "s", lo_open=True)
+
+
+def ramp(t: float, tr: float) -> float:
+    """Smooth start ``(1 - cos(pi t / T_r)) / 2`` of the excitation, 1 after ``T_r``."""
+    if t >= tr:
+        return 1.0
+    if t <= 0.0:
+        return 0.0
+    return 0.5 * (1.0 - math.cos(math.pi * t / tr))
+
+
+#: The default wave field (frozen): the report's moderate regular head sea, 1 ft at 0.40 rad/s.
+DEFAULT_WAVES = WaveField()
+_NO_FORCE = (0.0,) * 5
+_ZERO5 = np.zeros(5)
+
+
+class Simulator:
+    """Stepping time-domain simulator of one case (the shared contract of FMU, studies, TUI).
+
+    Parameters
+    ----------
+    case : Case
+    waves : WaveField
+    settings : TimeDomainSettings
+
+    The body starts at rest at its static equilibrium (the excitation is ramped in over
+    ``settings.ramp_time``).  ``step`` advances by any ``dt > 0`` with inputs held over
+    the step; ``get_state``/``set_state`` save and restore everything exactly.
+    """
+
+    #: State length without the 2 K wave phasors.
+    STATE_SIZE = 2 + 10 + 6 + 7 + 5 + 1
+
+    def __init__(self, case: Case, waves: WaveField = DEFAULT_WAVES,
+                 settings: TimeDomainSettings = TimeDomainSettings()) -> None:
+        if not isinstance(case, Case):
+            raise ParameterError("case", type(case).__name__, "a moored_body.Case")
+        if not isinstance(waves, WaveField):
+            raise ParameterError("waves", type(waves).__name__, "a WaveField")
+        if not isinstance(settings, TimeDomainSettings):
+            raise ParameterError("settings", type(settings).__name__, "a TimeDomainSettings")
+        self.case, self.waves, self.settings = case, waves, settings
+        coef = coefficients(case)
+        self._mass = coef.mass_matrix()[0] + coef.added_mass_matrix()[0]  # (B1), about O
+        self._elastic = settings.cable == "elastic"
+        self._ts = case.body.static_tension
+        self._snap = case.mooring.snap_tension
+        self._margin = tension_margin(case)  # Eq. (11): min(T_s, T_snap - T_s)
+        self._r0 = case.body.hull.radius
+        self._hb_inv = float(coef.inv_hb[0])
+        k_taut = coef.restoring_matrix()[0]  # Eqs. (5)-(8)
+        if self._elastic:
+            self._cable = ElasticCable(self._r0, case.mooring.cable_length, settings.axial_stiffness, self._ts)
+            # Eqs. (5)-(8) are the cable's linearisation at rest plus the pitch term -m g z_G of
+            # Eq. (6); the elastic cable adds its axial stiffness EA/l0 in heave
+            self._k_grav = np.zeros((5, 5))
+            self._k_grav[3, 3] = -case.body.mass * G * case.body.zg
+            self._kc = k_taut - self._k_grav
+            self._kc[2, 2] = self._cable.k_axial
+            self._active = np.arange(5)
+        else:
+            self._cable = None
+            self._kc = np.zeros((5, 5))
+            self._k_grav = k_taut
+            self._active = np.array([0, 1, 3, 4])  # heave restrained by the taut cable
+        self._c55_sin = self._k_grav[3, 3]  # taut: Eq. (6) c55; elastic: -m g z_G (cable exact)
+        ia = self._active
+        self._minv = np.linalg.inv(self._mass[np.ix_(ia, ia)])
+        self._max_step = settings.max_step
+        if self._elastic:
+            # the cable's geometric coupling (axial stiffness times the cable slope) is explicit:
+            # keep omega_c h <= CABLE_STEP_FACTOR, omega_c the heave frequency on the cable
+            omega_c = math.sqrt(self._cable.k_axial / self._mass[2, 2])
+            self._max_step = min(self._max_step, CABLE_STEP_FACTOR / omega_c)
+        # waves: c_k = A_k e^{i phi_k}; excitation per unit amplitude, Eq. (A14)
+        self._omega_k, amp, phase = waves.components()
+        self._c = amp * np.exp(1j * phase)
+        self._fk = (excitation(case, self._omega_k)[0].T.copy() if self._omega_k.size
+                    else np.zeros((5, 0), complex))
+        self._ramp_t = settings.ramp_time
+        if settings.damping == "linear" and waves.kind == "regular" and settings.cda > 0:
+            self._b = linear_damping(case, waves.omega, settings.cda)
+        elif settings.damping == "linear" and waves.kind == "irregular":
+            self._b = stochastic_damping(case, waves, self._fk)
+        else:
+            self._b = np.zeros((5, 5))
+        self._quadratic = settings.damping == "quadratic"
+        self._drag = StripDrag(case)
+        self._lift = CurrentLoads(case)
+        self._orbital = settings.orbital_velocity and self._quadratic and self._omega_k.size > 0
+        if self._orbital:
+            self._setup_orbital(case)
+        self._setup_tension()
+        self._integrators: dict = {}
+        self._mcache: dict = {}
+        # state
+        self._y = np.zeros(10)  # q (5), q' (5)
+        self.t = 0.0
+        self._slack = 0.0
+        self._counts = np.zeros(3)  # slack, snap (re-tautening), overload (T >= T_snap)
+        self._over = 0.0
+        self._tension = self._ts
+        self._inputs = np.zeros(7)  # current speed, direction, external force (5)
+        self._in = (0.0,) * 7
+        self._f_end = np.zeros(5)
+        self._f_valid = 0.0
+        self._z = self._c.copy()  # wave phasors c_k exp(-i omega_k t), m
+
+    # -- set-up ---------------------------------------------------------------------
+    def _setup_orbital(self, case: Case) -> None:
+        """Orbital velocity per unit complex amplitude at the strip nodes (linear wave theory).
+
+        ``u = g K / omega gamma A`` horizontally and ``w = -i g K / omega delta A`` vertically at
+        the axis (the potential of App. A, with gamma, delta of Eq. A6), phase ``K x cos beta``.
+        """
+        w = self._omega_k
+        depth = case.mooring.depth
+        k = wavenumber(w, depth)
+        gam, dlt = depth_factors(k, depth, case.h_c, case.axis_depth)  # (A6)
+        cb, sb = math.cos(case.heading), math.sin(case.heading)
+        # the orbital velocity varies slowly along the hull (K L < 2 for omega < 1.8 rad/s at
+        # 6 m): evaluated at 9 Chebyshev points and interpolated (error < 1e-6 relative)
+        x = self._drag.x
+        lo, hi = float(x.min()), float(x.max())
+        m = ORBITAL_POINTS
+        xc = 0.5 * (lo + hi) + 0.5 * (hi - lo) * np.cos(np.pi * (np.arange(m) + 0.5) / m)
+        lag = np.ones((x.size, m))
+        for j in range(m):
+            for i in range(m):
+                if i != j:
+                    lag[:, j] *= (x - xc[i]) / (xc[j] - xc[i])
+        ph = np.exp(1j * np.outer(xc, k * cb))  # (m, K)
+        amp = G * k / w
+        self._orb_u = amp * gam * cb
+        self._orb_c = np.vstack([ph * (amp * gam * sb), ph * (-1j * amp * dlt)])  # (2m, K)
+        self._orb_lag = np.zeros((2 * x.size, 2 * m))
+        self._orb_lag[:x.size, :m] = lag
+        self._orb_lag[x.size:, m:] = lag
+
+    def _setup_tension(self) -> None:
+        """Taut cable: ``T = T_s + alpha . F + beta . y`` (Eq. 10 generalised), precomputed rows."""
+        ia = self._active
+        row = self._mass[2, ia] @ self._minv
+        alpha = np.zeros(5)
+        alpha[ia] = -row
+        alpha[2] += 1.0
+        beta = np.zeros(10)
+        beta[ia] = row @ self._k_grav[np.ix_(ia, ia)]
+        beta[5 + ia] = row @ self._b[np.ix_(ia, ia)] - self._b[2, ia]
+        self._t_alpha, self._t_beta = alpha, beta
+        self._t_alpha_k = alpha @ self._fk  # (K,) complex
+
+    def _integrator(self, regime: int) -> ExponentialIntegrator:
+        it = self._integrators.get(regime)
+        if it is None:
+            ia = self._active
+            n = ia.size
+            k = self._k_grav + (self._kc if regime == 1 else 0.0)
+            lin = np.zeros((2 * n, 2 * n))
+            lin[:n, n:] = np.eye(n)
+            lin[n:, :n] = -self._minv @ k[np.ix_(ia, ia)]
+            lin[n:, n:] = -self._minv @ self._b[np.ix_(ia, ia)]
+            b = np.zeros((2 * n, self._omega_k.size), complex)
+            b[n:] = self._minv @ self._fk[ia]
+            it = ExponentialIntegrator(lin, b, self._omega_k)
+            self._integrators[regime] = it
+        return it
+
+    def _embed(self, e, p1, p2h, w):
+        """Step matrices on the full 10-state (inactive heave rows zero) with ``M^-1`` folded in."""
+        ia = self._active
+        n = ia.size
+        idx = np.concatenate([ia, 5 + ia])
+        ef = np.zeros((10, 10))
+        ef[np.ix_(idx, idx)] = e
+        p1f = np.zeros((10, 5))
+        p1f[np.ix_(idx, ia)] = p1[:, n:] @ self._minv
+        p2f = np.zeros((10, 5))
+        p2f[np.ix_(idx, ia)] = p2h[:, n:] @ self._minv
+        wf = None
+        if w is not None:
+            wf = np.zeros((10, w.shape[1]), complex)
+            wf[idx] = w
+        return ef, p1f, p2f, wf
+
+    def _mats(self, regime: int, h: float):
+        """Cached ``E, P1 M^-1, (P2/h) M^-1, W``, the phasor rotation and ``[E, P1 M^-1, Re W, -Im W]``
+        for a sub-step ``h`` (s)."""
+        key = (regime, h)
+        m = self._mcache.get(key)
+        if m is None:
+            it = self._integrator(regime)
+            e0, p1, p2h = it.phi(h)
+            e, p1, p2, w = self._embed(e0, p1, p2h, it.harmonic(h, e0))
+            m = (e, p1, p2, w, np.exp(-1j * self._omega_k * h), np.hstack([e, p1, w.real, -w.imag]))
+            if len(self._mcache) > 16:
+                self._mcache.clear()
+            self._mcache[key] = m
+        return m
+
+    # -- forces ---------------------------------------------------------------------
+    def _wave_z(self, t: float) -> np.ndarray:
+        """``c_k exp(-i omega_k t)`` (m), evaluated directly."""
+        return self._c * np.exp(-1j * self._omega_k * t)
+
+    def _force(self, y: np.ndarray, zt: np.ndarray, rr: float, regime: int) -> tuple[np.ndarray, float]:
+        """Explicit generalised force (N, N m) at O and the elastic cable tension (N).
+
+        External input, current loads (:class:`~moored_body.time_domain.loads.CurrentLoads`), quadratic
+        strip drag on the velocity relative to the water (current and, optionally, orbital
+        velocity), and the elastic cable's force beyond its linearisation.
+        """
+        q, v = y[:5], y[5:]
+        f = self._inputs[2:].copy()
+        sp = self._inputs[0]
+        water = None
+        u_w = 0.0
+        if sp:
+            cur = self._current_xy()
+            f += self._lift.static(q, cur)
+            f += self._lift.dynamic(q, v, cur)
+            water, u_w = self._lift.water_crossflow(q, cur, self._drag.n)
+            if self._quadratic:
+                f -= self._drag.force(_ZERO5, water, u_w)  # Table 4 holds the static drag
+        if self._quadratic:
+            if self._orbital:
+                orb = self._orb_lag @ (self._orb_c @ zt).real * rr
+                water = orb if water is None else water + orb
+                u_w += float((self._orb_u @ zt).real) * rr
+            f += self._drag.force(v, water, u_w)
+            # pitch restoring of the cable (taut) and of the CG goes as sin(xi5), Eq. (14a); the
+            # linear part holds c55 xi5 (Eq. 6); "linear" keeps the report's linear model exactly
+            f[3] -= self._c55_sin * (math.sin(q[3]) - q[3])
+        tension = self._ts
+        if self._elastic:
+            fc, tension, _ = self._cable.force(q)
+            f += fc
+            f[2] += self._ts  # net buoyancy B - W, Eq. (1)
+            if regime == 1:  # the linear part already holds the linearised cable
+                f += self._kc @ q
+        return f, tension
+
+    def _current_xy(self) -> tuple[float, float]:
+        """Current velocity (m/s) in the axes at rest; components below 1e-14 U are zeroed so that
+        a current along an axis (direction pi: head current) does not seed the unstable yaw with
+        rounding noise of ``sin(pi)``."""
+        sp, dr = self._inputs[0], self._inputs[1]
+        cx, cy = sp * math.cos(dr), sp * math.sin(dr)
+        if abs(cx) < 1e-14 * sp:
+            cx = 0.0
+        if abs(cy) < 1e-14 * sp:
+            cy = 0.0
+        return cx, cy
+
+    # -- stepping -------------------------------------------------------------------
+    def step(self, dt: float, *, current_speed: float = 0.0, current_direction: float = 0.0,
+             external_force: Sequence[float] = _NO_FORCE) -> None:
+        """Advance by ``dt`` (s) with the inputs held over the step.
+
+        Parameters
+        ----------
+        dt : float, s
+            Any positive step; it is split into ``ceil(dt / max_step)`` equal sub-steps.
+        current_speed : float, m/s
+        current_direction : float, rad
+            Direction the current flows toward, from the body x axis at rest.
+        external_force : 5 floats, N and N m
+            Surge, sway, heave force and pitch, yaw moment at O.
+        """
+        try:
+            dt, sp, dr = float(dt), float(current_speed), float(current_direction)
+        except (TypeError, ValueError):
+            raise ParameterError("dt/current_speed/current_direction", (dt, current_speed, current_direction),
+                                 "real numbers", "s, m/s, rad") from None
+        if not (0.0 < dt < 1.0e6):
+            raise ParameterError("dt", dt, "(0, 1e+06)", "s")
+        if not (0.0 <= sp <= 20.0):
+            raise ParameterError("current_speed", sp, "[0, 20]", "m/s")
+        if not (-1.0e3 <= dr <= 1.0e3):
+            raise ParameterError("current_direction", dr, "[-1000, 1000]", "rad")
+        if external_force is _NO_FORCE:
+            new = (sp, dr, 0.0, 0.0, 0.0, 0.0, 0.0)
+        else:
+            try:
+                e0, e1, e2, e3, e4 = (float(x) for x in external_force)
+            except (TypeError, ValueError):
+                e0 = math.nan
+            if e0 != e0 or not all(map(math.isfinite, (e0, e1, e2, e3, e4))):
+                raise ParameterError("external_force", repr(external_force),
+                                     "5 finite values (surge, sway, heave force; pitch, yaw moment)", "N, N m")
+            new = (sp, dr, e0, e1, e2, e3, e4)
+        if new != self._in:
+            self._in = new
+            self._inputs = np.array(new)
+            self._f_valid = 0.0
+        n_sub = max(1, math.ceil(dt / self._max_step - 1e-9))
+        h = dt / n_sub
+        t0 = self.t
+        with np.errstate(all="ignore"):  # a diverging run is reported below, not as numpy warnings
+            for i in range(1, n_sub + 1):
+                self._substep(h, t0 + i * h if i < n_sub else t0 + dt)
+        if not math.isfinite(self._tension + float(self._y.sum())):
+            raise SimulationError(f"the state became non-finite at t={self.t:g} s (step dt={dt:g} s): "
+                                  "the motion diverged (an input or parameter outside the model's range)")
+
+    def _substep(self, h: float, t1: float) -> None:
+        if self._elastic:
+            self._substep_elastic(h, t1)
+            return
+        t = self.t
+        y = self._y
+        e, p1, p2, w, rot, big = self._mats(1, h)
+        z0 = self._z
+        tr = self._ramp_t
+        f0 = self._f_end if self._f_valid else self._force(y, z0, ramp(t, tr), 1)[0]
+        rm = ramp(t + 0.5 * h, tr)
+        if rm == 1.0:  # E y + P1 M^-1 f0 + Re(W z0) as one product
+            a = big @ np.concatenate((y, f0, z0.real, z0.imag))
+        else:
+            a = e @ y + p1 @ f0 + (w @ z0).real * rm
+        z1 = z0 * rot  # exp(-i omega_k t1) by rotation, kept in the state
+        r1 = ramp(t1, tr)
+        if self._quadratic or self._inputs[0] != 0.0:
+            f1 = self._force(a, z1, r1, 1)[0]
+            a += p2 @ (f1 - f0)
+            # the next step starts from the force at the predictor a: it differs from the force
+            # at the corrected state by O(h^2), so the scheme stays second order (measured in
+            # bench_time_domain.py) for one force evaluation per sub-step instead of two
+            f_end = f1
+        else:
+            f_end = f0
+        tension = (self._ts + self._t_alpha @ f_end + self._t_beta @ a
+                   + (self._t_alpha_k @ z1).real * r1)  # Eq. (10) generalised
+        self._y, self.t, self._z = a, t1, z1
+        self._f_end, self._f_valid = f_end, 1.0
+        self._events(float(tension))
+
+    def _substep_elastic(self, h: float, t1: float) -> None:
+        t = self.t
+        y = self._y
+        regime = 1 if self._cable.stretch(y) > 0.0 else 0
+        e, p1, p2, w, rot, _ = self._mats(regime, h)
+        z0 = self._z
+        tr = self._ramp_t
+        f0 = self._f_end if self._f_valid else self._force(y, z0, ramp(t, tr), regime)[0]
+        a = e @ y + p1 @ f0
+        if w.shape[1]:
+            rm = ramp(t + 0.5 * h, tr)
+            a += (w @ z0).real * rm if rm != 1.0 else (w @ z0).real
+        z1 = z0 * rot
+        r1 = ramp(t1, tr)
+        a += p2 @ (self._force(a, z1, r1, regime)[0] - f0)
+        s1 = self._cable.stretch(a)
+        if (s1 > 0.0) != (regime == 1):
+            a = self._cross(y, t, h, regime, s1)
+        f_end, tension = self._force(a, z1, r1, 1 if self._cable.stretch(a) > 0.0 else 0)
+        self._y, self.t, self._z = a, t1, z1
+        self._f_end, self._f_valid = f_end, 1.0
+        self._events(float(tension))
+
+    def _cross(self, y: np.ndarray, t: float, h: float, regime: int, s1: float) -> np.ndarray:
+        """Elastic cable: step to the slack/taut switch inside a sub-step, then on in the new regime.
+
+        The switching time is located by linear interpolation of the stretch; both parts are
+        ETD2RK steps with the wave force treated explicitly (uncached matrices; rare).
+        """
+        s0 = self._cable.stretch(y)
+        theta = min(max(s0 / (s0 - s1), 0.0), 1.0) if s0 != s1 else 0.5
+        ym = self._frac(y, t, theta * h, regime)
+        return self._frac(ym, t + theta * h, (1.0 - theta) * h, 1 - regime)
+
+    def _frac(self, y: np.ndarray, t: float, h: float, regime: int) -> np.ndarray:
+        if h <= 1e-12:
+            return y
+        e, p1, p2, _ = self._embed(*self._integrator(regime).phi(h), None)
+        tr = self._ramp_t
+        zt0 = self._wave_z(t)
+        r0 = ramp(t, tr)
+        f0 = self._force(y, zt0, r0, regime)[0] + (self._fk @ zt0).real * r0
+        a = e @ y + p1 @ f0
+        t1 = t + h
+        zt1 = self._wave_z(t1)
+        r1 = ramp(t1, tr)
+        f1 = self._force(a, zt1, r1, regime)[0] + (self._fk @ zt1).real * r1
+        return a + p2 @ (f1 - f0)
+
+    def _events(self, tension: float) -> None:
+        self._tension = tension
+        slack = 1.0 if tension <= 0.0 else 0.0
+        if slack != self._slack:
+            self._counts[0 if slack else 1] += 1  # slack; snap = the cable goes taut again (after Eq. 9)
+            self._slack = slack
+        over = 1.0 if tension >= self._snap else 0.0
+        if over != self._over:
+            if over:
+                self._counts[2] += 1
+            self._over = over
+
+    # -- outputs and state ----------------------------------------------------------
+    def outputs(self) -> dict[str, float]:
+        """Motions (m, rad), velocities (m/s, rad/s), tension (N), angles (rad), flags, SI.
+
+        ``slack`` is 1 while the tension is <= 0 (taut model: Eq. 9 violated; elastic: the
+        cable is slack), ``slack_count`` counts its onsets, ``snap_count`` the re-tautenings
+        that end them (the snatch load of the report's "Cable tension"), ``overload_count``
+        the times the tension reached ``Mooring.snap_tension``; ``tension_limit`` is Eq. (11),
+        ``|T - T_s| >= min(T_s, T_snap - T_s)``, ``angle_limit`` pitch, yaw or cable angle
+        above 30 deg; all counted at every internal sub-step.
+        """
+        q = self._y.tolist()
+        v = q[5:]
+        eta = float(self._z.sum().real) * ramp(self.t, self._ramp_t)
+        if self._elastic:
+            angle = self._cable.angle(self._cable.vector(self._y[:5]))
+        else:
+            angle = math.atan(math.hypot(q[0] - self._r0 * math.sin(q[3]), q[1]) * self._hb_inv)
+        tension = float(self._tension)
+        c = self._counts
+        return {
+            "surge": q[0], "sway": q[1], "heave": q[2], "pitch": q[3], "yaw": q[4],
+            "surge_velocity": v[0], "sway_velocity": v[1], "heave_velocity": v[2],
+            "pitch_rate": v[3], "yaw_rate": v[4],
+            "tension": tension, "tension_oscillatory": tension - self._ts, "cable_angle": float(angle),
+            "slack": float(self._slack), "slack_count": float(c[0]), "snap_count": float(c[1]),
+            "overload_count": float(c[2]), "wave_elevation": eta,
+            "tension_limit": float(abs(tension - self._ts) >= self._margin),
+            "angle_limit": float(max(abs(q[3]), abs(q[4]), angle) > ANGLE_LIMIT),
+        }
+
+    def get_state(self) -> np.ndarray:
+        """A 1-D float64 copy of all internal state (restorable with :meth:`set_state`).
+
+        Layout: version, t, q (5), q' (5), slack, slack/snap/overload counts, overload flag,
+        tension, inputs (current speed, direction, external force 5), the explicit force at
+        the end of the last sub-step (5) and its validity flag, and the wave phasors
+        ``c_k exp(-i omega_k t)`` (real parts, imaginary parts).
+        """
+        return np.concatenate([[STATE_VERSION, self.t], self._y,
+                               [self._slack, *self._counts, self._over, self._tension],
+                               self._inputs, self._f_end, [self._f_valid], self._z.real, self._z.imag]
+                              ).astype(np.float64)
+
+    def set_state(self, state: np.ndarray) -> None:
+        """Restore a state from :meth:`get_state` (of a simulator of the same case and settings)."""
+        s = np.array(state, dtype=np.float64).reshape(-1)
+        size = self.STATE_SIZE + 2 * self._c.size
+        if s.shape != (size,) or s[0] != STATE_VERSION:
+            raise ParameterError("state", f"array of shape {s.shape}",
+                                 f"a get_state() array of length {size}, version {STATE_VERSION:g}")
+        if not np.all(np.isfinite(s)):
+            raise ParameterError("state", "non-finite values", "finite state values")
+        self.t = float(s[1])
+        self._y = s[2:12].copy()
+        self._slack = float(s[12])
+        self._counts = s[13:16].copy()
+        self._over, self._tension = float(s[16]), float(s[17])
+        self._inputs = s[18:25].copy()
+        self._in = tuple(float(x) for x in self._inputs)
+        self._f_end, self._f_valid = s[25:30].copy(), float(s[30])
+        k = self._c.size
+        self._z = s[31:31 + k] + 1j * s[31 + k:]
+
+
+@dataclass(frozen=True)
+class TimeSeries:
+    """Recorded outputs: ``t`` (s) and one array per output key (SI), e.g. ``ts["pitch"]``."""
+
+    t: np.ndarray
+    data: dict = field(default_factory=dict)
+
+    def __getitem__(self, key: str) -> np.ndarray:
+        return self.data[key]
+
+    def __getattr__(self, key: str) -> np.ndarray:
+        data = self.__dict__.get("data", {})
+        if key in data:
+            return data[key]
+        raise AttributeError(key)
+
+    def keys(self):
+        return self.data.keys()
+
+
+def simulate(case: Case, waves: WaveField = DEFAULT_WAVES, settings: TimeDomainSettings = TimeDomainSettings(),
+             *, duration: float, dt: float, record_every: int = 1,
+             progress: Callable[[float], object] | None = None,
+             current_speed: float = 0.0, current_direction: float = 0.0) -> TimeSeries:
+    """Run a simulation from rest and record the outputs.
+
+    Parameters
+    ----------
+    duration : float, s
+    dt : float, s
+        Communication step.
+    record_every : int
+        Record every n-th step (the initial state is recorded too).
+    progress : callable, optional
+        Called with the fraction done (0..1) about a hundred times.
+    current_speed : float, m/s
+    current_direction : float, rad
+
+    Returns
+    -------
+    TimeSeries
+    """
+    duration = check_range("duration", duration, 0.0, 1.0e7, "s", lo_open=True)
+    dt = check_range("dt", dt, 0.0, duration, "s", lo_open=True)
+    if not isinstance(record_every, (int, np.integer)) or record_every < 1:
+        raise ParameterError("record_every", record_every, "an integer >= 1")
+    sim = Simulator(case, waves, settings)
+    n = int(math.ceil(duration / dt - 1e-9))
+    n_rec = n // record_every + 1
+    rec = np.empty((n_rec, len(OUTPUT_KEYS)))
+    ts = np.empty(n_rec)
+    rec[0] = [sim.outputs()[k] for k in OUTPUT_KEYS]
+    ts[0] = 0.0
+    j = 1
+    every = max(1, n // 100)
+    for i in range(1, n + 1):
+        sim.step(dt, current_speed=current_speed, current_direction=current_direction)
+        if i % record_every == 0:
+            o = sim.outputs()
+            rec[j] = [o[k] for k in OUTPUT_KEYS]
+            ts[j] = sim.t
+            j += 1
+        if progress is not None and i % every == 0:
+            progress(i / n)
+    return TimeSeries(t=ts[:j], data={k: rec[:j, c].copy() for c, k in enumerate(OUTPUT_KEYS)})
+
+
+__all__ = ["WaveField", "DEFAULT_WAVES", "TimeDomainSettings", "Simulator", "TimeSeries", "simulate",
+           "SimulationError", "linear_damping", "stochastic_damping", "OUTPUT_KEYS", "EA_DEFAULT"]
