@@ -3,6 +3,23 @@
 A wave field is a set of components ``(omega_k, A_k, phi_k)``; the elevation at O is
 ``Re sum_k A_k exp(-i omega_k t + i phi_k)`` (time factor of Eq. 4) and each component excites
 the body with the frequency-domain force of (A14).  The heading is the case's.
+
+Random numbers (issue 9, part 6): the irregular sea draws from a small portable generator
+written out here and in the native model (``fmu/native/mb_rng.c``), so that the same seed gives
+the same components in Python and in C, value for value, on every platform.  It is SplitMix64
+(Steele, Lea & Flood, OOPSLA 2014; the finaliser of Java's ``SplittableRandom``), used as a
+counter-based stream: draw ``i = 1, 2, ...`` of seed ``s`` is
+
+    z = s + i * 0x9E3779B97F4A7C15            (mod 2^64)
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9  (mod 2^64)
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EB  (mod 2^64)
+    x = z ^ (z >> 31)
+
+and its double is ``(x >> 11) * 2^-53`` in [0, 1) (the top 53 bits).  Being a function of
+``(s, i)`` only, a whole stream is one vectorised numpy expression in uint64 arithmetic.  The
+draw order is fixed: the ``n`` frequency jitters (draws 1..n), then the ``n`` phases (draws
+n+1..2n).  :data:`WAVE_GENERATOR` names this algorithm and its version; the simulator records
+it in its state (and archives/the FMU state with it); any change of the stream must change it.
 """
 
 from __future__ import annotations
@@ -16,6 +33,36 @@ from .units import FT
 from .waves import pm_spectrum
 
 KINDS = ("none", "regular", "irregular")
+#: The portable generator of the irregular sea's components (name and version of the stream).
+WAVE_GENERATOR = "splitmix64 v1"
+#: Its version number, as recorded in ``Simulator.get_state()`` and the native model's state.
+WAVE_GENERATOR_VERSION = 1
+#: Largest seed (seeds are integers in [0, 2^63 - 1], the range of the FMU's int64 parameter).
+SEED_MAX = 2**63 - 1
+_GAMMA = np.uint64(0x9E3779B97F4A7C15)
+_MIX1 = np.uint64(0xBF58476D1CE4E5B9)
+_MIX2 = np.uint64(0x94D049BB133111EB)
+
+
+def uniform_stream(seed: int, first: int, count: int) -> np.ndarray:
+    """Doubles in [0, 1) of draws ``first .. first + count - 1`` (1-based) of the SplitMix64 stream.
+
+    Parameters
+    ----------
+    seed : int
+        In ``[0, SEED_MAX]``.
+    first : int
+        Index of the first draw (>= 1).
+    count : int
+
+    See the module docstring for the algorithm (identical to ``mb_rng.c``).
+    """
+    i = np.arange(first, first + count, dtype=np.uint64)
+    z = np.uint64(seed) + i * _GAMMA  # uint64 array arithmetic wraps modulo 2^64
+    z = (z ^ (z >> np.uint64(30))) * _MIX1
+    z = (z ^ (z >> np.uint64(27))) * _MIX2
+    z = z ^ (z >> np.uint64(31))
+    return (z >> np.uint64(11)).astype(np.float64) * (1.0 / 9007199254740992.0)  # top 53 bits, 2^-53
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -34,7 +81,8 @@ class WaveField:
     n_components : int
         Number of components of the irregular sea.
     seed : int
-        Seed of the random phases (and of the frequency jitter).
+        Seed of the random phases (and of the frequency jitter), in ``[0, 2^63 - 1]``; the
+        stream is :data:`WAVE_GENERATOR` (module docstring).
     omega_min, omega_max : float, rad/s
         Band of the irregular sea.
 
@@ -62,6 +110,9 @@ class WaveField:
         check_range("hs", self.hs, 0.0, None, "m", lo_open=True)
         if not isinstance(self.n_components, (int, np.integer)) or not 1 <= self.n_components <= 5000:
             raise ParameterError("n_components", self.n_components, "an integer in [1, 5000]")
+        if (isinstance(self.seed, bool) or not isinstance(self.seed, (int, np.integer))
+                or not 0 <= self.seed <= SEED_MAX):
+            raise ParameterError("seed", self.seed, f"an integer in [0, {SEED_MAX}]")
         check_range("omega_min", self.omega_min, 0.0, None, "rad/s", lo_open=True)
         check_range("omega_max", self.omega_max, self.omega_min, None, "rad/s", lo_open=True)
 
@@ -71,13 +122,13 @@ class WaveField:
             return np.zeros(0), np.zeros(0), np.zeros(0)
         if self.kind == "regular":
             return np.array([self.omega]), np.array([self.amplitude]), np.zeros(1)
-        rng = np.random.default_rng(self.seed)
         n = int(self.n_components)
+        u = uniform_stream(int(self.seed), 1, 2 * n)  # WAVE_GENERATOR: jitters, then phases
         dw = (self.omega_max - self.omega_min) / n
-        w = self.omega_min + dw * (np.arange(n) + rng.uniform(0.0, 1.0, n))
+        w = self.omega_min + dw * (np.arange(n) + u[:n])
         amp = np.sqrt(2.0 * pm_spectrum(w, self.hs) * dw)  # Eq. (13)
-        phase = rng.uniform(0.0, 2 * np.pi, n)
+        phase = (2 * np.pi) * u[n:]
         return w, amp, phase
 
 
-__all__ = ["WaveField", "KINDS"]
+__all__ = ["WaveField", "KINDS", "WAVE_GENERATOR", "WAVE_GENERATOR_VERSION", "SEED_MAX", "uniform_stream"]

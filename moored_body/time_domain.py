@@ -16,9 +16,26 @@ frequency-domain exciting forces (A14) of every wave component,
   Eq. (10) generalised to any vertical force: ``T = T_s + F_3 - (-m x_G + A_35) xi5'' - B_35 xi5'``
   with ``F_3`` the vertical wave, drag, current and external force.  When ``T <= 0`` the
   cable would be slack: flagged and counted (Eq. 9), the motion is not changed.
+  The reported ``tension`` is never negative: it is clipped at 0 while ``slack`` is set, and the
+  linear model's value is ``tension_linear``.
 * ``elastic`` cable (:mod:`moored_body.cable`): heave is free and a unilateral elastic cable of
   axial stiffness ``EA`` carries the load; slack and the snatch on re-tautening are simulated.
-  Its first harmonics approach the taut model's as ``1/EA`` (tests).
+  Its first harmonics approach the taut model's as ``1/EA`` (tests).  ``tension_linear`` is
+  ``EA (l - l0)/l0`` unclipped (negative while slack).
+* ``external`` cable: a mooring-line model outside (another FMU, MoorDyn) gives the force
+  ``F_in`` (N, earth frame) of the line on the body at the attachment point, and optionally its
+  stiffness ``k_c`` (N/m, >= 0); heave is free.  The body outputs the attachment point's position
+  ``p`` (earth frame, origin at the anchor on the bottom below the attachment at rest, so
+  ``(0, 0, h_B)`` at rest; the kinematics of the elastic cable) and velocity.  Over a
+  communication step from ``t_n`` the line force is linearised about the communication-point
+  state: ``F(q) = F_in - k_c e_n (e_n . (p(q) - p_n))`` with ``p_n = p(q(t_n))`` and
+  ``e_n = p_n/|p_n|`` the unit chord anchor -> attachment (the axial stiffness of a straight
+  line; its transverse, geometric stiffness comes through ``F_in``).  Its rest linearisation,
+  ``k_c`` in heave (``e_n = e_z``, ``dp_z/dq_3 = 1``), is in the exact linear part (matrices cached
+  per value of ``k_c``); the rest of ``F(q)`` (``+k_c q_3`` and the chord's tilt) is explicit, as
+  for the elastic cable, so a stiff line does not limit the step.  ``tension_linear`` is the
+  pull of ``F(q)`` along the current chord, ``-e . F``, and ``tension`` its clip at 0.  At rest
+  the line must hold the net buoyancy: ``F_in = (0, 0, -T_s)``.
 
 Damping. ``linear`` is the report's linear model: the frequency-domain equivalent coefficients
 ``B_ij`` (B3) of the converged RAO (``frequency_domain.rao`` with ``cda``) at the wave frequency
@@ -68,7 +85,7 @@ from .frequency_domain import ANGLE_LIMIT, CDA_A, _tension_margin
 from .hydrodynamics import coefficients, excitation
 from .integrator import ExponentialIntegrator
 from .loads import CurrentLoads, StripDrag
-from .sea_state import WaveField
+from .sea_state import WAVE_GENERATOR, WAVE_GENERATOR_VERSION, WaveField
 from .units import G
 from .waves import depth_factors, wavenumber
 
@@ -83,8 +100,12 @@ RAMP_DEFAULT = 30.0
 MAX_STEP_DEFAULT = 0.05
 
 DAMPINGS = ("linear", "quadratic")
-CABLES = ("taut", "elastic")
-STATE_VERSION = 1.0
+CABLES = ("taut", "elastic", "external")
+#: State layout version of :meth:`Simulator.get_state` (2: tension_linear, external cable,
+#: wave generator version).
+STATE_VERSION = 2.0
+#: Largest stiffness input of the external cable (N/m).
+CABLE_STIFFNESS_MAX = 1.0e12
 #: Elastic cable: largest sub-step times the heave frequency on the cable (explicit
 #: geometric coupling stays stable and accurate; measured in bench_time_domain.py).
 CABLE_STEP_FACTOR = 0.25
@@ -92,9 +113,10 @@ CABLE_STEP_FACTOR = 0.25
 ORBITAL_POINTS = 9
 
 OUTPUT_KEYS = ("surge", "sway", "heave", "pitch", "yaw", "surge_velocity", "sway_velocity",
-               "heave_velocity", "pitch_rate", "yaw_rate", "tension", "tension_oscillatory",
+               "heave_velocity", "pitch_rate", "yaw_rate", "tension", "tension_linear", "tension_oscillatory",
                "cable_angle", "slack", "slack_count", "snap_count", "overload_count",
-               "wave_elevation", "tension_limit", "angle_limit")
+               "wave_elevation", "tension_limit", "angle_limit",
+               "attachment_x", "attachment_y", "attachment_z", "attachment_vx", "attachment_vy", "attachment_vz")
 
 
 class SimulationError(MooredBodyError, RuntimeError):
@@ -111,7 +133,8 @@ class TimeDomainSettings:
     cda : float, m
         Damping factor ``C_D A`` for ``damping="linear"`` in regular waves (as in
         ``frequency_domain.rao``); an irregular sea uses the stochastic linearisation instead.
-    cable : "taut" | "elastic"
+    cable : "taut" | "elastic" | "external"
+        ``external``: the cable force is an input of :meth:`Simulator.step` (module docstring).
     axial_stiffness : float, N
         ``EA`` of the elastic cable.
     orbital_velocity : bool
@@ -153,6 +176,7 @@ def _ramp(t: float, tr: float) -> float:
 #: The default wave field (frozen): the report's moderate regular head sea, 1 ft at 0.40 rad/s.
 DEFAULT_WAVES = WaveField()
 _NO_FORCE = (0.0,) * 5
+_NO_CABLE = (0.0,) * 4
 _ZERO5 = np.zeros(5)
 
 
@@ -171,7 +195,9 @@ class Simulator:
     """
 
     #: State length without the 2 K wave phasors.
-    STATE_SIZE = 2 + 10 + 6 + 7 + 5 + 1
+    STATE_SIZE = 2 + 10 + 6 + 11 + 5 + 1 + 1 + 3
+    #: The portable generator of the irregular sea (recorded in the state as its version number).
+    wave_generator = WAVE_GENERATOR
 
     def __init__(self, case: Case, waves: WaveField = DEFAULT_WAVES,
                  settings: TimeDomainSettings = TimeDomainSettings()) -> None:
@@ -185,11 +211,15 @@ class Simulator:
         coef = coefficients(case)
         self._mass = coef.mass_matrix()[0] + coef.added_mass_matrix()[0]  # (B1), about O
         self._elastic = settings.cable == "elastic"
+        self._external = settings.cable == "external"
+        if self._external and math.isinf(case.mooring.cable_length):
+            raise ParameterError("cable_length", case.mooring.cable_length, "finite for cable='external'", "m")
         self._ts = case.body.static_tension
         self._snap = case.mooring.snap_tension
         self._margin = _tension_margin(case)  # Eq. (11): min(T_s, T_snap - T_s)
         self._r0 = case.body.hull.radius
         self._hb_inv = float(coef.inv_hb[0])
+        self._hb = case.mooring.cable_length
         k_taut = coef.restoring_matrix()[0]  # Eqs. (5)-(8)
         if self._elastic:
             self._cable = ElasticCable(self._r0, case.mooring.cable_length, settings.axial_stiffness, self._ts)
@@ -199,6 +229,14 @@ class Simulator:
             self._k_grav[3, 3] = -case.body.mass * G * case.body.zg
             self._kc = k_taut - self._k_grav
             self._kc[2, 2] = self._cable.k_axial
+            self._active = np.arange(5)
+        elif self._external:
+            # the line is outside: only the pitch term -m g z_G of Eq. (6) stays; the line's
+            # stiffness input k_c enters the heave of the linear part per value (_stiffness)
+            self._cable = None
+            self._k_grav = np.zeros((5, 5))
+            self._k_grav[3, 3] = -case.body.mass * G * case.body.zg
+            self._kc = np.zeros((5, 5))
             self._active = np.arange(5)
         else:
             self._cable = None
@@ -242,8 +280,12 @@ class Simulator:
         self._counts = np.zeros(3)  # slack, snap (re-tautening), overload (T >= T_snap)
         self._over = 0.0
         self._tension = self._ts
-        self._inputs = np.zeros(7)  # current speed, direction, external force (5)
-        self._in = (0.0,) * 7
+        # current speed, direction, external force (5), external cable force (3) and stiffness
+        self._inputs = np.zeros(11)
+        if self._external:
+            self._inputs[9] = -self._ts  # the line at rest holds the net buoyancy, Eq. (1)
+        self._in = tuple(self._inputs.tolist())
+        self._pn = np.array([0.0, 0.0, self._hb if math.isfinite(self._hb) else 0.0])  # p at t_n, m
         self._f_end = np.zeros(5)
         self._f_valid = 0.0
         self._z = self._c.copy()  # wave phasors c_k exp(-i omega_k t), m
@@ -297,7 +339,7 @@ class Simulator:
         if it is None:
             ia = self._active
             n = ia.size
-            k = self._k_grav + (self._kc if regime == 1 else 0.0)
+            k = self._stiffness(regime)
             lin = np.zeros((2 * n, 2 * n))
             lin[:n, n:] = np.eye(n)
             lin[n:, :n] = -self._minv @ k[np.ix_(ia, ia)]
@@ -305,8 +347,20 @@ class Simulator:
             b = np.zeros((2 * n, self._omega_k.size), complex)
             b[n:] = self._minv @ self._fk[ia]
             it = ExponentialIntegrator(lin, b, self._omega_k)
+            if len(self._integrators) > 16:
+                self._integrators.clear()
             self._integrators[regime] = it
         return it
+
+    def _stiffness(self, regime) -> np.ndarray:
+        """Stiffness of the linear part (N/m, N/rad ...): elastic regime 1 (taut) holds the cable's
+        linearisation at rest; for the external cable ``regime`` is the stiffness input ``k_c``
+        (N/m), its rest linearisation in heave."""
+        if self._external:
+            k = self._k_grav.copy()
+            k[2, 2] += regime
+            return k
+        return self._k_grav + (self._kc if regime == 1 else 0.0)
 
     def _embed(self, e, p1, p2h, w):
         """Step matrices on the full 10-state (inactive heave rows zero) with ``M^-1`` folded in."""
@@ -353,7 +407,7 @@ class Simulator:
         velocity), and the elastic cable's force beyond its linearisation.
         """
         q, v = y[:5], y[5:]
-        f = self._inputs[2:].copy()
+        f = self._inputs[2:7].copy()
         sp = self._inputs[0]
         water = None
         u_w = 0.0
@@ -375,12 +429,47 @@ class Simulator:
             f[3] -= self._c55_sin * (math.sin(q[3]) - q[3])
         tension = self._ts
         if self._elastic:
-            fc, tension, _ = self._cable.force(q)
+            fc, _, r = self._cable.force(q)
+            c = self._cable
+            # the linear (bilateral) value EA (l - l0)/l0; the force above is 0 while slack
+            tension = c.ea * (math.sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]) - c.l0) / c.l0
             f += fc
             f[2] += self._ts  # net buoyancy B - W, Eq. (1)
             if regime == 1:  # the linear part already holds the linearised cable
                 f += self._kc @ q
+        elif self._external:
+            fe, tension = self._external_force(q)
+            s5, c5 = math.sin(q[3]), math.cos(q[3])
+            ax, az = -self._r0 * s5, -self._r0 * c5  # arm of the attachment from O
+            f[0] += fe[0]
+            f[1] += fe[1]
+            f[2] += fe[2] + self._ts + regime * q[2]  # net buoyancy (Eq. 1); k_c q3 is in the linear part
+            f[3] += az * fe[0] - ax * fe[2]
+            f[4] += ax * fe[1]
         return f, tension
+
+    def _attachment(self, q: np.ndarray) -> tuple[float, float, float]:
+        """Attachment point (m), earth frame, origin at the anchor (at rest ``(0, 0, h_B)``; for an
+        infinite cable, taut only, the origin is the attachment's rest position)."""
+        s5, c5 = math.sin(q[3]), math.cos(q[3])
+        hb = self._hb if math.isfinite(self._hb) else 0.0
+        return q[0] - self._r0 * s5, q[1], hb + q[2] + self._r0 * (1.0 - c5)
+
+    def _external_force(self, q: np.ndarray) -> tuple[tuple[float, float, float], float]:
+        """External cable: the line force (N, earth frame) linearised about the communication point,
+        ``F_in - k_c e_n (e_n . (p - p_n))``, and its pull along the chord ``-e . F`` (N)."""
+        px, py, pz = self._attachment(q)
+        inp = self._inputs
+        kc = inp[10]
+        fx, fy, fz = inp[7], inp[8], inp[9]
+        pn = self._pn
+        if kc:
+            ln = math.sqrt(pn[0] * pn[0] + pn[1] * pn[1] + pn[2] * pn[2])
+            ex, ey, ez = pn[0] / ln, pn[1] / ln, pn[2] / ln
+            d = kc * (ex * (px - pn[0]) + ey * (py - pn[1]) + ez * (pz - pn[2]))
+            fx, fy, fz = fx - d * ex, fy - d * ey, fz - d * ez
+        length = math.sqrt(px * px + py * py + pz * pz)
+        return (fx, fy, fz), -(px * fx + py * fy + pz * fz) / length
 
     def _current_xy(self) -> tuple[float, float]:
         """Current velocity (m/s) in the axes at rest; components below 1e-14 U are zeroed so that
@@ -396,7 +485,8 @@ class Simulator:
 
     # -- stepping -------------------------------------------------------------------
     def step(self, dt: float, *, current_speed: float = 0.0, current_direction: float = 0.0,
-             external_force: Sequence[float] = _NO_FORCE) -> None:
+             external_force: Sequence[float] = _NO_FORCE, cable_force: Sequence[float] | None = None,
+             cable_stiffness: float = 0.0) -> None:
         """Advance by ``dt`` (s) with the inputs held over the step.
 
         Parameters
@@ -408,6 +498,12 @@ class Simulator:
             Direction the current flows toward, from the body x axis at rest.
         external_force : 5 floats, N and N m
             Surge, sway, heave force and pitch, yaw moment at O.
+        cable_force : 3 floats, N, optional
+            ``cable="external"`` only: force of the line on the body at the attachment point, earth
+            frame (x, y, z); default ``(0, 0, -T_s)``, the line at rest.
+        cable_stiffness : float, N/m
+            ``cable="external"`` only: the line's axial stiffness ``k_c`` in ``[0, 1e12]`` (0:
+            explicit coupling); the force is linearised about the state at the start of the step.
         """
         try:
             dt, sp, dr = float(dt), float(current_speed), float(current_direction)
@@ -431,11 +527,16 @@ class Simulator:
                 raise ParameterError("external_force", repr(external_force),
                                      "5 finite values (surge, sway, heave force; pitch, yaw moment)", "N, N m")
             new = (sp, dr, e0, e1, e2, e3, e4)
+        new = new + self._cable_inputs(cable_force, cable_stiffness)
+        if self._external:
+            self._pn = np.array(self._attachment(self._y))  # the communication-point state
+            self._f_valid = 0.0
         if new != self._in:
             self._in = new
             self._inputs = np.array(new)
             self._f_valid = 0.0
         n_sub = max(1, math.ceil(dt / self._max_step - 1e-9))
+
         h = dt / n_sub
         t0 = self.t
         with np.errstate(all="ignore"):  # a diverging run is reported below, not as numpy warnings
@@ -445,16 +546,42 @@ class Simulator:
             raise SimulationError(f"the state became non-finite at t={self.t:g} s (step dt={dt:g} s): "
                                   "the motion diverged (an input or parameter outside the model's range)")
 
+    def _cable_inputs(self, cable_force, cable_stiffness) -> tuple[float, float, float, float]:
+        """The external cable's inputs ``(F_x, F_y, F_z, k_c)``, checked (N, N/m)."""
+        if not self._external:
+            if cable_force is not None or cable_stiffness != 0.0:
+                raise ParameterError("cable_force/cable_stiffness", repr((cable_force, cable_stiffness)),
+                                     "only with settings.cable='external'")
+            return _NO_CABLE
+        if cable_force is None:
+            f = (0.0, 0.0, -self._ts)
+        else:
+            try:
+                f = tuple(float(x) for x in cable_force)
+            except (TypeError, ValueError):
+                f = ()
+            if len(f) != 3 or not all(map(math.isfinite, f)):
+                raise ParameterError("cable_force", repr(cable_force), "3 finite values (x, y, z, earth frame)",
+                                     "N")
+        try:
+            k = float(cable_stiffness)
+        except (TypeError, ValueError):
+            k = math.nan
+        if not (0.0 <= k <= CABLE_STIFFNESS_MAX):
+            raise ParameterError("cable_stiffness", cable_stiffness, f"[0, {CABLE_STIFFNESS_MAX:g}]", "N/m")
+        return f + (k,)
+
     def _substep(self, h: float, t1: float) -> None:
         if self._elastic:
             self._substep_elastic(h, t1)
             return
         t = self.t
         y = self._y
-        e, p1, p2, w, rot, big = self._mats(1, h)
+        regime = self._inputs[10] if self._external else 1
+        e, p1, p2, w, rot, big = self._mats(regime, h)
         z0 = self._z
         tr = self._ramp_t
-        f0 = self._f_end if self._f_valid else self._force(y, z0, _ramp(t, tr), 1)[0]
+        f0 = self._f_end if self._f_valid else self._force(y, z0, _ramp(t, tr), regime)[0]
         rm = _ramp(t + 0.5 * h, tr)
         if rm == 1.0:  # E y + P1 M^-1 f0 + Re(W z0) as one product
             a = big @ np.concatenate((y, f0, z0.real, z0.imag))
@@ -462,8 +589,8 @@ class Simulator:
             a = e @ y + p1 @ f0 + (w @ z0).real * rm
         z1 = z0 * rot  # exp(-i omega_k t1) by rotation, kept in the state
         r1 = _ramp(t1, tr)
-        if self._quadratic or self._inputs[0] != 0.0:
-            f1 = self._force(a, z1, r1, 1)[0]
+        if self._quadratic or self._inputs[0] != 0.0 or self._external:
+            f1 = self._force(a, z1, r1, regime)[0]
             a += p2 @ (f1 - f0)
             # the next step starts from the force at the predictor a: it differs from the force
             # at the corrected state by O(h^2), so the scheme stays second order (measured in
@@ -471,8 +598,11 @@ class Simulator:
             f_end = f1
         else:
             f_end = f0
-        tension = (self._ts + self._t_alpha @ f_end + self._t_beta @ a
-                   + (self._t_alpha_k @ z1).real * r1)  # Eq. (10) generalised
+        if self._external:
+            tension = self._external_force(a)[1]
+        else:
+            tension = (self._ts + self._t_alpha @ f_end + self._t_beta @ a
+                       + (self._t_alpha_k @ z1).real * r1)  # Eq. (10) generalised
         self._y, self.t, self._z = a, t1, z1
         self._f_end, self._f_valid = f_end, 1.0
         self._events(float(tension))
@@ -547,40 +677,55 @@ class Simulator:
         that end them (the snatch load of the report's "Cable tension"), ``overload_count``
         the times the tension reached ``Mooring.snap_tension``; ``tension_limit`` is Eq. (11),
         ``|T - T_s| >= min(T_s, T_snap - T_s)``, ``angle_limit`` pitch, yaw or cable angle
-        above 30 deg; all counted at every internal sub-step.
+        above 30 deg; all counted at every internal sub-step.  ``tension`` is never negative
+        (0 while slack), ``tension_linear`` is the cable model's linear value (module docstring).
+        ``attachment_*`` are the attachment point's position (m) and velocity (m/s), earth frame,
+        origin at the anchor (``(0, 0, h_B)`` at rest; for an infinite cable the attachment's rest
+        position).
         """
         q = self._y.tolist()
         v = q[5:]
         eta = float(self._z.sum().real) * _ramp(self.t, self._ramp_t)
+        px, py, pz = self._attachment(q)
+        s5, c5 = math.sin(q[3]), math.cos(q[3])
         if self._elastic:
             angle = self._cable.angle(self._cable.vector(self._y[:5]))
+        elif self._external:
+            angle = math.atan2(math.hypot(px, py), pz)
         else:
-            angle = math.atan(math.hypot(q[0] - self._r0 * math.sin(q[3]), q[1]) * self._hb_inv)
-        tension = float(self._tension)
+            angle = math.atan(math.hypot(q[0] - self._r0 * s5, q[1]) * self._hb_inv)
+        linear = float(self._tension)
+        tension = linear if linear > 0.0 else 0.0  # a cable does not push: 0 while slack
         c = self._counts
         return {
             "surge": q[0], "sway": q[1], "heave": q[2], "pitch": q[3], "yaw": q[4],
             "surge_velocity": v[0], "sway_velocity": v[1], "heave_velocity": v[2],
             "pitch_rate": v[3], "yaw_rate": v[4],
-            "tension": tension, "tension_oscillatory": tension - self._ts, "cable_angle": float(angle),
+            "tension": tension, "tension_linear": linear, "tension_oscillatory": tension - self._ts,
+            "cable_angle": float(angle),
             "slack": float(self._slack), "slack_count": float(c[0]), "snap_count": float(c[1]),
             "overload_count": float(c[2]), "wave_elevation": eta,
             "tension_limit": float(abs(tension - self._ts) >= self._margin),
             "angle_limit": float(max(abs(q[3]), abs(q[4]), angle) > ANGLE_LIMIT),
+            "attachment_x": px, "attachment_y": py, "attachment_z": pz,
+            "attachment_vx": v[0] - self._r0 * c5 * v[3], "attachment_vy": v[1],
+            "attachment_vz": v[2] + self._r0 * s5 * v[3],
         }
 
     def get_state(self) -> np.ndarray:
         """A 1-D float64 copy of all internal state (restorable with :meth:`set_state`).
 
-        Layout: version, t, q (5), q' (5), slack, slack/snap/overload counts, overload flag,
-        tension, inputs (current speed, direction, external force 5), the explicit force at
-        the end of the last sub-step (5) and its validity flag, and the wave phasors
-        ``c_k exp(-i omega_k t)`` (real parts, imaginary parts).
+        Layout (version 2): version, t, q (5), q' (5), slack, slack/snap/overload counts,
+        overload flag, linear tension, inputs (current speed, direction, external force 5,
+        external cable force 3 and stiffness), the explicit force at the end of the last sub-step
+        (5) and its validity flag, the wave generator's version (``WAVE_GENERATOR_VERSION``),
+        the attachment point at the start of the last step (3, external cable), and the wave
+        phasors ``c_k exp(-i omega_k t)`` (real parts, imaginary parts).
         """
         return np.concatenate([[STATE_VERSION, self.t], self._y,
                                [self._slack, *self._counts, self._over, self._tension],
-                               self._inputs, self._f_end, [self._f_valid], self._z.real, self._z.imag]
-                              ).astype(np.float64)
+                               self._inputs, self._f_end, [self._f_valid, float(WAVE_GENERATOR_VERSION)],
+                               self._pn, self._z.real, self._z.imag]).astype(np.float64)
 
     def set_state(self, state: np.ndarray) -> None:
         """Restore a state from :meth:`get_state` (of a simulator of the same case and settings)."""
@@ -589,6 +734,9 @@ class Simulator:
         if s.shape != (size,) or s[0] != STATE_VERSION:
             raise ParameterError("state", f"array of shape {s.shape}",
                                  f"a get_state() array of length {size}, version {STATE_VERSION:g}")
+        if s[35] != WAVE_GENERATOR_VERSION:
+            raise ParameterError("state", f"wave generator version {s[35]:g}",
+                                 f"version {WAVE_GENERATOR_VERSION} ({WAVE_GENERATOR})")
         if not np.all(np.isfinite(s)):
             raise ParameterError("state", "non-finite values", "finite state values")
         self.t = float(s[1])
@@ -596,11 +744,12 @@ class Simulator:
         self._slack = float(s[12])
         self._counts = s[13:16].copy()
         self._over, self._tension = float(s[16]), float(s[17])
-        self._inputs = s[18:25].copy()
+        self._inputs = s[18:29].copy()
         self._in = tuple(float(x) for x in self._inputs)
-        self._f_end, self._f_valid = s[25:30].copy(), float(s[30])
+        self._f_end, self._f_valid = s[29:34].copy(), float(s[34])
+        self._pn = s[36:39].copy()
         k = self._c.size
-        self._z = s[31:31 + k] + 1j * s[31 + k:]
+        self._z = s[39:39 + k] + 1j * s[39 + k:]
 
 
 @dataclass(frozen=True)

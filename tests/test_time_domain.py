@@ -195,7 +195,11 @@ def test_soft_cable_in_high_sea_counts_slack_and_snap():
     taut = simulate(HEAD, wf, TimeDomainSettings(), duration=600.0, dt=0.05)
     assert np.max(ts["tension"]) > 2 * np.max(taut["tension"])
     assert taut["slack_count"][-1] >= 1  # the taut model flags Eq. (9) violations
-    assert np.min(taut["tension"]) < 0.0
+    assert np.min(taut["tension_linear"]) < 0.0  # the linear model's value goes negative ...
+    assert np.min(taut["tension"]) == 0.0  # ... the reported tension is clipped at 0 while slack
+    slack = taut["slack"] == 1.0
+    assert np.all(taut["tension"][slack] == 0.0) and np.all(taut["tension_linear"][slack] <= 0.0)
+    assert np.array_equal(taut["tension"][~slack], taut["tension_linear"][~slack])
     assert np.max(taut["tension_limit"]) == 1.0
 
 
