@@ -1,0 +1,273 @@
+/* fmi2.c -- FMI 2.0 Co-Simulation over the instance layer (mb_instance.c). Thin: argument checks, type
+ * conversion, status mapping. The model is the one this FMU links (mb_model()). */
+#include <stdlib.h>
+#include <string.h>
+
+#include "fmi2Functions.h"
+#include "mb_instance.h"
+
+typedef struct {
+    fmi2CallbackFunctions cb;
+} Glue;
+
+static void trampoline(void *glue, const char *name, MBIStatus status, const char *category, const char *message) {
+    const Glue *g = glue;
+    if (g && g->cb.logger) g->cb.logger(g->cb.componentEnvironment, name, (fmi2Status)status, category, "%s", message);
+}
+
+#define INST ((MBInstance *)c)
+#define CHECK_C if (!c) return fmi2Error
+#define S(x) ((fmi2Status)(x))
+
+static const char *const CATEGORIES[] = {"logStatusWarning", "logStatusError", "logStatusFatal", "logAll"};
+
+const char *fmi2GetTypesPlatform(void) { return fmi2TypesPlatform; }
+const char *fmi2GetVersion(void) { return fmi2Version; }
+
+fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nCategories,
+                               const fmi2String categories[]) {
+    CHECK_C;
+    for (size_t i = 0; i < nCategories; i++) {
+        int known = 0;
+        for (size_t k = 0; k < sizeof CATEGORIES / sizeof CATEGORIES[0]; k++)
+            known |= categories && categories[i] && strcmp(categories[i], CATEGORIES[k]) == 0;
+        if (!known) {
+            mbi_log(INST, MBI_ERROR, "logStatusError", "fmi2SetDebugLogging: unknown log category %s",
+                    categories && categories[i] ? categories[i] : "(null)");
+            return fmi2Error;
+        }
+    }
+    INST->logging_on = loggingOn != fmi2False;
+    return fmi2OK;
+}
+
+fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
+                              fmi2String fmuResourceLocation, const fmi2CallbackFunctions *functions,
+                              fmi2Boolean visible, fmi2Boolean loggingOn) {
+    (void)fmuResourceLocation;
+    (void)visible;
+    const MBModel *md = mb_model();
+    const char *name = instanceName ? instanceName : "";
+    fmi2CallbackLogger log = functions ? functions->logger : NULL;
+    void *env = functions ? functions->componentEnvironment : NULL;
+    if (fmuType != fmi2CoSimulation) {
+        if (log) log(env, name, fmi2Error, "logStatusError", "fmi2Instantiate: %s supports Co-Simulation only",
+                     md->identifier);
+        return NULL;
+    }
+    if (!fmuGUID || strcmp(fmuGUID, md->token) != 0) {
+        if (log) log(env, name, fmi2Error, "logStatusError", "fmi2Instantiate: GUID %s is not this FMU's %s",
+                     fmuGUID ? fmuGUID : "(null)", md->token);
+        return NULL;
+    }
+    Glue *g = calloc(1, sizeof *g);
+    if (!g) {
+        if (log) log(env, name, fmi2Fatal, "logStatusFatal", "fmi2Instantiate: out of memory");
+        return NULL;
+    }
+    if (functions) g->cb = *functions;
+    MBInstance *inst = mbi_new(md, name, trampoline, g, loggingOn != fmi2False);
+    if (!inst) {
+        free(g);
+        if (log) log(env, name, fmi2Fatal, "logStatusFatal", "fmi2Instantiate: out of memory");
+        return NULL;
+    }
+    return inst;
+}
+
+void fmi2FreeInstance(fmi2Component c) { mbi_free(INST); }
+
+fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,
+                               fmi2Real startTime, fmi2Boolean stopTimeDefined, fmi2Real stopTime) {
+    (void)toleranceDefined; (void)tolerance; (void)stopTimeDefined; (void)stopTime;
+    CHECK_C;
+    MBIStatus st = mbi_allowed(INST, "fmi2SetupExperiment", MBI_M(MBI_INSTANTIATED));
+    if (st != MBI_OK) return S(st);
+    INST->start_time = startTime;
+    return fmi2OK;
+}
+
+fmi2Status fmi2EnterInitializationMode(fmi2Component c) { CHECK_C; return S(mbi_enter_init(INST, INST->start_time)); }
+fmi2Status fmi2ExitInitializationMode(fmi2Component c) { CHECK_C; return S(mbi_exit_init(INST)); }
+fmi2Status fmi2Terminate(fmi2Component c) { CHECK_C; return S(mbi_terminate(INST)); }
+fmi2Status fmi2Reset(fmi2Component c) { CHECK_C; return S(mbi_reset(INST)); }
+
+/* ---- get / set ------------------------------------------------------------------------------------------- */
+#define LOOP(call) \
+    CHECK_C; \
+    if (nvr && (!vr || !value)) return S(mbi_error(INST, "%s: NULL array", __func__)); \
+    for (size_t i = 0; i < nvr; i++) { MBIStatus st = (call); if (st != MBI_OK) return S(st); } \
+    return fmi2OK
+
+fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Real value[]) {
+    LOOP(mbi_get_real(INST, "fmi2GetReal", vr[i], &value[i]));
+}
+
+fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Real value[]) {
+    LOOP(mbi_set_real(INST, "fmi2SetReal", vr[i], value[i]));
+}
+
+static MBIStatus get_int(MBInstance *inst, unsigned vr, fmi2Integer *out) {
+    int64_t x = 0;
+    MBIStatus st = mbi_get_int(inst, "fmi2GetInteger", vr, MBI_API_INT_OR_ENUM, &x);
+    if (st == MBI_OK) *out = (fmi2Integer)x;
+    return st;
+}
+
+fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Integer value[]) {
+    LOOP(get_int(INST, vr[i], &value[i]));
+}
+
+fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Integer value[]) {
+    LOOP(mbi_set_int(INST, "fmi2SetInteger", vr[i], MBI_API_INT_OR_ENUM, value[i]));
+}
+
+static MBIStatus get_bool(MBInstance *inst, unsigned vr, fmi2Boolean *out) {
+    int x = 0;
+    MBIStatus st = mbi_get_bool(inst, "fmi2GetBoolean", vr, &x);
+    if (st == MBI_OK) *out = x ? fmi2True : fmi2False;
+    return st;
+}
+
+fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Boolean value[]) {
+    LOOP(get_bool(INST, vr[i], &value[i]));
+}
+
+fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Boolean value[]) {
+    LOOP(mbi_set_bool(INST, "fmi2SetBoolean", vr[i], value[i] != fmi2False));
+}
+
+static MBIStatus no_string(MBInstance *inst, const char *fn, unsigned vr) {
+    const MBVar *v = mbi_var(inst, vr);
+    if (!v) return mbi_error(inst, "%s: no variable has value reference %u", fn, vr);
+    return mbi_error(inst, "%s: %s is not a String variable (this FMU has none)", fn, v->name);
+}
+
+fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2String value[]) {
+    LOOP(no_string(INST, "fmi2GetString", vr[i]));
+}
+
+fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2String value[]) {
+    LOOP(no_string(INST, "fmi2SetString", vr[i]));
+}
+
+/* ---- FMU state ------------------------------------------------------------------------------------------- */
+fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *state) {
+    CHECK_C;
+    if (!state) return S(mbi_error(INST, "fmi2GetFMUstate: NULL state pointer"));
+    MBIState *s = *state;
+    MBIStatus st = mbi_get_state(INST, &s);
+    if (st == MBI_OK) *state = s;
+    return S(st);
+}
+
+fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate state) { CHECK_C; return S(mbi_set_state(INST, state)); }
+
+fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *state) {
+    CHECK_C;
+    if (state) {
+        mbi_free_state(*state);
+        *state = NULL;
+    }
+    return fmi2OK;
+}
+
+fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate state, size_t *size) {
+    CHECK_C;
+    if (!state || !size) return S(mbi_error(INST, "fmi2SerializedFMUstateSize: NULL state or size"));
+    *size = ((const MBIState *)state)->n;
+    return fmi2OK;
+}
+
+fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate state, fmi2Byte serializedState[], size_t size) {
+    CHECK_C;
+    const MBIState *s = state;
+    if (!s || !serializedState) return S(mbi_error(INST, "fmi2SerializeFMUstate: NULL state or buffer"));
+    if (size < s->n)
+        return S(mbi_error(INST, "fmi2SerializeFMUstate: size: allowed >= %zu bytes. Got: %zu bytes", s->n, size));
+    memcpy(serializedState, s->data, s->n);
+    return fmi2OK;
+}
+
+fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[], size_t size,
+                                   fmi2FMUstate *state) {
+    CHECK_C;
+    if (!state) return S(mbi_error(INST, "fmi2DeSerializeFMUstate: NULL state pointer"));
+    MBIState *s = NULL;
+    MBIStatus st = mbi_deserialize(INST, serializedState, size, &s);
+    if (st == MBI_OK) *state = s;
+    return S(st);
+}
+
+/* ---- not provided (capability flags false in the model description) ---------------------------------------- */
+static fmi2Status unsupported(fmi2Component c, const char *fn) {
+    CHECK_C;
+    mbi_log(INST, MBI_ERROR, "logStatusError", "%s: not provided by this FMU (see its model description)", fn);
+    return fmi2Error;
+}
+
+fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference vUnknown_ref[], size_t nUnknown,
+                                        const fmi2ValueReference vKnown_ref[], size_t nKnown,
+                                        const fmi2Real dvKnown[], fmi2Real dvUnknown[]) {
+    (void)vUnknown_ref; (void)nUnknown; (void)vKnown_ref; (void)nKnown; (void)dvKnown; (void)dvUnknown;
+    return unsupported(c, "fmi2GetDirectionalDerivative");
+}
+
+fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
+                                       const fmi2Integer order[], const fmi2Real value[]) {
+    (void)vr; (void)nvr; (void)order; (void)value;
+    return unsupported(c, "fmi2SetRealInputDerivatives");
+}
+
+fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
+                                        const fmi2Integer order[], fmi2Real value[]) {
+    (void)vr; (void)nvr; (void)order; (void)value;
+    return unsupported(c, "fmi2GetRealOutputDerivatives");
+}
+
+/* ---- stepping -------------------------------------------------------------------------------------------- */
+fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2Real communicationStepSize,
+                      fmi2Boolean noSetFMUStatePriorToCurrentPoint) {
+    (void)noSetFMUStatePriorToCurrentPoint;
+    CHECK_C;
+    return S(mbi_do_step(INST, currentCommunicationPoint, communicationStepSize, NULL));
+}
+
+fmi2Status fmi2CancelStep(fmi2Component c) { return unsupported(c, "fmi2CancelStep (doStep never returns fmi2Pending)"); }
+
+fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *value) {
+    CHECK_C;
+    if (s == fmi2DoStepStatus && value) { /* no asynchronous steps: the last step is complete */
+        *value = INST->mode == MBI_ERRORED ? fmi2Error : fmi2OK;
+        return fmi2OK;
+    }
+    return unsupported(c, "fmi2GetStatus (this status kind)");
+}
+
+fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *value) {
+    CHECK_C;
+    if (s == fmi2LastSuccessfulTime && value) {
+        *value = mbi_time(INST);
+        return fmi2OK;
+    }
+    return unsupported(c, "fmi2GetRealStatus (this status kind)");
+}
+
+fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer *value) {
+    (void)s; (void)value;
+    return unsupported(c, "fmi2GetIntegerStatus");
+}
+
+fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean *value) {
+    CHECK_C;
+    if (s == fmi2Terminated && value) { /* the model never asks the master to stop */
+        *value = fmi2False;
+        return fmi2OK;
+    }
+    return unsupported(c, "fmi2GetBooleanStatus (this status kind)");
+}
+
+fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String *value) {
+    (void)s; (void)value;
+    return unsupported(c, "fmi2GetStringStatus");
+}

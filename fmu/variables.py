@@ -1,0 +1,327 @@
+"""The variable tables of the native FMUs: the one place their FMI contract is written down.
+
+Each table is a tuple of :class:`Variable` in value-reference order.  From it the build
+(:mod:`moored_body.fmu.build`) writes the FMI 2.0 and FMI 3.0 model descriptions, the C table the FMI
+layer reads (``mb_vars_<model>.inc``: value reference, name, type, struct member, range, unit) and the
+documentation, so names, causalities, variabilities, units, display units, start values, ranges and
+descriptions cannot drift apart between them.
+
+The body's table keeps the contract of the former pythonfmu slave (same names, causalities,
+variabilities, units, display units, start values and descriptions) except where issue 9 changes it:
+``waves.kind``, ``settings.damping`` and ``settings.cable`` are Enumerations instead of Strings,
+``cable.tension`` is never negative (``cable.tension_linear`` is the linear model's value), and the
+``external`` cable mode adds the attachment outputs and the cable force/stiffness inputs.  Start values
+come from the library (``scheme_a()``, ``WaveField()``, ``TimeDomainSettings()``); ranges are those the
+library checks (``moored_body.errors.check_range`` calls in body.py, sea_state.py, time_domain.py), so
+the FMU refuses exactly what the library refuses.  When ``moored_body.model.parameters`` (the library's
+one parameter table) lands, :func:`body_variables` is the one function to feed from it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+#: FMI 2 type -> FMI 3 element name
+FMI3_TYPES = {"Real": "Float64", "Integer": "Int32", "Boolean": "Boolean", "Enumeration": "Enumeration"}
+
+#: Enumeration types: name -> (description, items in value order 0, 1, ... = the C enum values of mb_sim.h)
+ENUMERATIONS: dict[str, tuple[str, tuple[tuple[str, str], ...]]] = {
+    "WaveKind": ("kind of the wave field (WaveField.kind)",
+                 (("none", "calm water"), ("regular", "one regular wave of waves.amplitude and waves.omega"),
+                  ("irregular", "Pierson-Moskowitz sea of waves.hs, waves.n_components components")),),
+    "Damping": ("damping model (TimeDomainSettings.damping)",
+                (("linear", "frequency-domain equivalent linear damping (C_D A = settings.cda; stochastic "
+                             "linearisation in an irregular sea)"),
+                 ("quadratic", "strip-wise quadratic cross-flow drag"))),
+    "CableModel": ("cable model (TimeDomainSettings.cable)",
+                   (("taut", "the report's taut, inextensible cable"),
+                    ("elastic", "unilateral elastic cable of stiffness settings.axial_stiffness"),
+                    ("external", "the cable force comes from the inputs cable.force.* (another FMU's cable)"))),
+}
+
+
+@dataclass(frozen=True, kw_only=True)
+class Variable:
+    """One FMI variable.
+
+    Parameters
+    ----------
+    name : FMI name
+    type : "Real" | "Integer" | "Boolean" | "Enumeration" (FMI 2 names; FMI 3 via FMI3_TYPES)
+    causality : "parameter" | "input" | "output"
+    description : text (the unit in brackets is appended by :attr:`fmi_description`)
+    field : C member of the model's params/inputs/outputs struct (``depth``, ``external_force[0]``)
+    ctype : "double" | "int" | "int64"
+    unit, display_unit : SI unit and display unit (Real only)
+    start : start value (parameters and inputs; Enumeration: the item name)
+    min, max : range; None = unbounded.  lo_open / hi_open exclude the bound; allow_inf admits +inf
+    enum : name of the Enumeration type
+    """
+
+    name: str
+    type: str
+    causality: str
+    description: str
+    field: str
+    ctype: str = "double"
+    unit: str | None = None
+    display_unit: str | None = None
+    start: float | int | bool | str | None = None
+    min: float | None = None
+    max: float | None = None
+    lo_open: bool = False
+    hi_open: bool = False
+    allow_inf: bool = False
+    enum: str | None = None
+
+    @property
+    def variability(self) -> str:
+        if self.causality == "parameter":
+            return "fixed"
+        return "continuous" if self.type == "Real" else "discrete"
+
+    @property
+    def fmi_description(self) -> str:
+        return self.description + (f" [{self.unit}]" if self.unit else "")
+
+    @property
+    def allowed(self) -> str:
+        """The range as moored_body.errors.check_range writes it: ``(0, inf) or inf``, ``[1, 5000]``."""
+        if self.enum is not None:
+            items = ENUMERATIONS[self.enum][1]
+            return "one of " + ", ".join(f"{i} ({n})" for i, (n, _d) in enumerate(items))
+        if self.type == "Boolean":
+            return "true or false"
+        lo = "-inf" if self.min is None else f"{self.min:g}"
+        hi = "inf" if self.max is None else f"{self.max:g}"
+        text = f"{'(' if self.lo_open else '['}{lo}, {hi}{')' if self.hi_open or self.max is None else ']'}"
+        if self.min is None and self.max is None:
+            text = "a finite number"
+        return text + (" or inf" if self.allow_inf else "")
+
+    def accepts(self, value: float) -> bool:
+        """Whether ``value`` is in the range (the C check of mb_instance.c, for tests)."""
+        v = float(value)
+        if math.isnan(v):
+            return False
+        if math.isinf(v):
+            return self.allow_inf and v > 0
+        if self.min is not None and (v < self.min or (self.lo_open and v == self.min)):
+            return False
+        return not (self.max is not None and (v > self.max or (self.hi_open and v == self.max)))
+
+
+def _real(name, causality, field, unit, display, description, start=None, lo=None, hi=None, *,
+          lo_open=False, hi_open=False, allow_inf=False) -> Variable:
+    return Variable(name=name, type="Real", causality=causality, description=description, field=field, unit=unit,
+                    display_unit=display, start=start, min=lo, max=hi, lo_open=lo_open, hi_open=hi_open,
+                    allow_inf=allow_inf)
+
+
+def _enum(name, field, enum, start, description) -> Variable:
+    n = len(ENUMERATIONS[enum][1])
+    return Variable(name=name, type="Enumeration", causality="parameter", description=description, field=field,
+                    ctype="int", start=start, min=0, max=n - 1, enum=enum)
+
+
+def _out(name, field, unit, display, description, type_="Real") -> Variable:
+    ctype = "double" if type_ == "Real" else "int"
+    return Variable(name=name, type=type_, causality="output", description=description, field=field, ctype=ctype,
+                    unit=unit, display_unit=display)
+
+
+def body_variables() -> tuple[Variable, ...]:
+    """The moored body's variables (FMI contract of MooredBody.fmu), start values from the library."""
+    from moored_body import TimeDomainSettings, WaveField, scheme_a
+
+    case = scheme_a()
+    b, m = case.body, case.mooring
+    w, s = WaveField(), TimeDomainSettings()
+    radius, half = b.hull.radius, b.hull.length / 2
+    inf = math.inf
+    P = "parameter"
+    v = [
+        _real("case.depth", P, "depth", "m", "ft",
+              "water depth h; INF for deep water (then case.submergence is used)", m.depth, 0.0, lo_open=True,
+              allow_inf=True),
+        _real("case.cable_length", P, "cable_length", "m", "ft",
+              "cable length h_B, bottom to baseline; INF with depth INF", m.cable_length, 0.0, lo_open=True,
+              allow_inf=True),
+        _real("case.submergence", P, "submergence", "m", "ft",
+              "baseline depth below the calm surface (used only with depth INF)", m.submergence, 0.0, lo_open=True),
+        _real("case.static_tension", P, "static_tension", "N", "lbf", "static cable tension T_s = B - W (Eq. 1)",
+              b.static_tension, 0.0, b.buoyancy, lo_open=True, hi_open=True),
+        _real("case.snap_tension", P, "snap_tension", "N", "lbf",
+              "cable breaking tension (Eq. 9); INF if not a limit", m.snap_tension, 0.0, lo_open=True,
+              allow_inf=True),
+        _real("case.heading", P, "heading", "rad", "deg", "wave heading beta relative to body x; pi = head seas",
+              case.heading, -2 * math.pi, 2 * math.pi),
+        _real("case.zg", P, "zg", "m", "ft", "vertical CG relative to the axis (Table 1: -0.1917 ft)", b.zg,
+              -radius, radius, lo_open=True, hi_open=True),
+        _real("case.attachment_offset", P, "attachment_offset", "m", "ft",
+              "cable attachment ahead of the CG (report: 2 ft)", b.attachment_offset, -half, half),
+        _real("case.drag_coefficient", P, "drag_coefficient", "1", None, "cross-flow drag coefficient C_D",
+              b.drag_coefficient, 0.0, 10.0),
+        _real("case.surge_drag", P, "surge_drag", "kg/m", None, "axial quadratic drag X_uu (report: 0)",
+              b.surge_drag, 0.0),
+        _real("case.inertia_cg", P, "inertia_cg", "kg.m2", "slug.ft2",
+              "pitch/yaw moment of inertia about the CG; 0 = interpolate Table 1 in T_s",
+              0.0 if b.inertia_cg is None else b.inertia_cg, 0.0),
+        _enum("waves.kind", "waves_kind", "WaveKind", w.kind, "none | regular | irregular"),
+        _real("waves.amplitude", P, "amplitude", "m", "ft", "regular wave amplitude", w.amplitude, 0.0),
+        _real("waves.omega", P, "omega", "rad/s", None, "regular wave frequency", w.omega, 0.0, lo_open=True),
+        _real("waves.hs", P, "hs", "m", "ft", "significant wave height of the Pierson-Moskowitz sea (Eq. 13)", w.hs,
+              0.0, lo_open=True),
+        Variable(name="waves.n_components", type="Integer", causality=P, field="n_components", ctype="int",
+                 description="number of irregular-sea components", start=w.n_components, min=1, max=5000),
+        Variable(name="waves.seed", type="Integer", causality=P, field="seed", ctype="int64",
+                 description="seed of the random phases of the irregular sea", start=w.seed, min=0,
+                 max=2**31 - 1),
+        _real("waves.omega_min", P, "omega_min", "rad/s", None, "lower end of the irregular-sea band", w.omega_min,
+              0.0, lo_open=True),
+        _real("waves.omega_max", P, "omega_max", "rad/s", None, "upper end of the irregular-sea band", w.omega_max,
+              0.0, lo_open=True),
+        _enum("settings.damping", "damping", "Damping", s.damping,
+              "linear (frequency-domain equivalent) | quadratic (strip-wise cross-flow drag)"),
+        _real("settings.cda", P, "cda", "m", "ft", "damping factor C_D A for damping = linear", s.cda, 0.0, 100.0),
+        _enum("settings.cable", "cable", "CableModel", s.cable,
+              "taut (the report) | elastic (unilateral, stiffness EA) | external (force from the cable.force inputs)"),
+        _real("settings.axial_stiffness", P, "axial_stiffness", "N", "lbf", "axial stiffness EA of the elastic cable",
+              s.axial_stiffness, 0.0, lo_open=True),
+        Variable(name="settings.orbital_velocity", type="Boolean", causality=P, field="orbital_velocity",
+                 ctype="int", description="include the wave orbital velocity in the quadratic drag",
+                 start=s.orbital_velocity),
+        _real("settings.ramp_time", P, "ramp_time", "s", None, "smooth start of the excitation", s.ramp_time, 0.0),
+        _real("settings.max_step", P, "max_step", "s", None,
+              "largest internal sub-step (a communication step is split into equal sub-steps)", s.max_step, 0.0,
+              10.0, lo_open=True),
+        # inputs
+        _real("current.speed", "input", "current_speed", "m/s", "knot",
+              "current speed (held over the communication step)", 0.0, 0.0, 20.0),
+        _real("current.direction", "input", "current_direction", "rad", "deg",
+              "direction the current flows toward, from body x at rest", 0.0, -1000.0, 1000.0),
+    ]
+    for i, (n, unit, disp, text) in enumerate((
+            ("external.force.surge", "N", "lbf", "external force on the body at O, x"),
+            ("external.force.sway", "N", "lbf", "external force on the body at O, y"),
+            ("external.force.heave", "N", "lbf", "external force on the body at O, z"),
+            ("external.moment.pitch", "N.m", "lbf.ft", "external moment on the body about O, y"),
+            ("external.moment.yaw", "N.m", "lbf.ft", "external moment on the body about O, z"))):
+        v.append(_real(n, "input", f"external_force[{i}]", unit, disp, text, 0.0))
+    for i, ax in enumerate("xyz"):
+        v.append(_real(f"cable.force.{ax}", "input", f"cable_force[{i}]", "N", "lbf",
+                       f"settings.cable = external: force of the cable on the body at the attachment point, "
+                       f"earth frame, {ax}", 0.0))
+    v.append(_real("cable.stiffness", "input", "cable_stiffness", "N/m", "lbf/ft",
+                   "settings.cable = external: axial stiffness of the external cable (0 = explicit coupling)",
+                   0.0, 0.0, inf))
+    v += [
+        _out("motion.surge", "surge", "m", "ft", "surge of O"),
+        _out("motion.sway", "sway", "m", "ft", "sway of O"),
+        _out("motion.heave", "heave", "m", "ft", "heave of O"),
+        _out("motion.pitch", "pitch", "rad", "deg", "pitch angle (about y)"),
+        _out("motion.yaw", "yaw", "rad", "deg", "yaw angle (about z)"),
+        _out("velocity.surge", "surge_velocity", "m/s", "ft/s", "surge velocity"),
+        _out("velocity.sway", "sway_velocity", "m/s", "ft/s", "sway velocity"),
+        _out("velocity.heave", "heave_velocity", "m/s", "ft/s", "heave velocity"),
+        _out("velocity.pitch", "pitch_rate", "rad/s", "deg/s", "pitch rate"),
+        _out("velocity.yaw", "yaw_rate", "rad/s", "deg/s", "yaw rate"),
+        _out("cable.tension", "tension", "N", "lbf", "total cable tension, never negative (0 while slack)"),
+        _out("cable.tension_linear", "tension_linear", "N", "lbf",
+             "cable tension of the linear model (negative where the cable would push)"),
+        _out("cable.tension_oscillatory", "tension_oscillatory", "N", "lbf", "cable tension minus T_s"),
+        _out("cable.angle", "cable_angle", "rad", "deg", "cable angle from the vertical"),
+        _out("cable.slack", "slack", None, None, "the cable is slack (tension would fall to zero)", "Boolean"),
+        _out("cable.slack_count", "slack_count", None, None, "number of slack events so far", "Integer"),
+        _out("cable.snap_count", "snap_count", None, None, "number of snap loads (re-tautening) so far", "Integer"),
+        _out("cable.overload_count", "overload_count", None, None,
+             "number of times the tension reached the snap tension case.snap_tension", "Integer"),
+        _out("wave.elevation", "wave_elevation", "m", "ft", "wave elevation at O"),
+        _out("validity.tension_limit", "tension_limit", None, None,
+             "Eq. (11) violated: |T_osc| >= T_s or >= T_snap - T_s", "Boolean"),
+        _out("validity.angle_limit", "angle_limit", None, None, "a cable, pitch or yaw angle exceeds 30 deg",
+             "Boolean"),
+    ]
+    for i, ax in enumerate("xyz"):
+        v.append(_out(f"attachment.position.{ax}", f"attachment_position[{i}]", "m", "ft",
+                      f"cable attachment point, earth frame with origin at the anchor, {ax}"))
+    for i, ax in enumerate("xyz"):
+        v.append(_out(f"attachment.velocity.{ax}", f"attachment_velocity[{i}]", "m/s", "ft/s",
+                      f"velocity of the cable attachment point, earth frame, {ax}"))
+    return tuple(v)
+
+
+#: period of the M2 tidal constituent, 12.4206012 h (s)
+M2_PERIOD = 12.4206012 * 3600.0
+
+
+def tidal_variables() -> tuple[Variable, ...]:
+    """The tidal current source (TidalCurrent.fmu, model_tidal.c)."""
+    P = "parameter"
+    return (
+        _real("tide.mean_speed", P, "mean_speed", "m/s", "knot", "mean current U_mean (along the flood direction)",
+              0.0, -20.0, 20.0),
+        _real("tide.amplitude", P, "amplitude", "m/s", "knot", "tidal current amplitude U_amp", 0.4, 0.0, 20.0),
+        _real("tide.period", P, "period", "s", "h", "tidal period T (M2: 12.4206 h)", M2_PERIOD, 0.0, lo_open=True),
+        _real("tide.phase", P, "phase", "rad", "deg", "phase phi at t = 0 (0: peak flood)", 0.0, -2 * math.pi,
+              2 * math.pi),
+        _real("tide.flood_direction", P, "flood_direction", "rad", "deg",
+              "direction the flood current flows toward, from body x at rest", 0.0, -2 * math.pi, 2 * math.pi),
+        _out("current.speed", "speed", "m/s", "knot", "current speed |u|"),
+        _out("current.direction", "direction", "rad", "deg", "direction the current flows toward"),
+    )
+
+
+def cable_variables() -> tuple[Variable, ...]:
+    """The elastic cable (ElasticCable.fmu, model_cable.c), the same cable as settings.cable = elastic."""
+    from moored_body import TimeDomainSettings, scheme_a
+
+    case = scheme_a()
+    P = "parameter"
+    v = [
+        _real("cable.length", P, "cable_length", "m", "ft", "cable length h_B at the static tension",
+              case.mooring.cable_length, 0.0, lo_open=True),
+        _real("cable.static_tension", P, "static_tension", "N", "lbf", "static tension T_s (Eq. 1)",
+              case.body.static_tension, 0.0, lo_open=True),
+        _real("cable.axial_stiffness", P, "axial_stiffness", "N", "lbf", "axial stiffness EA",
+              TimeDomainSettings().axial_stiffness, 0.0, lo_open=True),
+    ]
+    for i, ax in enumerate("xyz"):
+        v.append(_real(f"attachment.position.{ax}", "input", f"position[{i}]", "m", "ft",
+                       f"attachment point, earth frame with origin at the anchor, {ax}", 0.0))
+    for i, ax in enumerate("xyz"):
+        v.append(_real(f"attachment.velocity.{ax}", "input", f"velocity[{i}]", "m/s", "ft/s",
+                       f"velocity of the attachment point, earth frame, {ax}", 0.0))
+    for i, ax in enumerate("xyz"):
+        v.append(_out(f"cable.force.{ax}", f"force[{i}]", "N", "lbf", f"force of the cable on the body, {ax}"))
+    v.append(_out("cable.tension", "tension", "N", "lbf", "cable tension (0 while slack)"))
+    v.append(_out("cable.stiffness", "stiffness", "N/m", "lbf/ft", "axial stiffness EA / l0 while taut, 0 slack"))
+    return tuple(v)
+
+
+def null_variables() -> tuple[Variable, ...]:
+    """A do-nothing model (benchmark of the per-step cost of host and FMI layer)."""
+    return (
+        _real("gain", "parameter", "gain", "1", None, "unused", 1.0),
+        _real("x", "input", "x", "1", None, "input", 0.0),
+        _out("y", "y", "1", None, "output = input"),
+    )
+
+
+#: model -> (model identifier, description, variables function, default experiment (start, stop, step) s)
+MODELS = {
+    "body": ("MooredBody", "Submerged body moored by a single cable in waves and current (DTNSRDC Moored Body "
+                           "Scheme A): surge, sway, heave, pitch, yaw and cable tension. SI units.",
+             body_variables, (0.0, 600.0, 0.05)),
+    "tidal": ("TidalCurrent", "Tidal current source (one harmonic constituent on a mean flow). SI units.",
+              tidal_variables, (0.0, 3600.0, 1.0)),
+    "cable": ("ElasticCable", "Unilateral elastic mooring cable from the anchor to an attachment point (the "
+                              "moored body's elastic cable as its own FMU). SI units.",
+              cable_variables, (0.0, 10.0, 0.01)),
+    "null": ("NullModel", "Does nothing: y = x (measures a host's per-step cost).", null_variables,
+             (0.0, 1.0, 0.001)),
+}
+
+__all__ = ["ENUMERATIONS", "FMI3_TYPES", "MODELS", "M2_PERIOD", "Variable", "body_variables", "cable_variables",
+           "null_variables", "tidal_variables"]
