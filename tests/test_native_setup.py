@@ -10,16 +10,12 @@ test says otherwise (and why).
 from __future__ import annotations
 
 import ctypes
-import hashlib
 import math
-import os
-import subprocess
-import sys
-import tempfile
 from pathlib import Path
 
 import numpy as np
 import pytest
+from moored_body.fmu import compile as cc
 from moored_body.fmu import native_data
 from numpy.testing import assert_allclose, assert_array_equal
 
@@ -38,8 +34,6 @@ from moored_body.waves import depth_factors  # model.waves after issue 10
 
 NATIVE = Path(native_data.__file__).resolve().parent / "native"
 SOURCES = (NATIVE / "mb_hydro.c", NATIVE / "tests" / "mb_hydro_shim.c")
-HEADERS = (NATIVE / "mb_hydro.h", NATIVE / "mb_data.h", NATIVE / "mb_sim.h")
-CFLAGS = ("-shared", "-fPIC", "-O2", "-std=c11", "-Wall", "-Wextra", "-Werror", "-pedantic", "-ffp-contract=off")
 RTOL = 1e-12
 MAX_NODES = 72
 
@@ -55,24 +49,11 @@ COEF_OUT = ("m", "i_y", "i_z", "x_g", "z_g", "t_s", "inv_hb", "r0", "cd", "x_uu"
 
 # -- the library ----------------------------------------------------------------------------------
 def _build_library() -> Path:
-    """Compile mb_hydro.c + the shim to a host shared library, cached by the hash of sources and flags."""
-    h = hashlib.sha256()
-    for p in (*SOURCES, *HEADERS):
-        h.update(p.name.encode())
-        h.update(p.read_bytes())
-    h.update(" ".join(CFLAGS).encode())
-    suffix = {"win32": ".dll", "darwin": ".dylib"}.get(sys.platform, ".so")
-    out = Path(tempfile.gettempdir()) / "moored_body_native_test" / f"mb_hydro_{h.hexdigest()[:20]}{suffix}"
-    if out.exists():
-        return out
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(f"{out.stem}.{os.getpid()}.tmp{suffix}")
-    cmd = [sys.executable, "-m", "ziglang", "cc", *CFLAGS, "-I", str(NATIVE), *map(str, SOURCES), "-o", str(tmp),
-           "-lm"]
-    res = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
-    assert res.returncode == 0, f"zig cc failed:\n{' '.join(cmd)}\n{res.stderr}"
-    os.replace(tmp, out)
-    return out
+    """mb_hydro.c + the shim as a host shared library, with the FMU's flags (fmu.compile; cached by source hash)."""
+    if cc.HOST is None:
+        pytest.skip("the host test library is built on linux x86_64 only (fmu.compile.HOST)")
+    job = cc.Job(SOURCES, (NATIVE,), cc.HOST.zig, "libmb_hydro_test.so", extra=("-pedantic",))
+    return cc.compile_one(job, cc.cache_root() / "host-setup-test")
 
 
 class Native:
