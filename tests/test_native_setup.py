@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import ctypes
 import math
+import shutil
+import subprocess
 from pathlib import Path
 
 import numpy as np
@@ -437,3 +439,33 @@ def test_identical_results_bits(native):
     got, mats = native.coefficients(p)
     c = coefficients(py_case(p))
     assert_array_equal(mats[2], c.restoring_matrix()[0], err_msg="restoring matrix, nominal case")
+
+
+# -- UBSan and valgrind (once) ----------------------------------------------------------------------
+CHECK = NATIVE / "tests" / "mb_hydro_check.c"
+
+
+def _driver(extra: tuple[str, ...], name: str) -> Path:
+    if cc.HOST is None:
+        pytest.skip("the host test driver is built on linux x86_64 only (fmu.compile.HOST)")
+    job = cc.Job((NATIVE / "mb_hydro.c", CHECK), (NATIVE,), cc.HOST.zig, name, kind="exe", extra=extra)
+    exe = cc.compile_one(job, cc.cache_root() / "host-setup-test")
+    exe.chmod(0o755)  # compile_many copies the binary without its mode
+    return exe
+
+
+def test_driver_under_ubsan():
+    """Every function, valid and refused, with undefined behaviour trapping (-fsanitize=undefined)."""
+    exe = _driver(("-fsanitize=undefined", "-fno-sanitize-recover=all", "-g", "-O1"), "mb_hydro_check_ubsan")
+    res = subprocess.run([str(exe)], capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0 and res.stdout.rstrip().endswith("OK"), f"{res.stdout}\n{res.stderr}"
+
+
+@pytest.mark.skipif(shutil.which("valgrind") is None, reason="valgrind is not installed")
+def test_driver_under_valgrind():
+    """No invalid read/write, no uninitialised value used, no leak (memcheck)."""
+    exe = _driver(("-g", "-O1"), "mb_hydro_check_g")
+    res = subprocess.run(["valgrind", "--error-exitcode=99", "--leak-check=full", "--errors-for-leak-kinds=definite",
+                          str(exe)], capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, f"valgrind: {res.stderr[-3000:]}"
+    assert "ERROR SUMMARY: 0 errors" in res.stderr, res.stderr[-3000:]
