@@ -1,9 +1,9 @@
 """Run the FMUs in OSP libcosim (``libcosimpy``): a single body FMU, or an OSP system structure.
 
-libcosim works in integer nanoseconds; times here are seconds.  A step that an FMU refuses
-(pythonfmu returns ``fmi2Discard`` when the slave's ``do_step`` returns ``False``) makes
-``CosimExecution.step`` return ``False``; :func:`run_execution` then raises
-:class:`CosimRunError` with libcosim's last error message, after the execution is stopped.
+libcosim works in integer nanoseconds; times here are seconds.  A step that an FMU refuses (the
+native FMUs return ``fmi2Error`` with a log message) makes ``CosimExecution.step`` return ``False``;
+:func:`run_execution` then stops and returns the samples so far with ``completed=False`` and
+libcosim's last error message.  :func:`write_csv` writes a result as a CSV file.
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import MooredBodyError
+from moored_body import MooredBodyError
 
 logger = logging.getLogger(__name__)
 
@@ -196,4 +196,30 @@ def _base_step(path: Path) -> float:
     raise CosimRunError(f"{path}: no BaseStepSize")
 
 
-__all__ = ["CosimResult", "CosimRunError", "run_execution", "run_fmu", "run_system"]
+def write_csv(result: CosimResult, path: str | os.PathLike, units: Mapping[str, str] | None = None) -> Path:
+    """Write ``result`` as CSV (a ``time`` column, then ``simulator.variable`` columns, SI); atomic.
+
+    ``units`` maps ``simulator.variable`` to its unit, written in a second header line.
+    """
+    import csv
+    import tempfile
+
+    path = Path(path)
+    cols = [(sim, name) for sim, values in result.values.items() for name in values]
+    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".part", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["time"] + [f"{s}.{n}" for s, n in cols])
+            if units is not None:
+                w.writerow(["s"] + [units.get(f"{s}.{n}", "") for s, n in cols])
+            for i, t in enumerate(result.t):
+                w.writerow([repr(float(t))] + [repr(float(result.values[s][n][i])) for s, n in cols])
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+__all__ = ["CosimResult", "CosimRunError", "run_execution", "run_fmu", "run_system", "write_csv"]

@@ -78,6 +78,14 @@ def _c_double(x: float) -> str:
     return float(x).hex()
 
 
+def _c_start(v: Variable) -> str:
+    if v.start is None:
+        return "0.0"
+    if v.type == "Enumeration":
+        return f"{_enum_index(v, v.start)}.0"
+    return _c_double(float(v.start))
+
+
 def _c_string(s: str) -> str:
     return '"' + s.replace("\\", "\\\\").replace('"', '\\"') + '"'
 
@@ -100,7 +108,7 @@ def c_table(variables: Sequence[Variable], structs: tuple[str, str, str], tok: s
              "#include <math.h>", "#include <stddef.h>", "",
              f"#define MB_TOKEN {_c_string(tok)}", "",
              "static const MBVar MB_VARS[] = {",
-             '    {0, "time", MB_VT_REAL, MB_ST_TIME, 0, MB_CT_DOUBLE, 0.0, 0.0, 0u, "s", "a time"},']
+             '    {0, "time", MB_VT_REAL, MB_ST_TIME, 0, MB_CT_DOUBLE, 0.0, 0.0, 0u, "s", "a time", 0.0},']
     for vr, v in enumerate(variables, start=1):
         st, struct = store[v.causality]
         flags = []
@@ -120,7 +128,7 @@ def c_table(variables: Sequence[Variable], structs: tuple[str, str, str], tok: s
         lines.append(
             f"    {{{vr}, {_c_string(v.name)}, {vt[v.type]}, {st}, offsetof({struct}, {v.field}), {ct[v.ctype]}, "
             f"{_c_double(lo or 0.0)}, {_c_double(hi or 0.0)}, {'|'.join(flags) or '0u'}, "
-            f"{_c_string(v.unit or '')}, {_c_string(v.allowed)}}},")
+            f"{_c_string(v.unit or '')}, {_c_string(v.allowed)}, {_c_start(v)}}},")
     lines += ["};", ""]
     return "\n".join(lines)
 

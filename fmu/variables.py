@@ -139,7 +139,6 @@ def body_variables() -> tuple[Variable, ...]:
     b, m = case.body, case.mooring
     w, s = WaveField(), TimeDomainSettings()
     radius, half = b.hull.radius, b.hull.length / 2
-    inf = math.inf
     P = "parameter"
     v = [
         _real("case.depth", P, "depth", "m", "ft",
@@ -209,13 +208,14 @@ def body_variables() -> tuple[Variable, ...]:
             ("external.moment.pitch", "N.m", "lbf.ft", "external moment on the body about O, y"),
             ("external.moment.yaw", "N.m", "lbf.ft", "external moment on the body about O, z"))):
         v.append(_real(n, "input", f"external_force[{i}]", unit, disp, text, 0.0))
+    rest = (0.0, 0.0, -b.static_tension)  # the cable's pull at rest (mb_sim.c, Simulator default in external mode)
     for i, ax in enumerate("xyz"):
         v.append(_real(f"cable.force.{ax}", "input", f"cable_force[{i}]", "N", "lbf",
                        f"settings.cable = external: force of the cable on the body at the attachment point, "
-                       f"earth frame, {ax}", 0.0))
+                       f"earth frame, {ax}", rest[i]))
     v.append(_real("cable.stiffness", "input", "cable_stiffness", "N/m", "lbf/ft",
                    "settings.cable = external: axial stiffness of the external cable (0 = explicit coupling)",
-                   0.0, 0.0, inf))
+                   0.0, 0.0, 1.0e12))
     v += [
         _out("motion.surge", "surge", "m", "ft", "surge of O"),
         _out("motion.sway", "sway", "m", "ft", "sway of O"),

@@ -10,9 +10,19 @@ typedef struct {
     fmi2CallbackFunctions cb;
 } Glue;
 
+/* The FMI 2 logger is printf-like, but hosts written in other languages (fmpy, ctypes) read the format string
+ * as the message: pass the message itself as the format, with every '%' doubled. */
 static void trampoline(void *glue, const char *name, MBIStatus status, const char *category, const char *message) {
     const Glue *g = glue;
-    if (g && g->cb.logger) g->cb.logger(g->cb.componentEnvironment, name, (fmi2Status)status, category, "%s", message);
+    char buf[2100];
+    size_t j = 0;
+    if (!g || !g->cb.logger) return;
+    for (size_t i = 0; message[i] && j + 2 < sizeof buf; i++) {
+        if (message[i] == '%') buf[j++] = '%';
+        buf[j++] = message[i];
+    }
+    buf[j] = 0;
+    g->cb.logger(g->cb.componentEnvironment, name, (fmi2Status)status, category, buf);
 }
 
 #define INST ((MBInstance *)c)

@@ -57,16 +57,50 @@ MBIStatus mbi_allowed(MBInstance *inst, const char *fn, unsigned modes) {
     return MBI_ERROR;
 }
 
-/* the shortest "%.*g" that reads back to the same double (Python's repr) */
+/* the shortest decimal that reads back to the same double, written as Python's repr() does (1.0, 0.0001, 1e-05,
+ * 1000000.0, 1e+16), so that messages read like moored_body.errors.ParameterError */
 static void fmt_double(char *buf, size_t n, double x) {
+    char e[48], digits[24];
+    int prec, nd = 0;
     if (isnan(x)) { snprintf(buf, n, "nan"); return; }
     if (isinf(x)) { snprintf(buf, n, x > 0 ? "inf" : "-inf"); return; }
-    for (int prec = 1; prec <= 17; prec++) {
-        snprintf(buf, n, "%.*g", prec, x);
-        if (strtod(buf, NULL) == x) break;
+    for (prec = 0; prec < 17; prec++) {
+        snprintf(e, sizeof e, "%.*e", prec, x);
+        if (strtod(e, NULL) == x) break;
     }
-    if (!strpbrk(buf, ".eEn")) { size_t l = strlen(buf); if (l + 2 < n) { buf[l] = '.'; buf[l + 1] = '0'; buf[l + 2] = 0; } }
+    const char *q = e;
+    int neg = *q == '-';
+    if (neg) q++;
+    for (; *q && *q != 'e'; q++)
+        if (*q >= '0' && *q <= '9' && nd < 20) digits[nd++] = *q;
+    while (nd > 1 && digits[nd - 1] == '0') nd--; /* strip trailing zeros of the mantissa */
+    digits[nd] = 0;
+    int ex = *q == 'e' ? atoi(q + 1) : 0;
+    char out[64];
+    size_t k = 0;
+    if (neg) out[k++] = '-';
+    if (ex >= -4 && ex < 16) {
+        if (ex < 0) {
+            out[k++] = '0'; out[k++] = '.';
+            for (int i = 0; i < -ex - 1; i++) out[k++] = '0';
+            for (int i = 0; i < nd; i++) out[k++] = digits[i];
+        } else {
+            for (int i = 0; i <= ex; i++) out[k++] = i < nd ? digits[i] : '0';
+            out[k++] = '.';
+            if (nd > ex + 1) for (int i = ex + 1; i < nd; i++) out[k++] = digits[i];
+            else out[k++] = '0';
+        }
+        out[k] = 0;
+    } else {
+        out[k++] = digits[0];
+        if (nd > 1) { out[k++] = '.'; for (int i = 1; i < nd; i++) out[k++] = digits[i]; }
+        out[k] = 0;
+        snprintf(out + k, sizeof out - k, "e%c%02d", ex < 0 ? '-' : '+', ex < 0 ? -ex : ex);
+    }
+    snprintf(buf, n, "%s", out);
 }
+
+static void write_num(const MBVar *v, void *at, double x, int64_t i);
 
 /* ---- creation -------------------------------------------------------------------------------------------- */
 static void destroy_model(MBInstance *inst) {
@@ -83,6 +117,9 @@ static void defaults(MBInstance *inst) {
     memset(inst->y, 0, md->outputs_size);
     md->params_default(inst->p);
     md->inputs_default(inst->u);
+    for (size_t i = 0; i < md->n_vars; i++) /* inputs start from the model description's start values */
+        if (md->vars[i].store == MB_ST_INPUT)
+            write_num(&md->vars[i], (unsigned char *)inst->u + md->vars[i].offset, md->vars[i].start, (int64_t)md->vars[i].start);
     inst->start_time = 0.0;
 }
 
