@@ -28,6 +28,7 @@ from moored_body import (
     coefficients,
     excitation,
     pm_spectrum,
+    rao,
     scheme_a,
     wavenumber,
 )
@@ -72,6 +73,7 @@ class Native:
             "shim_depth_factors": (None, [d, d, d, d, dp]),
             "shim_pm_spectrum": (d, [d, d]),
             "shim_excitation": (i, [dp, dp, i, dp, cp]),
+            "shim_rao": (i, [dp, d, d, d, i, dp, ip, dp, cp]),
             "shim_linear_damping": (i, [dp, d, d, dp, cp]),
             "shim_stochastic_damping": (i, [dp, d, d, d, dp, i, dp, cp]),
         }
@@ -118,6 +120,12 @@ class Native:
         f = np.zeros((w.size, 5), complex)
         self._check(self.lib.shim_excitation(self._p(v), self._p(w), w.size, self._p(f), msg), msg)
         return f
+
+    def rao(self, params, omega, cda, tol, max_iter):
+        v, out, ci, amp, msg = self._v(params), np.zeros(5, complex), (ctypes.c_int * 2)(), ctypes.c_double(), _msg()
+        self._check(self.lib.shim_rao(self._p(v), omega, cda, tol, max_iter, self._p(out), ci, ctypes.byref(amp),
+                                      msg), msg)
+        return out, bool(ci[0]), int(ci[1]), amp.value
 
     def linear_damping(self, params, omega, cda):
         v, b, msg = self._v(params), np.zeros(25), _msg()
@@ -336,6 +344,30 @@ def test_linear_damping(native, name, p):
                 continue
             _scaled(got, want, rtol=RTOL_FIXED_POINT,
                     err_msg=f"linear_damping(omega={omega}, cda={cda}) of {_desc(name, p)}")
+
+
+@pytest.mark.parametrize("name,p", CASES, ids=CASE_IDS)
+def test_rao_fixed_point(native, name, p):
+    """frequency_domain.rao at one frequency: the complex amplitudes, the convergence flag and the iteration
+    count, also when the iteration is cut short (max_iter 1..3: not converged, the last iterate reported)."""
+    case = py_case(p)
+    for omega in (0.25, 0.45, 0.8, 1.3):
+        for cda, tol, max_iter in ((0.3048, 1e-10, 200), (0.6, 1e-10, 1), (0.06, 1e-10, 2), (0.3048, 1e-10, 3)):
+            r = rao(case, omega=[omega], cda=cda, tol=tol, max_iter=max_iter)
+            x, conv, its, amp = native.rao(p, omega, cda, tol, max_iter)
+            where = f"rao(omega={omega}, cda={cda}, tol={tol}, max_iter={max_iter}) of {_desc(name, p)}"
+            assert conv == bool(r.converged[0, 0]), f"converged: C {conv}, Python {r.converged[0, 0]}; {where}"
+            assert its == int(r.iterations[0, 0]), f"iterations: C {its}, Python {r.iterations[0, 0]}; {where}"
+            assert_allclose(amp, float(r.amplitude[0]), rtol=RTOL, err_msg=where)
+            for j, mode in enumerate(("surge", "sway", "pitch", "yaw", "tension")):
+                want = complex(getattr(r, mode)[0, 0])
+                # each amplitude to 1e-12 of the largest response of its pair (a mode that cancels, e.g. surge in
+                # beam seas, is held to that floor); the tension to 1e-12 of itself or of the exciting heave force
+                scale = {"surge": max(abs(want), abs(x[2]) * 6.0), "pitch": abs(want),
+                         "sway": max(abs(want), abs(x[3]) * 6.0), "yaw": max(abs(want), abs(x[1]) / 6.0),
+                         "tension": max(abs(want), 1.0)}[mode]
+                assert abs(x[j] - want) <= RTOL_FIXED_POINT * max(scale, 1e-300), (
+                    f"{mode}: C {x[j]}, Python {want} (|diff| {abs(x[j] - want):.3g}); {where}")
 
 
 @pytest.mark.parametrize("name,p", CASES, ids=CASE_IDS)

@@ -635,11 +635,13 @@ static double clip2(double s)
     return s < -2.0 ? -2.0 : (s > 2.0 ? 2.0 : s);
 }
 
-/* _eqlin_2x2 at one point: (Z0 + [a_1 c_1, a_2 c_2]) x = f with a_k = |x_k|. Returns 1 if converged. */
+/* _eqlin_2x2 at one point: (Z0 + [a_1 c_1, a_2 c_2]) x = f with a_k = |x_k|. Returns 1 if converged;
+ * *its: the iterations (0 for an unforced point, as the Python). */
 static int eqlin_2x2(const double complex z[4], const double complex cc[4], const double complex ff[2], double tol,
-                     int max_iter, double complex x[2])
+                     int max_iter, double complex x[2], int *its)
 {
     x[0] = x[1] = mk(0.0, 0.0);
+    *its = 0;
     if (cabs_np(ff[0]) == 0 && cabs_np(ff[1]) == 0) {
         return 1;
     }
@@ -653,6 +655,7 @@ static int eqlin_2x2(const double complex z[4], const double complex cc[4], cons
         }
     }
     for (int it = 1; it <= max_iter; it++) {
+        *its = it;
         double complex m11 = cadd(z[0], rmul(aa[0], cc[0]));
         double complex m12 = cadd(z[1], rmul(aa[1], cc[1]));
         double complex m21 = cadd(z[2], rmul(aa[0], cc[2]));
@@ -709,16 +712,16 @@ static int eqlin_2x2(const double complex z[4], const double complex cc[4], cons
     return 0;
 }
 
-/* frequency_domain.solve at one point (method "auto"): x = (xi_01, xi_02, xi_05, xi_06); returns converged */
-static int rao_solve(const MBCoef *k, double w, const double complex f[5], double cda, double amp,
-                     double complex x[4])
+/* frequency_domain.solve at one point (method "auto") */
+static void rao_solve(const MBCoef *k, double w, const double complex f[5], double cda, double amp, double tol,
+                      int max_iter, MBRao *res)
 {
     double kap = MB_EQ_LIN * MB_RHO_SEA * w * cda;  /* B_ij = kap |xi_j/A| G_ij (B3-b..i) */
     double kap1 = MB_EQ_LIN * w * (k->x_uu * amp); /* (B3-a) */
     Imp z = impedances(k, w);
     double complex f1 = f[0], f2 = f[1], f3 = f[2], f5 = f[3], f6 = f[4];
     double complex x1, x5, x2, x6;
-    int conv_p;
+    int conv_p, it_p = 0, it_y = 0;
     if (!(k->x_uu > 0)) { /* closed-form pitch fixed point: E^2 u^2 + D0^2 u - |N|^2 = 0 */
         double d0 = z.z11 * z.z55 - z.z15 * z.z15;
         double nabs = cabs_np(csub(rmul(z.z11, f5), rmul(z.z15, f1)));
@@ -732,11 +735,12 @@ static int rao_solve(const MBCoef *k, double w, const double complex f[5], doubl
         x1 = cdiv(csub(cmul(f1, z55), rmul(z.z15, f5)), det);
         x5 = cdiv(csub(cmul(z11, f5), rmul(z.z15, f1)), det);
         conv_p = cfinite(x5) && cfinite(x1);
+        it_p = 1;
     } else {
         double complex z0[4] = {mk(z.z11, 0), mk(z.z15, 0), mk(z.z15, 0), mk(z.z55, 0)};
         double complex cc[4] = {mk(0.0, -w * kap1), mk(0, 0), mk(0, 0), mk(0.0, -(w * kap) * k->g55)};
         double complex ff[2] = {f1, f5}, xx[2];
-        conv_p = eqlin_2x2(z0, cc, ff, MB_RAO_TOL, MB_RAO_MAX_ITER, xx);
+        conv_p = eqlin_2x2(z0, cc, ff, tol, max_iter, xx, &it_p);
         x1 = xx[0];
         x5 = xx[1];
     }
@@ -746,7 +750,7 @@ static int rao_solve(const MBCoef *k, double w, const double complex f[5], doubl
         double complex cc[4] = {mk(0.0, -wk * k->g22), mk(0.0, -wk * k->g26), mk(0.0, -wk * k->g62),
                                 mk(0.0, -wk * k->g55)};
         double complex ff[2] = {f2, f6}, xx[2];
-        int conv_y = eqlin_2x2(z0, cc, ff, MB_RAO_TOL, MB_RAO_MAX_ITER, xx);
+        int conv_y = eqlin_2x2(z0, cc, ff, tol, max_iter, xx, &it_y);
         x2 = xx[0];
         x6 = xx[1];
         conv_p = conv_p && conv_y;
@@ -754,11 +758,32 @@ static int rao_solve(const MBCoef *k, double w, const double complex f[5], doubl
     /* Eq. (10): T_03 = F_03 + [omega^2 (-m x_G + A35) + i omega B35] xi_05 */
     double b35 = kap * cabs_np(x5) * k->g35;
     double complex t3 = cadd(f3, cmul(mk(w * w * (-k->m * k->x_g + k->a35), w * b35), x5));
-    x[0] = x1;
-    x[1] = x2;
-    x[2] = x5;
-    x[3] = x6;
-    return conv_p && cfinite(t3);
+    res->surge = x1;
+    res->sway = x2;
+    res->pitch = x5;
+    res->yaw = x6;
+    res->tension = t3;
+    res->converged = conv_p && cfinite(t3);
+    res->iterations = it_p > it_y ? it_p : it_y;
+    res->amplitude = amp;
+}
+
+int mb_rao(const MBCase *c, const MBCoef *k, double omega, double cda, double tol, int max_iter, MBRao *r,
+           MBError *err)
+{
+    if (!isfinite(cda) || cda < 0) {
+        return param_error(err, "cda", cda, "[0, inf)", "m");
+    }
+    if (!(omega > 0) || !isfinite(omega)) {
+        return param_error(err, "omega", omega, "(0, inf)", "rad/s");
+    }
+    double complex f[5];
+    if (excitation_one(c, k, omega, f, err)) {
+        return MB_ERROR;
+    }
+    double amp = k->cd > 0 ? cda / k->cd : 0.0; /* A = C_D A / C_D */
+    rao_solve(k, omega, f, cda, amp, tol, max_iter, r);
+    return MB_OK;
 }
 
 /* equivalent_damping._assemble: B_ij = kappa_j G_ij (B3-b..i) and B_11 (B3-a) */
@@ -776,25 +801,18 @@ static void assemble(const MBCoef *k, double b11, double k2, double k5, double k
 
 int mb_linear_damping(const MBCase *c, const MBCoef *k, double omega, double cda, double b[25], MBError *err)
 {
-    if (!isfinite(cda) || cda < 0) {
-        return param_error(err, "cda", cda, "[0, inf)", "m");
-    }
-    if (!(omega > 0) || !isfinite(omega)) {
-        return param_error(err, "omega", omega, "(0, inf)", "rad/s");
-    }
-    double complex f[5], x[4];
-    if (excitation_one(c, k, omega, f, err)) {
+    MBRao r;
+    if (mb_rao(c, k, omega, cda, MB_RAO_TOL, MB_RAO_MAX_ITER, &r, err)) {
         return MB_ERROR;
     }
-    double amp = k->cd > 0 ? cda / k->cd : 0.0; /* A = C_D A / C_D */
-    if (!rao_solve(k, omega, f, cda, amp, x)) {
+    if (!r.converged) {
         char w[48];
         snprintf(w, sizeof w, "%g", omega);
         return fail(err, "linear damping: the RAO fixed point did not converge at omega=%s rad/s", w);
     }
     double kap = MB_EQ_LIN * MB_RHO_SEA * omega * cda;
-    double x1 = cabs_np(x[0]), x2 = cabs_np(x[1]), x5 = cabs_np(x[2]), x6 = cabs_np(x[3]);
-    double b11 = MB_EQ_LIN * omega * k->x_uu * amp * x1; /* (B3-a) */
+    double x1 = cabs_np(r.surge), x2 = cabs_np(r.sway), x5 = cabs_np(r.pitch), x6 = cabs_np(r.yaw);
+    double b11 = MB_EQ_LIN * omega * k->x_uu * r.amplitude * x1; /* (B3-a) */
     assemble(k, b11, kap * x2, kap * x5, kap * x6, b);
     return MB_OK;
 }

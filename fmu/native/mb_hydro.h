@@ -104,6 +104,18 @@ double mb_pm_spectrum(double omega, double hs);
 int mb_excitation(const MBCase *c, const MBCoef *k, const double *omega, int n, double complex *f,
                   MBError *err);
 
+/* frequency_domain.rao(case, omega=[omega], cda=cda, tol=tol, max_iter=max_iter) at one frequency: complex
+ * amplitudes per unit wave amplitude (m/m, rad/m, N/m), time factor exp(-i omega t). A non-converged fixed point
+ * is returned with converged = 0 (as RAO.converged); MB_ERROR only for omega or cda out of range. */
+typedef struct {
+    double complex surge, sway, pitch, yaw, tension;
+    int converged;    /* the damping fixed point was reached to tol */
+    int iterations;   /* max of the surge-pitch and sway-yaw iterations (RAO.iterations) */
+    double amplitude; /* m, A = C_D A / C_D (0 when C_D = 0) */
+} MBRao;
+int mb_rao(const MBCase *c, const MBCoef *k, double omega, double cda, double tol, int max_iter, MBRao *r,
+           MBError *err);
+
 /* equivalent_damping.linear_damping(case, omega, cda): the 5 x 5 B_ij of the converged RAO fixed point
  * (frequency_domain.rao, tol 1e-10, 200 iterations; closed-form pitch when X_uu = 0). MB_ERROR if the
  * fixed point does not converge or omega/cda are out of range. */

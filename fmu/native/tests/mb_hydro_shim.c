@@ -125,6 +125,32 @@ SHIM_EXPORT int shim_excitation(const double *v, const double *omega, int n, dou
     return rc;
 }
 
+/* out: surge, sway, pitch, yaw, tension (5 complex); ci: converged, iterations; amp: amplitude */
+SHIM_EXPORT int shim_rao(const double *v, double omega, double cda, double tol, int max_iter, double *out, int *ci,
+                         double *amp, char *msg)
+{
+    MBCase c;
+    MBCoef k;
+    MBError err;
+    MBRao r;
+    int rc = setup(v, &c, &k, msg);
+    if (rc) {
+        return rc;
+    }
+    err.message[0] = '\0';
+    rc = mb_rao(&c, &k, omega, cda, tol, max_iter, &r, &err);
+    if (rc) {
+        memcpy(msg, err.message, sizeof err.message);
+        return rc;
+    }
+    double complex x[5] = {r.surge, r.sway, r.pitch, r.yaw, r.tension};
+    memcpy(out, x, sizeof x);
+    ci[0] = r.converged;
+    ci[1] = r.iterations;
+    *amp = r.amplitude;
+    return MB_OK;
+}
+
 SHIM_EXPORT int shim_linear_damping(const double *v, double omega, double cda, double *b, char *msg)
 {
     MBCase c;
