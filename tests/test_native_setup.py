@@ -406,6 +406,9 @@ BAD = [
     ("cable_length", 0.0), ("cable_length", math.nan), ("cable_length", 36.576), ("cable_length", 1e6),
     ("cable_length", math.inf), ("snap_tension", 0.0), ("snap_tension", -math.inf), ("heading", 7.0),
     ("heading", -6.3), ("heading", math.nan), ("depth", 6.5), ("depth", 6.6),
+    # the value as Python's repr writes it (shortest round trip, exponent from 1e16 and below 1e-4)
+    ("static_tension", 1e16), ("heading", 123456789012345678.0), ("surge_drag", -1e-5), ("surge_drag", -0.0001),
+    ("zg", -3.0000000000000004), ("depth", -0.0), ("depth", 5e-324), ("drag_coefficient", 1e300),
 ]
 
 
