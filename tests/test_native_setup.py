@@ -17,6 +17,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, event, given, settings
+from hypothesis import strategies as st
 from moored_body.fmu import compile as cc
 from moored_body.fmu import native_data
 from numpy.testing import assert_allclose, assert_array_equal
@@ -504,3 +506,75 @@ def test_driver_under_valgrind():
                           str(exe)], capture_output=True, text=True, timeout=600)
     assert res.returncode == 0, f"valgrind: {res.stderr[-3000:]}"
     assert "ERROR SUMMARY: 0 errors" in res.stderr, res.stderr[-3000:]
+
+
+# -- property: the whole parameter space, valid or not ---------------------------------------------
+_finite_or_not = st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.floats(-100.0, 100.0))
+
+
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(depth=st.one_of(st.just(math.inf), st.floats(0.0, 200.0)), cable_length=st.floats(-1.0, 100.0),
+       submergence=st.floats(-1.0, 80.0), static_tension=st.floats(-100.0, 13000.0),
+       snap_tension=st.one_of(st.just(math.inf), st.floats(-10.0, 1e4)), heading=st.floats(-7.0, 7.0),
+       zg=st.floats(-0.3, 0.3), attachment_offset=st.floats(-3.5, 3.5), drag_coefficient=st.floats(-0.5, 11.0),
+       surge_drag=st.floats(-1.0, 300.0), inertia_cg=st.one_of(st.just(0.0), st.floats(-10.0, 8000.0)),
+       wild=st.sampled_from((None, *FIELDS)), wild_value=_finite_or_not)
+def test_property_same_refusal_or_same_coefficients(native, depth, cable_length, submergence, static_tension,
+                                                    snap_tension, heading, zg, attachment_offset, drag_coefficient,
+                                                    surge_drag, inertia_cg, wild, wild_value):
+    """Any parameter set: both refuse it with the same message, or both accept it with the same coefficients
+    and excitation (one field may take any float, NaN and infinities included)."""
+    p = {"depth": depth, "cable_length": math.inf if math.isinf(depth) else cable_length,
+         "submergence": submergence, "static_tension": static_tension, "snap_tension": snap_tension,
+         "heading": heading, "zg": zg, "attachment_offset": attachment_offset, "drag_coefficient": drag_coefficient,
+         "surge_drag": surge_drag, "inertia_cg": inertia_cg}
+    if wild is not None:
+        p[wild] = wild_value
+    try:
+        case = py_case(p)
+    except ParameterError as e:
+        want = str(ParameterError("case." + e.name, e.value, e.allowed, e.unit))
+        with pytest.raises(NativeError) as c:
+            native.case(p)
+        assert c.value.message == want, _desc("property", p)
+        event(f"refused: {e.name}")
+        return
+    event("accepted")
+    got, mats = native.coefficients(p)
+    c = coefficients(case)
+    for k in COEF_OUT:
+        assert_allclose(got[k], float(getattr(c, k)[0]), rtol=RTOL, err_msg=f"{k} of {_desc('property', p)}")
+    assert_allclose(mats[1], c.added_mass_matrix()[0], rtol=RTOL, err_msg=_desc("property", p))
+    omega = np.array([0.3, 0.7, 1.5])
+    f_py, f_c = excitation(case, omega)[0], native.excitation(p, omega)
+    for i in range(5):
+        _scaled(f_c[:, i], f_py[:, i], err_msg=f"F_0{i + 1} of {_desc('property', p)}")
+
+
+def test_value_repr_matches_python(native):
+    """The refused value is written as Python's repr writes it, for doubles of every kind: random bits,
+    powers of two (asymmetric rounding interval), subnormals, round decimals, integers."""
+    rng = np.random.default_rng(7)
+    values = np.concatenate([
+        np.abs(rng.standard_normal(400).view(np.uint64) & np.uint64(0x7FEFFFFFFFFFFFFF)).view(float)[:400],
+        2.0 ** np.arange(-1074, 1024, 7), np.array([5e-324, 2.2250738585072014e-308, 1e-5, 1e-4, 1e16, 1e15,
+                                                  9999999999999998.0, 0.1, 0.3, 123.456, 1.7976931348623157e308]),
+        rng.integers(1, 10**9, 50).astype(float), np.round(rng.uniform(0, 1000, 50), 3),
+    ])
+    bad = []
+    for x in values:
+        if not (x > 0 and math.isfinite(x)):
+            continue
+        p = {**nominal(), "static_tension": -float(x)}
+        try:
+            py_case(p)
+        except ParameterError as e:
+            want = str(ParameterError("case." + e.name, e.value, e.allowed, e.unit))
+        try:
+            native.case(p)
+            got = "accepted"
+        except NativeError as exc:
+            got = exc.message
+        if got != want:
+            bad.append((float(x), got, want))
+    assert not bad, f"{len(bad)} values written differently, e.g. {bad[:3]}"

@@ -119,30 +119,43 @@ static void py_repr(double v, char *out, size_t size)
         snprintf(out, size, signbit(v) ? "-0.0" : "0.0");
         return;
     }
-    char buf[40];
-    int p;
-    for (p = 1; p <= 17; p++) {
-        snprintf(buf, sizeof buf, "%.*e", p - 1, v);
-        if (strtod(buf, NULL) == v) {
-            break;
-        }
-    }
-    /* buf: [-]d[.ddd]e[+-]XX */
+    /* the shortest digit string that reads back as v (Python's repr); at each length the correctly rounded
+     * digits first, then their neighbours (at a power of two the rounding interval is asymmetric) */
+    double a = fabs(v);
+    int neg = signbit(v) ? 1 : 0;
     char digits[24];
-    int nd = 0;
-    const char *c = buf;
-    int neg = 0;
-    if (*c == '-') {
-        neg = 1;
-        c++;
-    }
-    for (; *c && *c != 'e'; c++) {
-        if (*c >= '0' && *c <= '9' && nd < 20) {
-            digits[nd++] = *c;
+    int nd = 0, ex = 0;
+    for (int p = 1; p <= 17 && nd == 0; p++) {
+        char buf[40];
+        snprintf(buf, sizeof buf, "%.*e", p - 1, a);
+        long long d = 0;
+        const char *c = buf;
+        for (; *c && *c != 'e'; c++) {
+            if (*c >= '0' && *c <= '9') {
+                d = 10 * d + (*c - '0');
+            }
+        }
+        int e = (*c == 'e') ? atoi(c + 1) : 0;
+        long long cand[3] = {d, d + 1, d - 1};
+        for (int j = 0; j < 3 && nd == 0; j++) {
+            if (cand[j] <= 0) {
+                continue;
+            }
+            char s[48];
+            snprintf(s, sizeof s, "%llde%d", cand[j], e - p + 1);
+            if (strtod(s, NULL) == a) {
+                char ds[24];
+                int len = snprintf(ds, sizeof ds, "%lld", cand[j]);
+                ex = e - p + 1 + len - 1;
+                while (len > 1 && ds[len - 1] == '0') {
+                    len--;
+                }
+                memcpy(digits, ds, (size_t)len);
+                digits[len] = '\0';
+                nd = len;
+            }
         }
     }
-    digits[nd] = '\0';
-    int ex = (*c == 'e') ? atoi(c + 1) : 0;
     char res[64];
     size_t k = 0;
     if (neg) {
