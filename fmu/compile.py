@@ -174,7 +174,9 @@ def compile_many(jobs: Sequence[Job], dest: Path, *, parallel: int = 2, stats: B
         target = dest / job.output_name
         result[job] = target
         if cached.is_file():
-            shutil.copyfile(cached, target)
+            shutil.copy(cached, target)
+            if job.kind == "exe":
+                os.chmod(target, 0o755)
             if stats:
                 stats.hits += 1
         else:
@@ -190,9 +192,9 @@ def compile_many(jobs: Sequence[Job], dest: Path, *, parallel: int = 2, stats: B
                 raise CompileError(f"zig cc for {job.target} ({job.output_name}) failed:\n{stderr.strip()}")
             cached.parent.mkdir(parents=True, exist_ok=True)
             part = cached.with_name(cached.name + f".{os.getpid()}.part")
-            shutil.copyfile(out, part)
+            shutil.copy(out, part)
             os.replace(part, cached)
-            shutil.copyfile(out, target)
+            shutil.copy(out, target)
         finally:
             tmp.cleanup()
         if stats:

@@ -93,8 +93,9 @@ class Variable:
             return "one of " + ", ".join(f"{i} ({n})" for i, (n, _d) in enumerate(items))
         if self.type == "Boolean":
             return "true or false"
-        lo = "-inf" if self.min is None else f"{self.min:g}"
-        hi = "inf" if self.max is None else f"{self.max:g}"
+        num = (lambda x: str(int(x))) if self.type == "Integer" else (lambda x: f"{x:g}")
+        lo = "-inf" if self.min is None else num(self.min)
+        hi = "inf" if self.max is None else num(self.max)
         text = f"{'(' if self.lo_open else '['}{lo}, {hi}{')' if self.hi_open or self.max is None else ']'}"
         if self.min is None and self.max is None:
             text = "a finite number"

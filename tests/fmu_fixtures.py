@@ -170,6 +170,10 @@ class Instance:
             return int(exc.status)
         return 0
 
+    def reset(self) -> None:
+        self.fmu.reset()
+        self.t = 0.0
+
     def close(self) -> None:
         try:
             self.fmu.terminate()

@@ -107,9 +107,12 @@ def test_defaults_ranges_and_capabilities(unzipped, name):
     assert int(v["waves.kind"].start) == 1  # regular
     assert int(v["settings.damping"].start) == 1  # quadratic
     assert float(v["waves.amplitude"].start) == pytest.approx(WaveField().amplitude, rel=1e-15)
-    for x in md.modelVariables:  # every Real/Integer parameter and input has a lower bound at least
+    # every Real/Integer parameter and input has a lower bound at least, but the forces the library takes as
+    # any finite number (Simulator.step checks only finiteness: the FMU refuses exactly what the library refuses)
+    unbounded = {n for n in v if n.startswith(("external.", "cable.force."))}
+    for x in md.modelVariables:
         if x.causality in ("parameter", "input") and x.type in ("Real", "Float64", "Integer", "Int32"):
-            assert x.min is not None, x.name
+            assert (x.min is not None) != (x.name in unbounded), x.name
     assert float(v["settings.cda"].max) == 100.0 and float(v["current.speed"].max) == 20.0
     de = md.defaultExperiment
     assert float(de.stopTime) >= 600.0 and float(de.stepSize) == 0.05
@@ -169,10 +172,10 @@ def test_documentation_is_in_the_fmu(body_fmu, body3_fmu):
 @pytest.mark.parametrize("name", BOTH)
 def test_simulate_fmu_runs_the_default_case(fmu_dir, name):
     res = simulate_fmu(str(fmu_dir / name), stop_time=60.0, output_interval=0.05,
-                       output=["motion.heave", "cable.tension", "cable.tension_linear"])
+                       output=["motion.pitch", "cable.tension", "cable.tension_linear"])
     assert res["time"][-1] == pytest.approx(60.0)
     assert np.all(np.isfinite(res["cable.tension"])) and np.all(res["cable.tension"] >= 0.0)
-    assert np.ptp(res["motion.heave"]) > 0.0  # it moves
+    assert np.ptp(res["motion.pitch"]) > 1e-3  # it moves
 
 
 @needs_model
@@ -262,7 +265,7 @@ def test_serialized_state_restores_into_a_fresh_instance(unzipped, name):
     assert blob[:8] == b"MBFMUSTA" and int.from_bytes(blob[8:12], "little") == 1  # format, version 1
     ya = a.run([0.05] * 40)
     b = Instance(md, d, "b")  # defaults: the state brings parameters, inputs and the model
-    s2 = b.fmu.deSerializeFMUState(blob) if three else b.fmu.deSerializeFMUstate(blob)
+    s2 = b.fmu.deserializeFMUState(blob) if three else b.fmu.deSerializeFMUstate(blob)
     (b.fmu.setFMUState if three else b.fmu.setFMUstate)(s2)
     b.t = 40 * 0.05
     yb = b.run([0.05] * 40)
@@ -270,7 +273,7 @@ def test_serialized_state_restores_into_a_fresh_instance(unzipped, name):
     assert b.get("waves.kind") == 2 and b.get("current.speed") == 0.2
     bad = bytearray(blob)
     bad[100] ^= 1
-    assert b.status_of(b.fmu.deSerializeFMUState if three else b.fmu.deSerializeFMUstate, bytes(bad)) == 3
+    assert b.status_of(b.fmu.deserializeFMUState if three else b.fmu.deSerializeFMUstate, bytes(bad)) == 3
     assert "checksum" in b.messages()
     a.close()
     b.close()
@@ -302,7 +305,7 @@ def test_every_parameter_at_an_invalid_value_is_refused_by_name(unzipped, name, 
     md, d = unzipped(name)
     inst = Instance(md, d, initialize=False)
     for value in _invalid_values(var):
-        inst.fmu.reset()
+        inst.reset()
         inst.log.clear()
         status = inst.status_of(inst.set, {var.name: value})
         assert status == 3, f"{var.name} = {value!r}: status {status}"
@@ -314,12 +317,12 @@ def test_every_parameter_at_an_invalid_value_is_refused_by_name(unzipped, name, 
         if var.unit and var.unit != "1":
             assert f" {var.unit}" in msg, msg
         # after the error, reset makes the instance usable: the default case initializes and steps
-        inst.fmu.reset()
+        inst.reset()
         inst.init({})
         inst.step(0.05)
         assert np.all(np.isfinite(inst.outputs()))
         inst.fmu.terminate()
-        inst.fmu.reset()
+        inst.reset()
     inst.fmu.freeInstance()
 
 
@@ -330,7 +333,7 @@ def test_cross_parameter_errors_at_exit_initialization(unzipped, name):
     status = inst.status_of(inst.init, {"case.cable_length": 40.0})  # deeper than case.depth 36.576 m
     assert status == 3
     assert "case.cable_length" in inst.messages() and "40" in inst.messages()
-    inst.fmu.reset()
+    inst.reset()
     inst.init({})
     inst.close()
 
@@ -350,7 +353,7 @@ def test_simulate_fmu_raises_on_a_bad_parameter(fmu_dir, name, capsys):
     ({"current.speed": 25.0}, "current.speed: allowed [0, 20] m/s. Got: 25.0 m/s"),
     ({"current.direction": 1e4}, "current.direction: allowed [-1000, 1000] rad"),
     ({"external.force.heave": math.inf}, "external.force.heave: allowed a finite number N. Got: inf N"),
-    ({"cable.stiffness": -1.0}, "cable.stiffness: allowed [0, inf) N/m"),
+    ({"cable.stiffness": -1.0}, "cable.stiffness: allowed [0, 1e+12] N/m. Got: -1.0 N/m"),
 ])
 def test_bad_input_fails_the_step_leaves_the_state_and_reset_recovers(unzipped, name, inputs, expect):
     md, d = unzipped(name)
@@ -363,8 +366,7 @@ def test_bad_input_fails_the_step_leaves_the_state_and_reset_recovers(unzipped, 
     inst.t -= 0.05
     np.testing.assert_array_equal(inst.outputs(), before)  # state left as it was
     assert inst.status_of(inst.step, 0.05) == 3  # still in the error state: no silent continuation
-    inst.fmu.reset()
-    inst.t = 0.0
+    inst.reset()
     inst.init({})
     inst.run([0.05] * 5)
     assert np.all(np.isfinite(inst.outputs()))
@@ -390,18 +392,16 @@ def test_calls_out_of_order_are_errors(unzipped, name):
     inst = Instance(md, d, initialize=False)
     assert inst.status_of(inst.step, 0.05) == 3  # before initialization
     assert "not allowed in instantiated" in inst.messages()
-    inst.fmu.reset()
+    inst.reset()
     inst.init({})
     inst.step(0.05)
     assert inst.status_of(inst.set, {"case.depth": 50.0}) == 3  # a fixed parameter after initialization
     assert "fixed parameter" in inst.messages()
-    inst.fmu.reset()
-    inst.t = 0.0
+    inst.reset()
     inst.init({})
     assert inst.status_of(inst.fmu.doStep, 1.0, 0.05) == 3  # not the current communication point
     assert "currentCommunicationPoint" in inst.messages()
-    inst.fmu.reset()
-    inst.t = 0.0
+    inst.reset()
     inst.init({})
     inst.step(0.05)
     inst.fmu.terminate()
@@ -409,8 +409,7 @@ def test_calls_out_of_order_are_errors(unzipped, name):
     assert "not allowed in terminated" in inst.messages()
     if three:
         assert inst.status_of(inst.fmu.enterInitializationMode) == 3  # twice
-    inst.fmu.reset()
-    inst.t = 0.0
+    inst.reset()
     inst.init({})
     inst.step(0.05)
     inst.close()

@@ -409,9 +409,9 @@ MBIStatus mbi_do_step(MBInstance *inst, double t, double h, double *t_end) {
     if (st != MBI_OK) return st;
     if (!(h > 0.0 && h <= md->max_communication_step)) { /* also NaN */
         fmt_double(a, sizeof a, h);
-        fmt_double(b, sizeof b, md->max_communication_step);
-        return mbi_error(inst, "doStep: communicationStepSize: allowed (0, %s] s. Got: %s s (state left at t = %.17g s)",
-                         b, a, now);
+        fmt_double(b, sizeof b, now);
+        return mbi_error(inst, "doStep: communicationStepSize: allowed (0, %g] s. Got: %s s (state left at t = %s s)",
+                         md->max_communication_step, a, b);
     }
     if (!(fabs(t - now) <= 1e-9 * fmax(1.0, fabs(now)) + 1e-12)) {
         fmt_double(a, sizeof a, t);
