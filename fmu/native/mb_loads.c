@@ -29,26 +29,31 @@ void mb_drag_init(MBStripDrag *d, int n, const double *x, const double *w, const
 void mb_drag_force(const MBStripDrag *d, const double *v, const double *water, double u_water, double *f)
 {
     const int n = d->n;
-    double f1 = 0.0, f2 = 0.0, f3 = 0.0, f4 = 0.0;
-    for (int i = 0; i < n; i++) {
+    double gy[MB_MAX_STRIPS], gz[MB_MAX_STRIPS];
+    for (int i = 0; i < n; i++) { /* vectorisable: the section velocities and |v| v */
         double vy = v[1] + d->x[i] * v[4]; /* sway + x yaw rate */
         double vz = v[2] - d->x[i] * v[3]; /* heave - x pitch rate */
         if (water) {
             vy -= water[i];
             vz -= water[n + i];
         }
-        double s = hypot(vy, vz); /* 2-D cross-flow magnitude */
-        double gy = vy * s, gz = vz * s;
-        f1 -= d->cn[i] * gy;  /* F2 = -int rho C_D R |v| v_y dx */
-        f4 -= d->xcn[i] * gy; /* M6 = int x fy */
-        f2 -= d->cn[i] * gz;  /* F3 */
-        f3 += d->xcn[i] * gz; /* M5 = -int x fz */
+        double s = sqrt(vy * vy + vz * vz); /* 2-D cross-flow magnitude (np.hypot to round-off) */
+        gy[i] = vy * s;
+        gz[i] = vz * s;
+    }
+    double f1[2] = {0.0, 0.0}, f2[2] = {0.0, 0.0}, f3[2] = {0.0, 0.0}, f4[2] = {0.0, 0.0};
+    for (int i = 0; i < n; i++) { /* two partial sums per component */
+        int j = i & 1;
+        f1[j] -= d->cn[i] * gy[i];  /* F2 = -int rho C_D R |v| v_y dx */
+        f4[j] -= d->xcn[i] * gy[i]; /* M6 = int x fy */
+        f2[j] -= d->cn[i] * gz[i];  /* F3 */
+        f3[j] += d->xcn[i] * gz[i]; /* M5 = -int x fz */
     }
     f[0] = 0.0;
-    f[1] = f1;
-    f[2] = f2;
-    f[3] = f3;
-    f[4] = f4;
+    f[1] = f1[0] + f1[1];
+    f[2] = f2[0] + f2[1];
+    f[3] = f3[0] + f3[1];
+    f[4] = f4[0] + f4[1];
     if (d->xuu != 0.0) {
         double u = v[0] - u_water;
         f[0] -= d->xuu * fabs(u) * u; /* -X_uu |u| u */

@@ -39,14 +39,14 @@
 #define MB_MAX_SUBSTEPS 10000000.0                  /* sub-steps of one call (no hang on dt / max_step) */
 #define MB_CACHE 4                                  /* cached step matrices (regime, h) */
 #define MB_STATE_LAYOUT 2u                          /* time_domain.STATE_VERSION */
-#define MB_STATE_DOUBLES 37                         /* state doubles besides the 2 K phasors */
+#define MB_STATE_DOUBLES 38                         /* state doubles besides the 2 K phasors */
 #define MB_STATE_HEADER 24                          /* magic, layout, generator, K, fingerprint */
 
 typedef struct {
     int used;
     double regime, h;
     double e[100], p1[50], p2[50]; /* 10 x 10, 10 x 5 (M^-1 folded in), 10 x 5 */
-    double *wt;                    /* W^T: K x 10 (re) then K x 10 (im), embedded on the 10-state */
+    double *wt;                    /* [Re W, -Im W]^T: 2K x 10, embedded on the 10-state (times [zr; zi]) */
     double *rot;                   /* exp(-i omega_k h): K (re) then K (im) */
 } MBMats;
 
@@ -363,7 +363,7 @@ static const MBMats *mats(MBSim *s, double regime, double h)
             int row = i < n ? s->ia[i] : 5 + s->ia[i - n];
             for (int k = 0; k < K; k++) {
                 m->wt[k * 10 + row] = creal(w[i * K + k]);
-                m->wt[10 * K + k * 10 + row] = cimag(w[i * K + k]);
+                m->wt[10 * K + k * 10 + row] = -cimag(w[i * K + k]);
             }
         }
     }
@@ -874,13 +874,18 @@ static void propagate(const MBSim *s, const MBMats *m, const double *y, const do
     const int K = s->K;
     double acc[10] = {0};
     if (K && wf != 0.0) {
-        const double *wr = m->wt, *wi = m->wt + 10 * K;
-        for (int k = 0; k < K; k++) {
-            double zr = s->zr[k], zi = s->zi[k];
-            const double *pr = wr + 10 * k, *pi = wi + 10 * k;
-            for (int i = 0; i < 10; i++)
-                acc[i] += pr[i] * zr - pi[i] * zi;
+        /* Re(W z) = [Re W, -Im W] [zr; zi]: the phasors are contiguous (zi = zr + K, see mb_sim_new_setup) */
+        const double *w = m->wt, *z = s->zr;
+        double acc1[10] = {0}; /* two accumulator sets (even and odd k): no add-latency chain */
+        for (int k = 0; k < 2 * K; k += 2) { /* 2K is even */
+            const double z0 = z[k], z1 = z[k + 1], *w0 = w + 10 * k, *w1 = w0 + 10;
+            for (int i = 0; i < 10; i++) {
+                acc[i] += w0[i] * z0;
+                acc1[i] += w1[i] * z1;
+            }
         }
+        for (int i = 0; i < 10; i++)
+            acc[i] += acc1[i];
     }
     for (int r = 0; r < 10; r++)
         a[r] = 0.0;
@@ -949,16 +954,24 @@ static void substep_taut(MBSim *s, double h, double t1)
         double fe[3];
         tension = mb_external_force(s->r0, s->hb, a, s->inputs + 7, s->inputs[10], s->pn, fe);
     } else {
-        double ta = 0.0, tb = 0.0, tk0 = 0.0, tk1 = 0.0;
+        double ta = 0.0, tb = 0.0, tk[4] = {0.0, 0.0, 0.0, 0.0};
         for (int i = 0; i < 5; i++)
             ta += s->t_alpha[i] * f_end[i];
         for (int i = 0; i < 10; i++)
             tb += s->t_beta[i] * a[i];
-        for (int k = 0; k < s->K; k++) {
-            tk0 += s->takr[k] * z1r[k];
-            tk1 += s->taki[k] * z1i[k];
+        const int K = s->K;
+        int k = 0;
+        for (; k + 1 < K; k += 2) { /* Re(alpha . F_k z_k), four partial sums */
+            tk[0] += s->takr[k] * z1r[k];
+            tk[1] += s->taki[k] * z1i[k];
+            tk[2] += s->takr[k + 1] * z1r[k + 1];
+            tk[3] += s->taki[k + 1] * z1i[k + 1];
         }
-        tension = s->ts + ta + tb + (tk0 - tk1) * r1; /* Eq. (10) generalised */
+        for (; k < K; k++) {
+            tk[0] += s->takr[k] * z1r[k];
+            tk[1] += s->taki[k] * z1i[k];
+        }
+        tension = s->ts + ta + tb + ((tk[0] + tk[2]) - (tk[1] + tk[3])) * r1; /* Eq. (10) generalised */
     }
     memcpy(s->f_end, f_end, sizeof s->f_end);
     memcpy(s->y, a, sizeof s->y);
@@ -1178,10 +1191,14 @@ void mb_sim_outputs(const MBSim *s, const MBInputs *u, MBOutputs *o)
     double p[3], pv[3];
     mb_attachment(s->r0, s->hb, q, p);
     mb_attachment_velocity(s->r0, q, v, pv);
-    double eta = 0.0;
-    for (int k = 0; k < s->K; k++)
-        eta += s->zr[k];
-    eta *= ramp(s->t, s->ramp_t);
+    double e4[4] = {0.0, 0.0, 0.0, 0.0};
+    int k = 0;
+    for (; k + 3 < s->K; k += 4)
+        for (int j = 0; j < 4; j++)
+            e4[j] += s->zr[k + j];
+    for (; k < s->K; k++)
+        e4[0] += s->zr[k];
+    double eta = ((e4[0] + e4[1]) + (e4[2] + e4[3])) * ramp(s->t, s->ramp_t); /* Re sum_k c_k e^{-i w_k t} */
     double angle;
     if (s->elastic)
         angle = mb_cable_angle(p);
@@ -1297,9 +1314,9 @@ int mb_sim_state_save(const MBSim *s, void *buf, size_t n)
     for (int i = 0; i < 5; i++)
         putd(&b, s->f_end[i]);
     putd(&b, s->f_valid);
+    putd(&b, (double)MB_WAVE_GENERATOR_VERSION);
     for (int i = 0; i < 3; i++)
         putd(&b, s->pn[i]);
-    putd(&b, (double)MB_WAVE_GENERATOR_VERSION);
     for (int k = 0; k < s->K; k++)
         putd(&b, s->zr[k]);
     for (int k = 0; k < s->K; k++)
@@ -1342,9 +1359,9 @@ int mb_sim_state_load(MBSim *s, const void *buf, size_t n, MBError *err)
     for (int i = 0; i < 5; i++)
         s->f_end[i] = getd(&c);
     s->f_valid = getd(&c);
+    (void)getd(&c); /* the generator version, checked in the header */
     for (int i = 0; i < 3; i++)
         s->pn[i] = getd(&c);
-    (void)getd(&c); /* the generator version, checked in the header */
     for (int k = 0; k < s->K; k++)
         s->zr[k] = getd(&c);
     for (int k = 0; k < s->K; k++)

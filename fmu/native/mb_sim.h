@@ -4,8 +4,9 @@
  * No globals: everything lives in MBSim. Every function that can fail returns MB_OK or MB_ERROR and fills an
  * MBError (message names the variable, its value, the allowed range and the unit, like ParameterError).
  *
- * Ownership: this header's physics API belongs to the physics engineer; changes are announced in
- * /work/coord/NATIVE-NOTES.md.
+ * Ownership: this header's physics API belongs to the SIMULATOR engineer; changes are announced in
+ * /work/coord/NATIVE-NOTES.md. Sources: mb_sim.c, mb_integrator.c, mb_loads.c, mb_cable.c, mb_rng.c (+ mb_hydro.c);
+ * compile with -ffp-contract=off. mb_sim_setup.h builds the model from a given set-up (tests).
  */
 #ifndef MB_SIM_H
 #define MB_SIM_H
@@ -45,7 +46,7 @@ typedef struct {
     double omega;             /* rad/s */
     double hs;                /* m */
     int n_components;         /* 1..5000 */
-    int64_t seed;             /* seed of the portable generator */
+    int64_t seed;             /* seed of the portable generator, [0, 2^63 - 1] (mb_rng.h: "splitmix64 v1") */
     double omega_min;         /* rad/s */
     double omega_max;         /* rad/s */
     /* settings.* (TimeDomainSettings) */
@@ -64,7 +65,11 @@ typedef struct {
     double current_direction; /* rad */
     double external_force[5]; /* N, N, N, N m, N m: surge, sway, heave, pitch, yaw about O */
     /* settings.cable = external: force of the external cable on the body at the attachment point,
-     * earth frame (N), and its axial stiffness (N/m, >= 0; 0 = explicit coupling) */
+     * earth frame (N), and its axial stiffness (N/m, in [0, 1e12]; 0 = explicit coupling). Over a step from
+     * t_n the force is F_in - k_c e_n (e_n . (p - p_n)), p_n the attachment at t_n, e_n = p_n/|p_n| (the
+     * line's axial stiffness along the chord anchor -> attachment; time_domain.py docstring). At rest the
+     * line holds the net buoyancy: cable_force = (0, 0, -T_s). Ignored (but checked finite) in the other
+     * cable modes. */
     double cable_force[3];
     double cable_stiffness;
 } MBInputs;
@@ -75,14 +80,16 @@ typedef struct {
     double surge_velocity, sway_velocity, heave_velocity;       /* m/s */
     double pitch_rate, yaw_rate;                                /* rad/s */
     double tension;             /* N, never negative (0 while slack) */
-    double tension_linear;      /* N, the linear model's value (may be negative) */
+    double tension_linear;      /* N, the linear model's value (may be negative): taut Eq. (10); elastic
+                                 * EA (l - l0)/l0 unclipped; external -e . F (pull along the chord) */
     double tension_oscillatory; /* N, tension - T_s */
     double cable_angle;         /* rad */
     int slack;                  /* bool */
     int slack_count, snap_count, overload_count;
     double wave_elevation;      /* m */
     int tension_limit, angle_limit; /* bool */
-    double attachment_position[3];  /* m, earth frame, origin at the anchor */
+    double attachment_position[3];  /* m, earth frame, origin at the anchor ((0, 0, h_B) at rest); an infinite
+                                     * cable (taut, deep water): origin at the attachment's rest position */
     double attachment_velocity[3];  /* m/s, earth frame */
 } MBOutputs;
 
@@ -93,10 +100,16 @@ int mb_params_check(const MBParams *p, MBError *err); /* every range check of Ca
 MBSim *mb_sim_new(const MBParams *p, MBError *err);  /* NULL with err filled (MB_ERROR) or NULL with "out of memory" */
 void mb_sim_free(MBSim *s);
 double mb_sim_time(const MBSim *s);                  /* s since start */
-int mb_sim_step(MBSim *s, double dt, const MBInputs *u, MBError *err); /* state unchanged on error */
-void mb_sim_outputs(const MBSim *s, const MBInputs *u, MBOutputs *y);
+/* dt in (0, 3600] s; inputs checked (current.speed [0, 20] m/s, current.direction [-1000, 1000] rad, forces
+ * finite, cable.stiffness [0, 1e12] N/m); at most 1e7 internal sub-steps per call; a non-finite state is an
+ * error. On error (MB_ERROR, message filled) the state is exactly as before the call. */
+int mb_sim_step(MBSim *s, double dt, const MBInputs *u, MBError *err);
+void mb_sim_outputs(const MBSim *s, const MBInputs *u, MBOutputs *y); /* u unused (may be NULL) */
+/* State bytes (little endian on every platform): "MBst", layout 2, wave generator version, K, a fingerprint of
+ * the MBParams, then the doubles of Python's Simulator.get_state (version 2). A load checks size, magic,
+ * versions, parameters and finiteness (MB_ERROR with a message; the state is untouched then). */
 size_t mb_sim_state_size(const MBSim *s);            /* bytes */
-int mb_sim_state_save(const MBSim *s, void *buf, size_t n);
+int mb_sim_state_save(const MBSim *s, void *buf, size_t n); /* MB_ERROR if n is too small */
 int mb_sim_state_load(MBSim *s, const void *buf, size_t n, MBError *err); /* bit-exact restore */
 
 #endif

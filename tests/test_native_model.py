@@ -1,0 +1,439 @@
+"""The native time-domain model (fmu/native/mb_sim.c) against the Python reference ``Simulator``.
+
+The C model is compiled with zig cc into a host shared library (cached by the hash of the sources,
+tests/native_sim_driver.py) and driven through ctypes.  Two constructions are held to the Python:
+
+* ``stepping``: the C stepping built from the Python simulator's own set-up (mass, restoring, damping,
+  excitation, strips, orbital factors; ``mb_sim_new_setup``), so that the integrator, loads, cables and
+  events are tested alone;
+* ``full``: the complete C model (``mb_sim_new``: SETUP's mb_hydro.c set-up, the portable generator).
+
+Bound (issue 9): every output within 1e-8 of its range over the run, with a floor of 1e-12 in SI units
+for outputs that do not move; counters and flags exactly.  Same algorithm in both languages, so the
+differences are round-off (observed ~1e-11 of the range, the elastic tension's being the largest).  Near
+a slack event of the elastic cable the two could only part if a sub-step's end stretch fell within
+round-off of zero (one language steps through the switch, the other not: a jump of the integrator's
+error, ~1e-6 of the range); that needs ``|l - l0| < 1e-15 l0`` at a sub-step end and has not happened in
+these cases, so no looser bound is used (a case where it happened would fail and show it).
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from moored_body import Simulator, TimeDomainSettings, WaveField, rao, scheme_a
+from moored_body.cable import ElasticCable
+from moored_body.errors import ConvergenceError, ParameterError
+from moored_body.sea_state import WAVE_GENERATOR, WAVE_GENERATOR_VERSION, uniform_stream
+from moored_body.time_domain import OUTPUT_KEYS
+from moored_body.units import FT, LBF
+from moored_body.waves import omega_from_wavelength
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import native_sim_driver as nd  # noqa: E402
+
+INTEGER_KEYS = ("slack", "slack_count", "snap_count", "overload_count", "tension_limit", "angle_limit")
+REL, FLOOR = 1e-8, 1e-12
+
+
+@pytest.fixture(scope="module")
+def lib():
+    return nd.Lib()
+
+
+# -- the portable generator ---------------------------------------------------------------------------
+# SplitMix64 of state 0: the published first output 0xE220A8397B1DCDAF (Vigna's splitmix64.c reference)
+# is draw 1 of seed 0; the other values are recorded from this implementation (C and Python agree).
+RECORDED = {
+    (0, 1): 0xE220A8397B1DCDAF,
+    (1, 1): 0x910A2DEC89025CC1,
+}
+RECORDED_UNIFORM = {(12345, 1): 0.1330796686614273, (12345, 2): 0.20481663336165912,
+                    (12345, 3): 0.11954258300911547}
+
+
+def _bits_py(seed: int, i: int) -> int:
+    m = 2**64 - 1  # the algorithm of mb_rng.h in Python integers (independent of the numpy vectorisation)
+    z = (seed + i * 0x9E3779B97F4A7C15) & m
+    z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & m
+    z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & m
+    return z ^ (z >> 31)
+
+
+def test_generator_recorded_values_in_both_languages(lib):
+    assert WAVE_GENERATOR == "splitmix64 v1" and WAVE_GENERATOR_VERSION == 1
+    for (seed, i), bits in RECORDED.items():
+        assert _bits_py(seed, i) == bits, (seed, i)
+        assert lib.dll.mb_rng_bits(seed, i) == bits, (seed, i)
+        assert uniform_stream(seed, i, 1)[0] == (bits >> 11) * 2.0**-53
+    for (seed, i), u in RECORDED_UNIFORM.items():
+        assert uniform_stream(seed, i, 1)[0] == u, (seed, i)
+        assert lib.dll.mb_rng_uniform(seed, i) == u, (seed, i)
+    # whole streams, seeds up to 2^63 - 1, against the integer reference and C
+    for seed in (0, 1, 7, 2**31 - 1, 2**40 + 3, 2**63 - 1):
+        py = uniform_stream(seed, 1, 64)
+        assert np.array_equal(py, [(_bits_py(seed, i) >> 11) * 2.0**-53 for i in range(1, 65)]), seed
+        assert np.array_equal(py, [lib.dll.mb_rng_uniform(seed, i) for i in range(1, 65)]), seed
+    assert np.all((py >= 0.0) & (py < 1.0))
+
+
+def test_generator_draw_order_and_speed():
+    """Frequencies jittered by draws 1..n, phases by draws n+1..2n; 5000 components in < 5 ms."""
+    wf = WaveField(kind="irregular", n_components=300, seed=42)
+    w, _, ph = wf.components()
+    u = uniform_stream(42, 1, 600)
+    dw = (wf.omega_max - wf.omega_min) / 300
+    np.testing.assert_array_equal(w, wf.omega_min + dw * (np.arange(300) + u[:300]))
+    np.testing.assert_array_equal(ph, 2 * np.pi * u[300:])
+    big = WaveField(kind="irregular", n_components=5000, seed=3)
+    best = min(_timed(big.components) for _ in range(5))
+    assert best < 5e-3, f"components() of 5000 took {best * 1e3:.2f} ms"
+    for bad in (-1, 2**63, 1.5, True):
+        with pytest.raises(ParameterError, match="seed"):
+            WaveField(kind="irregular", seed=bad)
+
+
+def _timed(f) -> float:
+    t = time.perf_counter()
+    f()
+    return time.perf_counter() - t
+
+
+def test_state_records_the_generator_version():
+    sim = Simulator(scheme_a(), WaveField(kind="irregular", n_components=5))
+    s = sim.get_state()
+    assert s[35] == WAVE_GENERATOR_VERSION and sim.wave_generator == WAVE_GENERATOR
+    s[35] = 0.0
+    with pytest.raises(ParameterError, match="wave generator"):
+        sim.set_state(s)
+
+
+# -- random cases -------------------------------------------------------------------------------------
+def _draw_case(rng: np.random.Generator, i: int):
+    """A case of the valid domain, its wave field, settings and a driving programme (dt, steps, inputs)."""
+    slack_case = i % 8 == 0  # soft elastic cable in a high sea: slack and snap events
+    cable = "elastic" if slack_case else str(rng.choice(["taut", "elastic", "external"], p=[0.45, 0.3, 0.25]))
+    deep = cable == "taut" and rng.random() < 0.2
+    ch = {"static_tension": float(rng.uniform(20, 120)) * LBF, "heading": float(rng.uniform(-math.pi, math.pi)),
+          "attachment_offset": float(rng.uniform(1.0, 3.0)) * FT,
+          "drag_coefficient": float(rng.uniform(0.4, 1.2))}
+    if rng.random() < 0.3:
+        ch["surge_drag"] = float(rng.uniform(0.0, 20.0))
+    if rng.random() < 0.3:
+        ch["snap_tension"] = ch["static_tension"] * float(rng.uniform(1.3, 3.0))
+    if deep:
+        ch.update(depth=math.inf, cable_length=math.inf, submergence=float(rng.uniform(40, 300)) * FT)
+    else:
+        depth_ft = float(rng.uniform(100, 500))
+        ch.update(depth=depth_ft * FT, cable_length=float(rng.uniform(8, min(300, depth_ft - 30))) * FT)
+    if slack_case:  # head seas on a light body (T_s 20-60 lbf) near the surface: the measured slack range
+        ch.update(heading=math.pi, static_tension=float(rng.uniform(20, 60)) * LBF, depth=120.0 * FT,
+                  cable_length=float(rng.uniform(15, 40)) * FT)
+    case = scheme_a(**ch)
+    kind = "irregular" if slack_case else str(rng.choice(["none", "regular", "irregular"], p=[0.1, 0.45, 0.45]))
+    lo = float(rng.uniform(0.2, 0.4))
+    waves = WaveField(kind=kind, amplitude=float(rng.uniform(0.2, 3.0)) * FT, omega=float(rng.uniform(0.25, 1.4)),
+                      hs=(20.0 if slack_case else float(rng.uniform(2, 25))) * FT,
+                      n_components=int(rng.integers(5, 201)), seed=int(rng.integers(0, 2**40)),
+                      omega_min=lo, omega_max=float(rng.uniform(lo + 0.5, 1.8)))
+    damping = "quadratic" if slack_case else str(rng.choice(["linear", "quadratic"], p=[0.4, 0.6]))
+    ea = 1e5 if slack_case else float(10 ** rng.uniform(5, 7.3))
+    settings = TimeDomainSettings(damping=damping, cda=float(rng.uniform(0.3, 3.0)) * FT, cable=cable,
+                                  axial_stiffness=ea, orbital_velocity=bool(rng.random() < 0.5),
+                                  ramp_time=5.0 if slack_case else float(rng.uniform(0, 40)),
+                                  max_step=float(rng.uniform(0.02, 0.1)))
+    dt = float(rng.uniform(0.02, 0.25))
+    prog = {"dt": dt, "n": int(min(500, max(150, 80.0 / dt))), "speed": 0.0, "direction": 0.0,
+            "vary": bool(rng.random() < 0.3), "force": None, "stiff": True, "slack_case": slack_case}
+    if rng.random() < 0.5:
+        prog["speed"], prog["direction"] = float(rng.uniform(0, 1.2)), float(rng.uniform(-4, 4))
+    if rng.random() < 0.3:
+        prog["force"] = rng.uniform(-30, 30, 5) * np.array([1, 1, 1, 5, 5])
+    if slack_case:  # 100 s after a 5 s ramp: several slack events (measured: 5 to 20)
+        prog["dt"] = float(rng.uniform(0.1, 0.25))
+        prog["n"] = int(100.0 / prog["dt"])
+    if cable == "external":
+        # the host's line: a straight elastic line of EA; with the stiffness input (implicit) or without it
+        # at a step where explicit coupling is stable (omega_c dt < 0.3)
+        prog["stiff"] = bool(rng.random() < 0.6)
+        if not prog["stiff"]:
+            line = ElasticCable(case.body.hull.radius, case.mooring.cable_length, ea, case.body.static_tension)
+            m33 = Simulator(case, WaveField(kind="none"), TimeDomainSettings(cable="elastic"))._mass[2, 2]
+            prog["dt"] = min(dt, 0.3 / math.sqrt(line.k_axial / m33))
+            prog["n"] = int(min(500, max(150, 40.0 / prog["dt"])))
+    return case, waves, settings, prog
+
+
+def _inputs(prog, j: int) -> dict:
+    sp, dr = prog["speed"], prog["direction"]
+    if prog["vary"]:
+        sp *= 1.0 + 0.3 * math.sin(0.05 * j)
+        dr += 0.2 * math.sin(0.03 * j)
+    kw = {"current_speed": sp, "current_direction": dr}
+    if prog["force"] is not None:
+        kw["external_force"] = tuple(float(x) for x in prog["force"] * math.sin(0.1 * j))
+    return kw
+
+
+def _run(sims, case, settings, prog) -> list[np.ndarray]:
+    """Drive several simulators alike; for cable='external' each gets its own host line from its own output."""
+    ext = settings.cable == "external"
+    if ext:
+        line = ElasticCable(case.body.hull.radius, case.mooring.cable_length, settings.axial_stiffness,
+                            case.body.static_tension)
+    rows = [[] for _ in sims]
+    for j in range(prog["n"]):
+        kw = _inputs(prog, j)
+        for k, s in enumerate(sims):
+            o = s.outputs()
+            rows[k].append([o[key] for key in OUTPUT_KEYS])
+            if ext:
+                p = (o["attachment_x"], o["attachment_y"], o["attachment_z"])
+                s.step(prog["dt"], cable_force=nd.elastic_line_force(p, line.ea, line.l0),
+                       cable_stiffness=line.k_axial if prog["stiff"] else 0.0, **kw)
+            else:
+                s.step(prog["dt"], **kw)
+    for k, s in enumerate(sims):
+        o = s.outputs()
+        rows[k].append([o[key] for key in OUTPUT_KEYS])
+    return [np.array(r) for r in rows]
+
+
+def _deviation(ref: np.ndarray, got: np.ndarray) -> tuple[float, str, float]:
+    """Largest deviation / allowed over the outputs: (ratio, key, deviation / range)."""
+    worst = (0.0, "", 0.0)
+    for c, key in enumerate(OUTPUT_KEYS):
+        a, b = ref[:, c], got[:, c]
+        if key in INTEGER_KEYS:
+            bad = np.flatnonzero(a != b)
+            if bad.size:
+                return math.inf, f"{key} (row {bad[0]}: {a[bad[0]]} vs {b[bad[0]]})", math.inf
+            continue
+        rng = float(np.ptp(a))
+        dev = float(np.max(np.abs(a - b)))
+        ratio = dev / max(REL * rng, FLOOR)
+        if ratio > worst[0]:
+            worst = (ratio, key, dev / rng if rng else 0.0)
+    return worst
+
+
+N_CASES = 56
+
+
+def _cases():
+    rng = np.random.default_rng(20261216)
+    out = []
+    i = 0
+    while len(out) < N_CASES:
+        case, waves, settings, prog = _draw_case(rng, i)
+        i += 1
+        try:
+            Simulator(case, waves, settings)
+        except (ConvergenceError, ParameterError):
+            continue  # an unconverged damping fixed point or an excluded combination: drawn again
+        out.append((case, waves, settings, prog))
+    return out
+
+
+CASES = _cases()
+
+
+@pytest.mark.parametrize("idx", range(N_CASES))
+def test_native_model_matches_simulator(lib, idx):
+    case, waves, settings, prog = CASES[idx]
+    py = Simulator(case, waves, settings)
+    stepping = nd.NativeSim(lib, case, waves, settings, ref=py)
+    full = nd.NativeSim(lib, case, waves, settings)
+    ref, got_s, got_f = _run([py, stepping, full], case, settings, prog)
+    assert np.all(np.isfinite(ref))
+    for name, got in (("stepping", got_s), ("full", got_f)):
+        ratio, key, rel = _deviation(ref, got)
+        assert ratio <= 1.0, (f"case {idx} ({settings.cable}, {settings.damping}, {waves.kind}, orbital="
+                              f"{settings.orbital_velocity}, dt={prog['dt']:.4g}): {name} C model's {key} deviates "
+                              f"{rel:.3g} of its range (allowed {REL:g}, floor {FLOOR:g})")
+    if prog["slack_case"]:  # the slack cases do have slack and snap events
+        c = OUTPUT_KEYS.index("slack_count")
+        assert ref[-1, c] >= 1, f"case {idx}: no slack event"
+
+
+def test_random_cases_cover_the_domain():
+    kinds = {(s.cable, s.damping, w.kind, s.orbital_velocity and s.damping == "quadratic" and w.kind != "none")
+             for _, w, s, _ in CASES}
+    for cable in ("taut", "elastic", "external"):
+        assert any(k[0] == cable and k[2] == "regular" for k in kinds), cable
+        assert any(k[0] == cable and k[2] == "irregular" for k in kinds), cable
+        assert any(k[0] == cable and k[1] == "linear" for k in kinds), cable
+        assert any(k[0] == cable and k[3] for k in kinds), cable  # orbital velocity
+    progs = [p for *_, p in CASES]
+    assert sum(p["slack_case"] for p in progs) >= 5
+    assert sum(p["speed"] > 0 for p in progs) >= 10
+    assert sum(p["force"] is not None for p in progs) >= 5
+    assert sum(not p["stiff"] for c, w, s, p in CASES if s.cable == "external") >= 1
+    assert sum(p["stiff"] for c, w, s, p in CASES if s.cable == "external") >= 1
+
+
+# -- state --------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("cable", ["taut", "elastic", "external"])
+def test_state_save_restore_bit_for_bit(lib, cable):
+    case = scheme_a()
+    waves = WaveField(kind="irregular", hs=15 * FT, seed=5, n_components=50)
+    settings = TimeDomainSettings(cable=cable, axial_stiffness=2e5, orbital_velocity=True)
+    prog = {"dt": 0.05, "n": 200, "speed": 0.3, "direction": 3.0, "vary": True,
+            "force": np.array([10.0, -5.0, 0.0, 2.0, 1.0]), "stiff": True}
+    a = nd.NativeSim(lib, case, waves, settings)
+    _run([a], case, settings, prog)
+    saved = a.save()
+    tail = _run([a], case, settings, prog)[0]
+    b = nd.NativeSim(lib, case, waves, settings)  # a fresh instance
+    b.load(saved)
+    assert b.save() == saved
+    assert np.array_equal(_run([b], case, settings, prog)[0], tail)
+    a.load(saved)  # and back into the same instance
+    assert np.array_equal(_run([a], case, settings, prog)[0], tail)
+    # refusals: wrong size, another parameter set, non-finite values
+    with pytest.raises(ValueError, match="bytes"):
+        a.load(saved[:-8])
+    other = nd.NativeSim(lib, case, waves, TimeDomainSettings(cable=cable, axial_stiffness=3e5,
+                                                              orbital_velocity=True))
+    with pytest.raises(ValueError, match="same parameters"):
+        other.load(saved)
+    bad = bytearray(saved)
+    bad[24:32] = np.array([np.nan]).tobytes()
+    with pytest.raises(ValueError, match="non-finite"):
+        a.load(bytes(bad))
+    assert a.save() == b.save()  # the refused loads left the state as it was (both ran the same tail)
+
+
+def test_failed_step_leaves_the_state_unchanged(lib):
+    case = scheme_a()
+    sim = nd.NativeSim(lib, case, WaveField(kind="irregular", n_components=20), TimeDomainSettings())
+    for _ in range(50):
+        sim.step(0.1)
+    before = sim.save()
+    for kw, what in (({"current_speed": float("nan")}, "current.speed"), ({"current_speed": 25.0}, "current.speed"),
+                     ({"external_force": (0, 0, float("inf"), 0, 0)}, "external.force.heave"),
+                     ({"cable_stiffness": -1.0}, "cable.stiffness")):
+        with pytest.raises(RuntimeError, match=what):
+            sim.step(0.1, **kw)
+        assert sim.save() == before, what
+    for dt in (0.0, -1.0, 3600.5, float("nan")):
+        with pytest.raises(RuntimeError, match="dt"):
+            sim.step(dt)
+        assert sim.save() == before
+    # a diverging step: an absurd external force makes the state non-finite -> error, state as before
+    with pytest.raises(RuntimeError, match="non-finite"):
+        sim.step(10.0, external_force=(1e308, 1e308, 0.0, 1e308, 1e308))
+    assert sim.save() == before
+
+
+# -- regular-wave steady state = RAO --------------------------------------------------------------------
+def first_harmonic(t, x, omega: float, t_start: float) -> complex:
+    """Complex amplitude at ``omega`` over the last whole number of periods after ``t_start``."""
+    period = 2 * math.pi / omega
+    n = int((t[-1] - t_start) / period)
+    t0 = t[-1] - n * period
+    sel = t >= t0 - 1e-9
+    x, t = x[sel], t[sel]
+    w = np.ones_like(t)
+    w[0] = w[-1] = 0.5
+    return complex(2 * np.sum(w * x * np.exp(1j * omega * t)) / np.sum(w[:-1]))
+
+
+@pytest.mark.parametrize("wavelength_ft", (600.0, 1125.0, 1500.0))
+def test_native_linear_regular_steady_state_matches_rao(lib, wavelength_ft):
+    """The full C model (its own set-up), linear damping, regular waves: the steady state's first
+    harmonics within 0.5 % of ``rao`` (the model is linear and the wave forcing exact)."""
+    head = scheme_a()
+    omega = float(omega_from_wavelength(wavelength_ft * FT, head.mooring.depth))
+    amp = 1.0 * FT
+    st = TimeDomainSettings(damping="linear", cda=1.0 * FT, ramp_time=300.0)
+    wf = WaveField(kind="regular", omega=omega, amplitude=amp)
+    for case, modes in ((head, ("surge", "pitch", "tension")), (head.replace(heading=math.pi / 2), ("sway", "yaw"))):
+        sim = nd.NativeSim(lib, case, wf, st)
+        dt, n = 0.1, 13000
+        t = np.empty(n + 1)
+        rec = {m: np.empty(n + 1) for m in modes}
+        for i in range(n + 1):
+            if i:
+                sim.step(dt)
+            o = sim.outputs()
+            t[i] = sim.t
+            for m in modes:
+                rec[m][i] = o["tension_oscillatory" if m == "tension" else m]
+        r = rao(case, omega=[omega], cda=1.0 * FT)
+        for m in modes:
+            got = abs(first_harmonic(t, rec[m], omega, 800.0))
+            want = abs(complex(getattr(r, m)[0, 0])) * amp
+            assert got == pytest.approx(want, rel=0.005), (wavelength_ft, m, got, want)
+
+
+# -- the external cable in Python ------------------------------------------------------------------------
+def _external_vs_elastic(dt: float, stiff: bool, duration: float = 200.0) -> float:
+    """Max |pitch, surge, tension| difference (over their ranges) of the external cable fed with a straight
+    elastic line (EA = 3e6 N) against the built-in elastic cable of the same EA."""
+    case = scheme_a()
+    wf = WaveField(kind="regular", omega=0.6, amplitude=2.0 * FT)
+    ea = 3.0e6
+    ref = Simulator(case, wf, TimeDomainSettings(cable="elastic", axial_stiffness=ea, ramp_time=50.0))
+    ext = Simulator(case, wf, TimeDomainSettings(cable="external", axial_stiffness=ea, ramp_time=50.0))
+    line = ElasticCable(case.body.hull.radius, case.mooring.cable_length, ea, case.body.static_tension)
+    keys = ("surge", "pitch", "heave", "tension")
+    a, b = [], []
+    for _ in range(int(round(duration / dt))):
+        o = ext.outputs()
+        p = (o["attachment_x"], o["attachment_y"], o["attachment_z"])
+        ext.step(dt, cable_force=nd.elastic_line_force(p, ea, line.l0),
+                 cable_stiffness=line.k_axial if stiff else 0.0)
+        ref.step(dt)
+        oa, ob = ref.outputs(), ext.outputs()
+        if not all(math.isfinite(ob[k]) and abs(ob[k]) < 1e6 for k in keys):
+            return math.inf
+        a.append([oa[k] for k in keys])
+        b.append([ob[k] for k in keys])
+    a, b = np.array(a), np.array(b)
+    return float(np.max(np.abs(a - b).max(axis=0) / np.ptp(a, axis=0)))
+
+
+def test_external_cable_reproduces_the_elastic_cable_as_h_shrinks():
+    """The external mode fed with the built-in elastic cable's force (a straight line of the same EA, from
+    the attachment output) and its stiffness EA/l0: the difference to the built-in elastic cable shrinks
+    as the communication step halves (measured 0.096, 0.023, 0.0055 of the range at h = 0.1, 0.05,
+    0.025 s: about second order; the line's transverse stiffness and the chord's tilt are held over a step).
+    Without the stiffness input the zero-order hold of the line force on the undamped heave mode on the
+    cable (omega_c = 14 rad/s) is unstable: at h = 0.05 s the difference is 130 times the range after 60 s."""
+    errs = [_external_vs_elastic(dt, True) for dt in (0.1, 0.05, 0.025)]
+    assert errs[0] > errs[1] > errs[2], errs
+    assert errs[0] / errs[1] > 2.5 and errs[1] / errs[2] > 2.5, errs
+    assert errs[2] < 0.01, errs
+    assert _external_vs_elastic(0.05, False, duration=60.0) > 10.0  # explicit coupling diverges
+
+
+def test_external_mode_outputs_and_checks():
+    case = scheme_a()
+    sim = Simulator(case, WaveField(kind="none"), TimeDomainSettings(cable="external"))
+    o = sim.outputs()
+    assert (o["attachment_x"], o["attachment_y"], o["attachment_z"]) == (0.0, 0.0, case.mooring.cable_length)
+    assert o["tension"] == case.body.static_tension
+    for _ in range(20):  # the line at rest holds the net buoyancy: rest stays rest
+        sim.step(0.1, cable_force=(0.0, 0.0, -case.body.static_tension), cable_stiffness=1e5)
+    o = sim.outputs()
+    assert o["heave"] == 0.0 and o["slack"] == 0.0
+    assert o["tension"] == pytest.approx(case.body.static_tension, rel=1e-15)
+    sim.step(0.1, cable_force=(0.0, 0.0, 10.0))  # a line that pushes: slack, tension 0, tension_linear < 0
+    o = sim.outputs()
+    assert o["slack"] == 1.0 and o["tension"] == 0.0 and o["tension_linear"] < 0.0
+    with pytest.raises(ParameterError, match="cable_stiffness"):
+        sim.step(0.1, cable_stiffness=-1.0)
+    with pytest.raises(ParameterError, match="cable_force"):
+        sim.step(0.1, cable_force=(0.0, math.nan, 0.0))
+    with pytest.raises(ParameterError, match="cable_force/cable_stiffness"):
+        Simulator(case, WaveField(kind="none")).step(0.1, cable_force=(0.0, 0.0, 0.0))
+    with pytest.raises(ParameterError, match="cable_length"):
+        Simulator(scheme_a(depth=math.inf, cable_length=math.inf, submergence=30.0), WaveField(kind="none"),
+                  TimeDomainSettings(cable="external"))
