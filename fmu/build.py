@@ -18,12 +18,13 @@ the libcosim test (``model_cable.c``) and a do-nothing FMU for the benchmark (``
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import logging
 import os
 import tempfile
 import zipfile
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 from moored_body import MooredBodyError
@@ -75,13 +76,20 @@ def _atomic_zip(target: Path, files: dict[str, bytes]) -> None:
 class _Sources:
     """The generated include folder and the source list of one model (a context manager)."""
 
-    def __init__(self, model: str, *, allow_stub: bool) -> None:
+    def __init__(self, model: str, *, allow_stub: bool, start_values: Mapping[str, object] | None = None) -> None:
         if model not in MODELS:
             raise FmuBuildError(f"model: allowed one of {', '.join(MODELS)}. Got: {model!r}")
         self.model = model
         identifier, description, variables_fn, experiment = MODELS[model]
         self.identifier, self.description, self.experiment = identifier, description, experiment
         self.variables = variables_fn()
+        if start_values:
+            by_name = {v.name: v for v in self.variables}
+            for name in start_values:
+                if name not in by_name or by_name[name].causality == "output":
+                    raise FmuBuildError(f"start_values: {identifier} has no parameter or input {name!r}")
+            self.variables = tuple(dataclasses.replace(v, start=start_values[v.name]) if v.name in start_values
+                                   else v for v in self.variables)
         adapter, self.structs, physics = _MODEL_C[model]
         self.sources = [NATIVE / "mb_instance.c", NATIVE / adapter]
         if physics:
@@ -109,7 +117,8 @@ class _Sources:
 
 def build_model_fmu(model: str, fmi_version: int, dest: str | os.PathLike, *,
                     platforms: Sequence[cc.Platform] = cc.PLATFORMS, filename: str | None = None,
-                    allow_stub: bool = False, stats: cc.BuildStats | None = None) -> Path:
+                    allow_stub: bool = False, stats: cc.BuildStats | None = None,
+                    start_values: Mapping[str, object] | None = None) -> Path:
     """Build the FMI ``fmi_version`` (2 or 3) Co-Simulation FMU of ``model`` into the folder ``dest``.
 
     Parameters
@@ -119,6 +128,8 @@ def build_model_fmu(model: str, fmi_version: int, dest: str | os.PathLike, *,
     platforms : the binaries to build (default all five)
     filename : name of the .fmu (default ``<identifier>.fmu`` for FMI 2, ``<identifier>3.fmu`` for FMI 3)
     allow_stub : build the body against the test stub if ``mb_sim.c`` is missing (tests of the FMI layer only)
+    start_values : other start values (name -> value; Enumerations by item name), e.g. for hosts that cannot set
+        Enumeration variables (libcosim 0.10 ignores FMI 2.0 Enumerations): a variant FMU with its own token
     """
     if fmi_version not in (2, 3):
         raise FmuBuildError(f"fmi_version: allowed 2 or 3. Got: {fmi_version!r}")
@@ -126,7 +137,7 @@ def build_model_fmu(model: str, fmi_version: int, dest: str | os.PathLike, *,
     if dest.exists() and not dest.is_dir():
         raise FmuBuildError(f"-o: allowed a directory. Got: {dest} (a file)")
     try:
-        with _Sources(model, allow_stub=allow_stub) as src, tempfile.TemporaryDirectory(prefix="mb_bin_") as tmp:
+        with _Sources(model, allow_stub=allow_stub, start_values=start_values) as src, tempfile.TemporaryDirectory(prefix="mb_bin_") as tmp:
             jobs = {}
             for p in platforms:
                 folder = p.fmi2 if fmi_version == 2 else p.fmi3

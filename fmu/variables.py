@@ -288,9 +288,10 @@ def cable_variables() -> tuple[Variable, ...]:
         _real("cable.axial_stiffness", P, "axial_stiffness", "N", "lbf", "axial stiffness EA",
               TimeDomainSettings().axial_stiffness, 0.0, lo_open=True),
     ]
-    for i, ax in enumerate("xyz"):
+    for i, ax in enumerate("xyz"):  # at rest the attachment is h_B above the anchor
         v.append(_real(f"attachment.position.{ax}", "input", f"position[{i}]", "m", "ft",
-                       f"attachment point, earth frame with origin at the anchor, {ax}", 0.0))
+                       f"attachment point, earth frame with origin at the anchor, {ax}",
+                       case.mooring.cable_length if ax == "z" else 0.0))
     for i, ax in enumerate("xyz"):
         v.append(_real(f"attachment.velocity.{ax}", "input", f"velocity[{i}]", "m/s", "ft/s",
                        f"velocity of the attachment point, earth frame, {ax}", 0.0))

@@ -117,9 +117,12 @@ static void defaults(MBInstance *inst) {
     memset(inst->y, 0, md->outputs_size);
     md->params_default(inst->p);
     md->inputs_default(inst->u);
-    for (size_t i = 0; i < md->n_vars; i++) /* inputs start from the model description's start values */
-        if (md->vars[i].store == MB_ST_INPUT)
-            write_num(&md->vars[i], (unsigned char *)inst->u + md->vars[i].offset, md->vars[i].start, (int64_t)md->vars[i].start);
+    for (size_t i = 0; i < md->n_vars; i++) { /* parameters and inputs start from the model description */
+        const MBVar *v = &md->vars[i];
+        if (v->store == MB_ST_INPUT || v->store == MB_ST_PARAM)
+            write_num(v, (unsigned char *)(v->store == MB_ST_INPUT ? inst->u : inst->p) + v->offset, v->start,
+                      (int64_t)v->start);
+    }
     inst->start_time = 0.0;
 }
 

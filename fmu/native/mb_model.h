@@ -38,7 +38,7 @@ typedef struct {
     unsigned flags;         /* MB_F_* */
     const char *unit;       /* "" for none */
     const char *allowed;    /* the range as text, as moored_body.errors.check_range writes it */
-    double start;           /* start value of the model description (inputs start from it) */
+    double start;           /* start value of the model description (parameters and inputs start from it) */
 } MBVar;
 
 typedef struct MBModel {
