@@ -1,136 +1,117 @@
-"""Benchmark: a three-hour irregular sea through the FMU in fmpy, against a do-nothing FMU.
+"""Benchmark: the native FMU against the Python Simulator, and its per-step cost through fmpy.
 
-The issue's case: Pierson-Moskowitz sea (200 components, h_1/3 = 10 ft), 0.05 s communication
-step, three hours (216 000 steps), run through fmpy's FMI 2.0 API, reading every Real output
-after every step.  Measured side by side in one run:
+The issue's case: Pierson-Moskowitz sea (200 components, h_1/3 = 10 ft), quadratic drag, taut cable, 0.05 s
+communication steps, three hours (216 000 steps).  Measured side by side in one run:
 
-* the body FMU (``MooredBody.fmu``),
-* a do-nothing pythonfmu FMU with the same number of inputs and Real outputs, stepped and read
-  the same way (the floor set by fmpy + pythonfmu + the Python call per step),
-* the library alone (``Simulator.step`` + ``outputs``, no FMI), which splits the body FMU's
-  time into the model's own cost and the FMI overhead.
+1. the C host (fmu/examples/c_host.c, compiled with zig cc, no Python in the process) stepping
+   ``binaries/linux64/MooredBody.so`` through FMI 2.0 (step loop timed inside the host), against the Python
+   ``Simulator`` on the same case (``step`` only): the ratio is the speed-up (target >= 10x);
+2. per-step cost through fmpy's ``FMU2Slave`` (doStep + getReal of every Real output): the body FMU against a
+   do-nothing native FMU (model_null.c) with the same number of outputs read, i.e. what fmpy + the FMI layer
+   cost per step and what the model adds.
 
-Run: ``python tests/benchmarks/bench_fmu.py [--hours 3]``.
+Run: ``python tests/benchmarks/bench_fmu.py [--hours 3] [--fmpy-steps 20000]``.
 """
 
 from __future__ import annotations
 
 import argparse
-import os
+import subprocess
 import sys
 import tempfile
-import textwrap
 import time
 from pathlib import Path
 
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
-from moored_body.fmu import build_fmu
+from moored_body.fmu import build
+from moored_body.fmu import compile as cc
 
-from moored_body import scheme_a
-from moored_body.time_domain import Simulator, TimeDomainSettings, WaveField
+from moored_body import Simulator, TimeDomainSettings, WaveField, scheme_a
 
-N_IN, N_OUT = 7, 14
-
-NULL_SLAVE = textwrap.dedent(f'''
-    from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability
-    from pythonfmu.variables import Real
+REPO = Path(__file__).resolve().parents[2]
+WAVES = {"kind": "irregular", "hs": 10 * 0.3048, "n_components": 200}
 
 
-    class NullBench(Fmi2Slave):
-        """Does nothing: {N_IN} inputs, {N_OUT} Real outputs."""
-
-        def __init__(self, **kwargs):
-            super().__init__(**kwargs)
-            for i in range({N_IN}):
-                setattr(self, f"u{{i}}", 0.0)
-                self.register_variable(Real(f"u{{i}}", causality=Fmi2Causality.input,
-                                            variability=Fmi2Variability.continuous))
-            for i in range({N_OUT}):
-                setattr(self, f"y{{i}}", float(i))
-                self.register_variable(Real(f"y{{i}}", causality=Fmi2Causality.output,
-                                            variability=Fmi2Variability.continuous))
-
-        def do_step(self, current_time, step_size):
-            return True
-''')
-
-
-def build_null(dest: Path) -> Path:
-    from pythonfmu.builder import FmuBuilder
-    src = dest / "src" / "moored_body_bench_null.py"
-    src.parent.mkdir(parents=True)
-    src.write_text(NULL_SLAVE)
-    saved = list(sys.path)
-    try:
-        return FmuBuilder.build_FMU(src, dest=dest)
-    finally:
-        sys.path[:] = saved
-
-
-def run_fmu(path: Path, n: int, dt: float, strings: dict[str, str] | None = None) -> float:
-    """Wall time (s) of ``n`` steps of ``dt`` with all Real outputs read after each step."""
-    md = read_model_description(str(path))
-    d = extract(str(path))
-    fmu = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier=md.coSimulation.modelIdentifier,
-                    instanceName="bench")
-    vr = {v.name: v.valueReference for v in md.modelVariables}
-    out = [v.valueReference for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
-    fmu.instantiate()
-    fmu.setupExperiment(startTime=0.0)
-    fmu.enterInitializationMode()
-    for name, value in (strings or {}).items():
-        fmu.setString([vr[name]], [value])
-    fmu.exitInitializationMode()
-    t = 0.0
+def python_simulator(steps: int, dt: float) -> float:
+    sim = Simulator(scheme_a(), WaveField(**WAVES), TimeDomainSettings(damping="quadratic", cable="taut"))
     t0 = time.perf_counter()
-    for _ in range(n):
-        fmu.doStep(currentCommunicationPoint=t, communicationStepSize=dt)
-        fmu.getReal(out)
-        t += dt
-    wall = time.perf_counter() - t0
-    fmu.terminate()
-    fmu.freeInstance()
-    return wall
-
-
-def run_library(n: int, dt: float) -> float:
-    sim = Simulator(scheme_a(), WaveField(kind="irregular", n_components=200), TimeDomainSettings())
-    t0 = time.perf_counter()
-    for _ in range(n):
+    for _ in range(steps):
         sim.step(dt)
-        sim.outputs()
     return time.perf_counter() - t0
+
+
+def c_host_run(host: Path, lib: Path, md, steps: int, dt: float) -> float:
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    out = subprocess.run([str(host), str(lib), md.guid, str(steps), str(dt), "-i", f"{vr['waves.kind']}=2",
+                          "-r", f"{vr['waves.hs']}={WAVES['hs']!r}", "-i", f"{vr['waves.n_components']}=200",
+                          "-i", f"{vr['settings.damping']}=1", "-i", f"{vr['settings.cable']}=0"],
+                         capture_output=True, text=True, check=True, env={"PATH": "/usr/bin:/bin"})
+    return float(dict(line.split(" ", 1) for line in out.stdout.splitlines())["step_seconds"])
+
+
+def fmpy_per_step(fmu: Path, steps: int, dt: float, n_read: int, params: dict[str, int | float]) -> float:
+    md = read_model_description(str(fmu))
+    d = extract(str(fmu))
+    f = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier=md.coSimulation.modelIdentifier, instanceName="b")
+    f.instantiate()
+    f.setupExperiment(startTime=0.0)
+    f.enterInitializationMode()
+    vr = {v.name: v for v in md.modelVariables}
+    for name, value in params.items():
+        (f.setInteger if isinstance(value, int) else f.setReal)([vr[name].valueReference], [value])
+    f.exitInitializationMode()
+    outs = [v.valueReference for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
+    outs = (outs * n_read)[:n_read]
+    t, t0 = 0.0, time.perf_counter()
+    for _ in range(steps):
+        f.doStep(currentCommunicationPoint=t, communicationStepSize=dt)
+        f.getReal(outs)
+        t += dt
+    elapsed = time.perf_counter() - t0
+    f.terminate()
+    f.freeInstance()
+    return elapsed / steps
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--hours", type=float, default=3.0, help="simulated duration [h] (default 3)")
-    ap.add_argument("--dt", type=float, default=0.05, help="communication step [s] (default 0.05)")
+    ap.add_argument("--hours", type=float, default=3.0, help="simulated time of the C host / Simulator runs [h]")
+    ap.add_argument("--python-hours", type=float, default=None,
+                    help="simulated time of the Python run (default: the same; the ratio is per step)")
+    ap.add_argument("--fmpy-steps", type=int, default=20000, help="steps of the fmpy per-step measurement")
     args = ap.parse_args()
-    sim_time = args.hours * 3600.0
-    n = int(round(sim_time / args.dt))
+    dt = 0.05
+    steps = int(round(args.hours * 3600 / dt))
+    py_steps = int(round((args.python_hours or args.hours) * 3600 / dt))
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
-        body = build_fmu(tmp / "body")
-        null = build_null(tmp / "null")
-        rows = [
-            ("body FMU (fmpy)", run_fmu(body, n, args.dt, {"waves.kind": "irregular"})),
-            ("do-nothing FMU (fmpy)", run_fmu(null, n, args.dt)),
-            ("library, no FMI", run_library(n, args.dt)),
-        ]
-    load = ", ".join(f"{x:.2f}" for x in os.getloadavg())
-    print(f"{args.hours:g} h irregular sea (200 components), dt = {args.dt:g} s: {n} steps, "
-          f"all Real outputs read every step; {os.cpu_count()} cores, load average {load}")
-    print(f"{'run':24s} {'wall [s]':>9s} {'us/step':>9s} {'x real time':>12s}")
-    for name, wall in rows:
-        print(f"{name:24s} {wall:9.2f} {wall / n * 1e6:9.1f} {sim_time / wall:12.0f}")
-    body_wall, null_wall, lib_wall = (w for _, w in rows)
-    print(f"body FMU / do-nothing FMU: {body_wall / null_wall:.2f}")
-    print(f"body FMU / library:        {body_wall / lib_wall:.2f}  "
-          f"(FMI overhead {(body_wall - lib_wall) / n * 1e6:.1f} us/step)")
-    print(f"target 1000x real time: {'met' if sim_time / body_wall >= 1000 else 'NOT met'}")
+        t0 = time.perf_counter()
+        fmu = build.build_model_fmu("body", 2, tmp, platforms=[cc.HOST])
+        null = build.build_model_fmu("null", 2, tmp, platforms=[cc.HOST])
+        host = build.build_c_program(REPO / "fmu" / "examples" / "c_host.c", tmp, name="c_host")
+        print(f"build (cached unless the sources changed): {time.perf_counter() - t0:.1f} s")
+        md = read_model_description(str(fmu))
+        lib = Path(extract(str(fmu))) / "binaries" / "linux64" / "MooredBody.so"
+        c_s = c_host_run(host, lib, md, steps, dt)
+        py_s = python_simulator(py_steps, dt)
+        c_per, py_per = c_s / steps, py_s / py_steps
+        print(f"3 h P-M sea, 200 components, quadratic drag, taut, {dt} s steps ({steps} steps):")
+        print(f"  C host (native FMU, FMI 2): {c_s:8.2f} s  {c_per * 1e6:7.2f} us/step  "
+              f"{steps * dt / c_s:9.0f} x real time")
+        print(f"  Python Simulator:           {py_s:8.2f} s  {py_per * 1e6:7.2f} us/step  "
+              f"{py_steps * dt / py_s:9.0f} x real time  ({py_steps} steps)")
+        print(f"  ratio Python / C: {py_per / c_per:.1f} x (target >= 10)")
+        n_read = sum(1 for v in md.modelVariables if v.causality == "output" and v.type == "Real")
+        body = fmpy_per_step(fmu, args.fmpy_steps, dt, n_read, {"waves.kind": 2, "waves.hs": WAVES["hs"],
+                                                                "waves.n_components": 200,
+                                                                "settings.damping": 1})
+        nothing = fmpy_per_step(null, args.fmpy_steps, dt, n_read, {})
+        print(f"through fmpy FMU2Slave (doStep + getReal of {n_read} outputs), {args.fmpy_steps} steps:")
+        print(f"  body FMU       {body * 1e6:7.2f} us/step")
+        print(f"  do-nothing FMU {nothing * 1e6:7.2f} us/step  (fmpy + FMI layer floor)")
+        print(f"  body / do-nothing: {body / nothing:.2f}; model share {max(body - nothing, 0) * 1e6:.2f} us/step")
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())
