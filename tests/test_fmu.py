@@ -441,3 +441,39 @@ def test_tidal_current_fmu_follows_the_harmonic_tide(unzipped):
     assert bad.status_of(bad.init, {"tide.period": 0.0}) == 3
     assert "tide.period: allowed (0, inf) s. Got: 0.0 s" in bad.messages()
     bad.fmu.freeInstance()
+
+
+# -- the CLI -------------------------------------------------------------------------------------------------------
+@pytest.mark.slow
+def test_cli_fmu_build_writes_both_fmus(tmp_path, capsys, fmu_dir):  # fmu_dir: the binaries are cached by then
+    import json
+
+    from moored_body.cli.main import main
+    assert main(["fmu", "build", "-o", str(tmp_path / "out"), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    for key in ("fmu", "fmu3"):
+        assert Path(out[key]).is_file() and validate_fmu(out[key]) == [], key
+    assert Path(out["fmu"]).name == "MooredBody.fmu" and Path(out["fmu3"]).name == "MooredBody3.fmu"
+    (tmp_path / "afile").write_text("x")
+    assert main(["fmu", "build", "-o", str(tmp_path / "afile")]) == 2
+    assert "-o/--output: allowed a directory" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_cli_fmu_example_runs_the_native_system_and_writes_csv(tmp_path, capsys, fmu_dir):
+    import csv
+    import json
+
+    pytest.importorskip("libcosimpy")
+    from moored_body.cli.main import main
+    assert main(["fmu", "example", "-o", str(tmp_path / "ex"), "--duration", "2", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["steps"] == 40 and out["units"]["body"]["cable.tension"] == "N"
+    assert out["body"]["current.speed"]["last"] == pytest.approx(0.4, rel=1e-6)
+    rows = list(csv.reader(open(out["results"])))
+    assert rows[0][:3] == ["time", "body.current.speed", "body.current.direction"] and rows[1][0] == "s"
+    assert len(rows) == 2 + 40 and float(rows[-1][0]) == pytest.approx(2.0)
+    zipped = zipfile.ZipFile(tmp_path / "ex" / "TidalCurrent.fmu").namelist()
+    assert "binaries/linux64/TidalCurrent.so" in zipped and not any(n.endswith(".py") for n in zipped)
+    assert main(["fmu", "example", "-o", str(tmp_path / "ex"), "--duration", "-1"]) == 2
+    assert "--duration: allowed (0, inf) s. Got: -1 s" in capsys.readouterr().err
