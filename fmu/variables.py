@@ -315,7 +315,9 @@ def null_variables() -> tuple[Variable, ...]:
 MODELS = {
     "body": ("MooredBody", "Submerged body moored by a single cable in waves and current (DTNSRDC Moored Body "
                            "Scheme A): surge, sway, heave, pitch, yaw and cable tension. SI units.",
-             body_variables, (0.0, 600.0, 0.05)),
+             # 1200 s: the tension and pitch oscillations are steady within 1 % after about 800 s in the default
+             # regular head sea (the surge mode, undamped in the report's model with surge_drag = 0, keeps beating)
+             body_variables, (0.0, 1200.0, 0.05)),
     "tidal": ("TidalCurrent", "Tidal current source (one harmonic constituent on a mean flow). SI units.",
               tidal_variables, (0.0, 3600.0, 1.0)),
     "cable": ("ElasticCable", "Unilateral elastic mooring cable from the anchor to an attachment point (the "

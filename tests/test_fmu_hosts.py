@@ -179,9 +179,9 @@ def test_valgrind_memcheck_finds_no_leak_and_no_error(c_host, unzipped):
 @linux_x86_64
 @pytest.mark.slow
 def test_ubsan_build_runs_clean(tmp_path, unzipped):
-    """The body FMU's binary and the host built with -fsanitize=undefined (traps: any undefined behaviour kills
+    """The body FMU's binary and the host built with -fsanitize=undefined (any undefined behaviour aborts
     the process), run through cycles with irregular seas, errors and state restores."""
-    flags = ("-fsanitize=undefined", "-fsanitize-trap=undefined")
+    flags = ("-fsanitize=undefined",)  # zig links its UBSan runtime: the first finding panics with a trace
     md, _ = unzipped("MooredBody.fmu")
     with build._Sources("body", allow_stub=STUB) as src:
         job = src.job(2, cc.HOST.zig, "MooredBody.so", extra=flags)

@@ -121,7 +121,7 @@ static void defaults(MBInstance *inst) {
         const MBVar *v = &md->vars[i];
         if (v->store == MB_ST_INPUT || v->store == MB_ST_PARAM)
             write_num(v, (unsigned char *)(v->store == MB_ST_INPUT ? inst->u : inst->p) + v->offset, v->start,
-                      (int64_t)v->start);
+                      v->ctype == MB_CT_DOUBLE ? 0 : (int64_t)v->start); /* never convert inf to an integer */
     }
     inst->start_time = 0.0;
 }
