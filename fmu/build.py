@@ -137,7 +137,8 @@ def build_model_fmu(model: str, fmi_version: int, dest: str | os.PathLike, *,
     if dest.exists() and not dest.is_dir():
         raise FmuBuildError(f"-o: allowed a directory. Got: {dest} (a file)")
     try:
-        with _Sources(model, allow_stub=allow_stub, start_values=start_values) as src, tempfile.TemporaryDirectory(prefix="mb_bin_") as tmp:
+        with (_Sources(model, allow_stub=allow_stub, start_values=start_values) as src,
+              tempfile.TemporaryDirectory(prefix="mb_bin_") as tmp):
             jobs = {}
             for p in platforms:
                 folder = p.fmi2 if fmi_version == 2 else p.fmi3

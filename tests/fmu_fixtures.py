@@ -17,11 +17,17 @@ pytest.importorskip("ziglang")
 
 from fmpy import extract, read_model_description  # noqa: E402
 from fmpy.fmi1 import FMICallException  # noqa: E402
-from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,  # noqa: E402
-                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2StepFinishedTYPE)
+from fmpy.fmi2 import (  # noqa: E402
+    FMU2Slave,
+    fmi2CallbackAllocateMemoryTYPE,
+    fmi2CallbackFreeMemoryTYPE,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+    fmi2StepFinishedTYPE,
+)
 from fmpy.fmi3 import FMU3Slave, fmi3LogMessageCallback  # noqa: E402
-
-from moored_body.fmu import build, compile as cc  # noqa: E402
+from moored_body.fmu import build  # noqa: E402
+from moored_body.fmu import compile as cc  # noqa: E402
 
 #: the body is built against fmu/native/tests/stub_sim.c until the simulator's mb_sim.c exists
 STUB = cc.uses_stub()

@@ -5,6 +5,8 @@ The FMI layer is what is under test here; the physics is held to the Python Simu
 tests/test_native_model.py (and, end to end through the FMU, by the comparisons below).
 """
 
+# ruff: noqa: F811  (the session fixtures are imported from fmu_fixtures and requested as arguments)
+
 from __future__ import annotations
 
 import math
@@ -14,16 +16,14 @@ from xml.etree import ElementTree as ET
 
 import numpy as np
 import pytest
-from fmu_fixtures import (STUB, FMICallException, Instance, body3_fmu, body_fmu, fmu_dir,  # noqa: F401
-                          needs_model, tide_fmu, unzipped)
-
 from fmpy import simulate_fmu  # noqa: E402
 from fmpy.validation import validate_fmu  # noqa: E402
+from fmu_fixtures import STUB, FMICallException, Instance, body3_fmu, body_fmu, fmu_dir, needs_model, tide_fmu, unzipped  # noqa: F401
 from moored_body.fmu import exports, variables  # noqa: E402
 from moored_body.fmu.compile import PLATFORMS  # noqa: E402
 
 from moored_body import TimeDomainSettings, WaveField, scheme_a  # noqa: E402
-from moored_body.units import DEG, FT, LBF  # noqa: E402
+from moored_body.units import FT, LBF  # noqa: E402
 
 BOTH = ["MooredBody.fmu", "MooredBody3.fmu"]
 

@@ -12,7 +12,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from fmu_fixtures import STUB, needs_model
-
 from moored_body.fmu import build, cosim
 from moored_body.fmu import compile as cc
 

@@ -2,6 +2,8 @@
 current FMU, and a plain C host compiled here with zig cc (no Python in its process), also under valgrind's
 memcheck and built with UBSan."""
 
+# ruff: noqa: F811  (the session fixtures are imported from fmu_fixtures and requested as arguments)
+
 from __future__ import annotations
 
 import json
@@ -15,9 +17,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from fmu_fixtures import (STUB, Instance, body3_fmu, body_fmu, fmu_dir, needs_model, tide_fmu,  # noqa: F401
-                          unzipped)
-
+from fmu_fixtures import STUB, Instance, body3_fmu, body_fmu, fmu_dir, needs_model, tide_fmu, unzipped  # noqa: F401
 from moored_body.fmu import build, cosim
 from moored_body.fmu import compile as cc
 
