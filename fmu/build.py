@@ -73,6 +73,17 @@ def _atomic_zip(target: Path, files: dict[str, bytes]) -> None:
         raise
 
 
+def _check_data_header() -> None:
+    """The hull and constants of the C model (fmu/native/mb_data.h, written by fmu/native_data.py from the library)
+    must be what the library gives now: written at build time into the build's sources, refused if stale."""
+    from .native_data import data_header
+    committed = (NATIVE / "mb_data.h").read_text()
+    if committed != data_header():
+        raise FmuBuildError("fmu/native/mb_data.h is stale (the library's hull or constants changed): regenerate it "
+                            "with python -c 'from moored_body.fmu.native_data import write_data_header; "
+                            "write_data_header()'")
+
+
 class _Sources:
     """The generated include folder and the source list of one model (a context manager)."""
 
@@ -94,6 +105,8 @@ class _Sources:
         self.sources = [NATIVE / "mb_instance.c", NATIVE / adapter]
         if physics:
             self.sources += list(cc.physics_sources(allow_stub=allow_stub))
+            if not cc.uses_stub():
+                _check_data_header()
         digest = hashlib.sha256()
         for s in self.sources:
             digest.update(s.read_bytes())
