@@ -33,7 +33,8 @@ frequency-domain exciting forces (A14) of every wave component,
   line; its transverse, geometric stiffness comes through ``F_in``).  Its rest linearisation,
   ``k_c`` in heave (``e_n = e_z``, ``dp_z/dq_3 = 1``), is in the exact linear part (matrices cached
   per value of ``k_c``); the rest of ``F(q)`` (``+k_c q_3`` and the chord's tilt) is explicit, as
-  for the elastic cable, so a stiff line does not limit the step.  ``tension_linear`` is the
+  for the elastic cable, with the sub-step held to ``omega_c h <= 0.25`` (``omega_c = sqrt(k_c/m33)``),
+  so a stiff line does not limit the communication step.  ``tension_linear`` is the
   pull of ``F(q)`` along the current chord, ``-e . F``, and ``tension`` its clip at 0.  At rest
   the line must hold the net buoyancy: ``F_in = (0, 0, -T_s)``.
 
@@ -535,8 +536,12 @@ class Simulator:
             self._in = new
             self._inputs = np.array(new)
             self._f_valid = 0.0
-        n_sub = max(1, math.ceil(dt / self._max_step - 1e-9))
-
+        max_step = self._max_step
+        if self._external and self._inputs[10] > 0.0:
+            # as for the elastic cable: the chord's tilt times the stiffness input is explicit, keep
+            # omega_c h <= CABLE_STEP_FACTOR with omega_c = sqrt(k_c / m33) the heave frequency on the line
+            max_step = min(max_step, CABLE_STEP_FACTOR / math.sqrt(self._inputs[10] / self._mass[2, 2]))
+        n_sub = max(1, math.ceil(dt / max_step - 1e-9))
         h = dt / n_sub
         t0 = self.t
         with np.errstate(all="ignore"):  # a diverging run is reported below, not as numpy warnings

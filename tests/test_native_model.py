@@ -9,17 +9,29 @@ tests/native_sim_driver.py) and driven through ctypes.  Two constructions are he
 * ``full``: the complete C model (``mb_sim_new``: SETUP's mb_hydro.c set-up, the portable generator).
 
 Bound (issue 9): every output within 1e-8 of its range over the run, with a floor of 1e-12 in SI units
-for outputs that do not move; counters and flags exactly.  Same algorithm in both languages, so the
-differences are round-off (observed ~1e-11 of the range, the elastic tension's being the largest).  Near
-a slack event of the elastic cable the two could only part if a sub-step's end stretch fell within
-round-off of zero (one language steps through the switch, the other not: a jump of the integrator's
-error, ~1e-6 of the range); that needs ``|l - l0| < 1e-15 l0`` at a sub-step end and has not happened in
-these cases, so no looser bound is used (a case where it happened would fail and show it).
+for outputs that do not move.  Same algorithm in both languages, so the differences are round-off
+(measured over the 56 cases: at most 3.3e-9 of the range, the heave velocity on a stiff elastic cable,
+a motion of 1e-5 m/s computed from large cable forces; typically 1e-12..1e-10).  Flags and counters
+agree exactly, with one looser rule near events: where the continuous quantity a flag thresholds
+(``tension_linear`` at 0 for ``slack`` and the slack/snap counters, ``|T - T_s|`` at the Eq. (11)
+margin, the largest angle at 30 deg, the tension at ``T_snap``) is itself within the allowed deviation
+of its threshold at a recorded step, round-off may decide either way: the flag may differ on that row
+and a counter by at most the number of such rows so far.  The continuous outputs keep the 1e-8 bound
+even so: the taut cable's flags do not act on the motion, and the elastic cable's slack/taut switch
+(where a different decision would jump by the integrator's error, ~1e-6 of the range) needs a sub-step
+end stretch within round-off of zero, which has not occurred here (it would fail the test, not hide).
+The external-cable cases are drawn where the co-simulation with the host's line is well damped (see
+``_draw_case``): a (nearly) unstable coupling amplifies round-off at its own growth rate.
 """
 
 from __future__ import annotations
 
+import hashlib
 import math
+import os
+import platform
+import shutil
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -159,14 +171,15 @@ def _draw_case(rng: np.random.Generator, i: int):
         prog["dt"] = float(rng.uniform(0.1, 0.25))
         prog["n"] = int(100.0 / prog["dt"])
     if cable == "external":
-        # the host's line: a straight elastic line of EA; with the stiffness input (implicit) or without it
-        # at a step where explicit coupling is stable (omega_c dt < 0.3)
+        # the host's line: a straight elastic line of EA; with the stiffness input (implicit) at a communication
+        # step omega_c dt <= 1 (measured unstable at 3.2 in a current), or without it at omega_c dt <= 0.3:
+        # outside these limits the co-simulation itself can be unstable and the two languages would part at
+        # its growth rate, which is not what this test measures
         prog["stiff"] = bool(rng.random() < 0.6)
-        if not prog["stiff"]:
-            line = ElasticCable(case.body.hull.radius, case.mooring.cable_length, ea, case.body.static_tension)
-            m33 = Simulator(case, WaveField(kind="none"), TimeDomainSettings(cable="elastic"))._mass[2, 2]
-            prog["dt"] = min(dt, 0.3 / math.sqrt(line.k_axial / m33))
-            prog["n"] = int(min(500, max(150, 40.0 / prog["dt"])))
+        line = ElasticCable(case.body.hull.radius, case.mooring.cable_length, ea, case.body.static_tension)
+        m33 = Simulator(case, WaveField(kind="none"), TimeDomainSettings(cable="elastic"))._mass[2, 2]
+        prog["dt"] = min(dt, (1.0 if prog["stiff"] else 0.3) / math.sqrt(line.k_axial / m33))
+        prog["n"] = int(min(500, max(150, 40.0 / prog["dt"])))
     return case, waves, settings, prog
 
 
@@ -182,7 +195,8 @@ def _inputs(prog, j: int) -> dict:
 
 
 def _run(sims, case, settings, prog) -> list[np.ndarray]:
-    """Drive several simulators alike; for cable='external' each gets its own host line from its own output."""
+    """Drive several simulators alike; for cable='external' a straight elastic line (the host) on the first one's
+    attachment output gives the cable force and stiffness of all."""
     ext = settings.cable == "external"
     if ext:
         line = ElasticCable(case.body.hull.radius, case.mooring.cable_length, settings.axial_stiffness,
@@ -193,25 +207,56 @@ def _run(sims, case, settings, prog) -> list[np.ndarray]:
         for k, s in enumerate(sims):
             o = s.outputs()
             rows[k].append([o[key] for key in OUTPUT_KEYS])
-            if ext:
+            if ext and k == 0:
+                # the host's line is evaluated once, on the first simulator's attachment output, and fed to
+                # all alike (its slack/taut decision would otherwise amplify round-off between the languages)
                 p = (o["attachment_x"], o["attachment_y"], o["attachment_z"])
-                s.step(prog["dt"], cable_force=nd.elastic_line_force(p, line.ea, line.l0),
-                       cable_stiffness=line.k_axial if prog["stiff"] else 0.0, **kw)
-            else:
-                s.step(prog["dt"], **kw)
+                f = nd.elastic_line_force(p, line.ea, line.l0)
+                taut = f != (0.0, 0.0, 0.0)  # a slack line has no stiffness
+                kw.update(cable_force=f, cable_stiffness=line.k_axial if prog["stiff"] and taut else 0.0)
+            s.step(prog["dt"], **kw)
     for k, s in enumerate(sims):
         o = s.outputs()
         rows[k].append([o[key] for key in OUTPUT_KEYS])
     return [np.array(r) for r in rows]
 
 
-def _deviation(ref: np.ndarray, got: np.ndarray) -> tuple[float, str, float]:
-    """Largest deviation / allowed over the outputs: (ratio, key, deviation / range)."""
+def _deviation(ref: np.ndarray, got: np.ndarray, case=None) -> tuple[float, str, float]:
+    """Largest deviation / allowed over the outputs: (ratio, key, deviation / range).
+
+    Flags and counters must agree exactly, except where the continuous quantity a flag thresholds is
+    itself within the allowed deviation of its threshold (``tension_linear`` at 0 for ``slack`` and its
+    counters, at ``T_snap`` for ``overload_count``; ``|T - T_s|`` at the Eq. (11) margin for
+    ``tension_limit``; the largest of pitch, yaw and cable angle at 30 deg for ``angle_limit``): there
+    round-off may decide either way.  A counter may then differ by at most the number of such rows so far.
+    """
+    col = {k: c for c, k in enumerate(OUTPUT_KEYS)}
+
+    def tol(key):
+        return max(REL * float(np.ptp(ref[:, col[key]])), FLOOR)
+
+    near = {}
+    lin = ref[:, col["tension_linear"]]
+    near["slack"] = np.abs(lin) <= 2 * tol("tension_linear")
+    if case is not None:
+        ts, snap = case.body.static_tension, case.mooring.snap_tension
+        margin = min(ts, snap - ts)
+        near["overload"] = np.abs(lin - snap) <= 2 * tol("tension_linear")
+        near["tension_limit"] = np.abs(np.abs(ref[:, col["tension"]] - ts) - margin) <= 2 * tol("tension")
+    ang = np.max(np.abs(ref[:, [col["pitch"], col["yaw"], col["cable_angle"]]]), axis=1)
+    near["angle_limit"] = np.abs(ang - math.radians(30.0)) <= 2 * max(tol("pitch"), tol("yaw"), tol("cable_angle"))
+    source = {"slack": "slack", "slack_count": "slack", "snap_count": "slack", "overload_count": "overload",
+              "tension_limit": "tension_limit", "angle_limit": "angle_limit"}
     worst = (0.0, "", 0.0)
     for c, key in enumerate(OUTPUT_KEYS):
         a, b = ref[:, c], got[:, c]
         if key in INTEGER_KEYS:
-            bad = np.flatnonzero(a != b)
+            excuse = near.get(source[key], np.zeros(a.size, bool))
+            if key.endswith("_count"):
+                allowed = np.cumsum(excuse)  # near-threshold rows so far
+                bad = np.flatnonzero(np.abs(a - b) > allowed)
+            else:
+                bad = np.flatnonzero((a != b) & ~excuse)
             if bad.size:
                 return math.inf, f"{key} (row {bad[0]}: {a[bad[0]]} vs {b[bad[0]]})", math.inf
             continue
@@ -253,7 +298,7 @@ def test_native_model_matches_simulator(lib, idx):
     ref, got_s, got_f = _run([py, stepping, full], case, settings, prog)
     assert np.all(np.isfinite(ref))
     for name, got in (("stepping", got_s), ("full", got_f)):
-        ratio, key, rel = _deviation(ref, got)
+        ratio, key, rel = _deviation(ref, got, case)
         assert ratio <= 1.0, (f"case {idx} ({settings.cable}, {settings.damping}, {waves.kind}, orbital="
                               f"{settings.orbital_velocity}, dt={prog['dt']:.4g}): {name} C model's {key} deviates "
                               f"{rel:.3g} of its range (allowed {REL:g}, floor {FLOOR:g})")
@@ -437,3 +482,37 @@ def test_external_mode_outputs_and_checks():
     with pytest.raises(ParameterError, match="cable_length"):
         Simulator(scheme_a(depth=math.inf, cable_length=math.inf, submergence=30.0), WaveField(kind="none"),
                   TimeDomainSettings(cable="external"))
+
+
+# -- sanitizers -------------------------------------------------------------------------------------------
+def _build_check(extra: list[str], name: str) -> Path:
+    """fmu/native/tests/mb_sim_check.c (every path of the model) with the model sources, cached by hash."""
+    srcs = [nd.NATIVE / s for s in nd.SOURCES] + [nd.NATIVE / "tests" / "mb_sim_check.c"]
+    h = hashlib.sha256(" ".join(extra).encode())
+    for p in [*srcs, *sorted(nd.NATIVE.glob("*.h"))]:
+        h.update(p.read_bytes())
+    out = Path(nd.build_library()).with_name(f"{name}_{h.hexdigest()[:12]}")
+    if not out.exists():
+        tmp = out.with_name(out.name + f".{os.getpid()}")
+        cmd = [sys.executable, "-m", "ziglang", "cc", "-std=c11", "-Wall", "-Wextra", "-Werror", "-ffp-contract=off",
+               "-O1", "-g", *extra, "-I", str(nd.NATIVE), *map(str, srcs), "-lm", "-o", str(tmp)]
+        r = subprocess.run(cmd, capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+        os.replace(tmp, out)
+    return out
+
+
+def test_model_paths_clean_under_ubsan_and_memcheck():
+    """Every cable mode, damping, wave kind, orbital velocity, current, slack crossings, state save/load and
+    refused inputs: no undefined behaviour (UBSan, trapping) and, under valgrind memcheck, no invalid access,
+    no uninitialised value and no definitely lost byte."""
+    exe = _build_check(["-fsanitize=undefined", "-fsanitize-trap=undefined"], "mb_sim_check_ubsan")
+    r = subprocess.run([str(exe)], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert r.stdout.count(" ok") == 18 and "BAD" not in r.stdout, r.stdout
+    if shutil.which("valgrind") is None:
+        pytest.skip("valgrind not installed")
+    exe = _build_check(["-target", "x86_64-linux-gnu"] if platform.machine() == "x86_64" else [], "mb_sim_check")
+    r = subprocess.run(["valgrind", "-q", "--error-exitcode=3", "--leak-check=full",
+                        "--errors-for-leak-kinds=definite", str(exe)], capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stdout + r.stderr

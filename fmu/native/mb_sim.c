@@ -1114,10 +1114,17 @@ int mb_sim_step(MBSim *s, double dt, const MBInputs *u, MBError *err)
             return bad(err, cnames[i], u->cable_force[i], "a finite number", "N");
     if (!(u->cable_stiffness >= 0.0 && u->cable_stiffness <= MB_CABLE_STIFFNESS_MAX))
         return bad(err, "cable.stiffness", u->cable_stiffness, "[0, 1e+12]", "N/m");
-    double n_d = ceil(dt / s->max_step - 1e-9);
+    double max_step = s->max_step;
+    if (s->external && u->cable_stiffness > 0.0) {
+        /* as for the elastic cable: the chord's tilt times k_c is explicit, omega_c h <= CABLE_STEP_FACTOR */
+        double lim = MB_CABLE_STEP_FACTOR / sqrt(u->cable_stiffness / s->mass[12]);
+        if (lim < max_step)
+            max_step = lim;
+    }
+    double n_d = ceil(dt / max_step - 1e-9);
     if (n_d > MB_MAX_SUBSTEPS)
-        return fail(err, "dt: %.17g s is %.0f internal sub-steps of %.17g s (settings.max_step, or the elastic "
-                    "cable's limit); allowed at most %.0f per step", dt, n_d, s->max_step, MB_MAX_SUBSTEPS);
+        return fail(err, "dt: %.17g s is %.0f internal sub-steps of %.17g s (settings.max_step, or the cable's "
+                    "limit); allowed at most %.0f per step", dt, n_d, max_step, MB_MAX_SUBSTEPS);
     double nw[11] = {u->current_speed, u->current_direction, u->external_force[0], u->external_force[1],
                      u->external_force[2], u->external_force[3], u->external_force[4], 0.0, 0.0, 0.0, 0.0};
     if (s->external) { /* the cable inputs are used by the external cable only */

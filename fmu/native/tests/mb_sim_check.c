@@ -1,0 +1,89 @@
+/* mb_sim_check.c -- a C driver of every path of the native time-domain model, for the sanitizer and memcheck
+ * runs of tests/test_native_model.py (UBSan traps, valgrind memcheck): all cable modes, both dampings, orbital
+ * velocity, current, external forces, slack crossings, sub-steps, state save/load, refused inputs, out of memory
+ * paths not included. Prints one line per variant; exit status 0 when every call behaved. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mb_sim.h"
+
+static int run(int cable, int damping, int kind, int orbital, double ea, double ts_lbf)
+{
+    MBParams p;
+    mb_params_default(&p);
+    p.cable = cable;
+    p.damping = damping;
+    p.waves_kind = kind;
+    p.orbital_velocity = orbital;
+    p.axial_stiffness = ea;
+    p.static_tension = ts_lbf * 4.4482216152605;
+    p.hs = 20.0 * 0.3048;
+    p.n_components = 30;
+    p.ramp_time = 5.0;
+    MBError err;
+    MBSim *s = mb_sim_new(&p, &err);
+    if (!s) {
+        printf("new failed: %s\n", err.message);
+        return 1;
+    }
+    MBInputs u;
+    memset(&u, 0, sizeof u);
+    u.cable_force[2] = -p.static_tension;
+    MBOutputs y;
+    size_t n = mb_sim_state_size(s);
+    unsigned char *buf = malloc(n);
+    if (!buf) {
+        mb_sim_free(s);
+        return 1;
+    }
+    int bad = 0;
+    for (int i = 0; i < 300; i++) {
+        u.current_speed = i > 150 ? 0.5 : 0.0;
+        u.current_direction = 2.5;
+        u.external_force[0] = 5.0 * sin(0.1 * i);
+        mb_sim_outputs(s, NULL, &y);
+        if (cable == MB_CABLE_EXTERNAL) { /* a straight elastic line as the host's cable, stiffness EA/l */
+            double *a = y.attachment_position, l = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+            double l0 = p.cable_length / (1.0 + p.static_tension / ea), t = ea * (l - l0) / l0;
+            for (int j = 0; j < 3; j++)
+                u.cable_force[j] = t > 0.0 ? -t * a[j] / l : 0.0;
+            u.cable_stiffness = t > 0.0 ? ea / l0 : 0.0; /* a slack line has no stiffness */
+        }
+        if (mb_sim_step(s, i % 7 == 0 ? 0.23 : 0.1, &u, &err) != MB_OK) {
+            printf("step failed: %s\n", err.message);
+            bad = 1;
+            break;
+        }
+        if (i == 100)
+            bad |= mb_sim_state_save(s, buf, n) != MB_OK;
+    }
+    mb_sim_outputs(s, &u, &y);
+    bad |= mb_sim_state_load(s, buf, n, &err) != MB_OK;
+    bad |= mb_sim_state_load(s, buf, n - 1, &err) != MB_ERROR;
+    u.current_speed = NAN;
+    bad |= mb_sim_step(s, 0.1, &u, &err) != MB_ERROR;
+    u.current_speed = 0.0;
+    bad |= mb_sim_step(s, 1e9, &u, &err) != MB_ERROR;
+    printf("cable %d damping %d kind %d orbital %d: pitch %.6g tension %.6g slack %d snaps %d %s\n", cable, damping,
+           kind, orbital, y.pitch, y.tension, y.slack_count, y.snap_count, bad ? "BAD" : "ok");
+    free(buf);
+    mb_sim_free(s);
+    return bad;
+}
+
+int main(void)
+{
+    int bad = 0;
+    MBParams p;
+    mb_params_default(&p);
+    p.max_step = -1.0;
+    MBError err;
+    bad |= mb_sim_new(&p, &err) != NULL;
+    for (int cable = 0; cable < 3; cable++)
+        for (int damping = 0; damping < 2; damping++)
+            for (int kind = 0; kind < 3; kind++)
+                bad |= run(cable, damping, kind, damping == 1 && kind != 0, cable == 1 ? 1e5 : 3e6, 20.0);
+    return bad;
+}
