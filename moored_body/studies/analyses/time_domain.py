@@ -14,6 +14,7 @@ import numpy as np
 from ...model.errors import ParameterError
 from ...model.units import ANGLE, FORCE, FREQUENCY, LENGTH, SPEED, TIME
 from ...time_domain import TimeDomainSettings, WaveField, simulate
+from ...time_domain.wave_field import WAVE_GENERATOR, WAVE_GENERATOR_VERSION
 from ..archive import Dataset, Variable
 from ..spec import StudyError, check_value, parameter_message
 from .base import Layout, one_per_case
@@ -28,7 +29,9 @@ TIME_SERIES_UNITS = {
     "surge": "m", "sway": "m", "heave": "m", "pitch": "rad", "yaw": "rad", "surge_velocity": "m/s",
     "sway_velocity": "m/s", "heave_velocity": "m/s", "pitch_rate": "rad/s", "yaw_rate": "rad/s",
     "tension": "N", "tension_oscillatory": "N", "cable_angle": "rad", "slack": "1", "slack_count": "1",
-    "snap_count": "1", "wave_elevation": "m", "tension_limit": "1", "angle_limit": "1",
+    "snap_count": "1", "overload_count": "1", "wave_elevation": "m", "tension_limit": "1", "angle_limit": "1",
+    "tension_linear": "N", "attachment_x": "m", "attachment_y": "m", "attachment_z": "m",
+    "attachment_vx": "m/s", "attachment_vy": "m/s", "attachment_vz": "m/s",
 }
 work_units = one_per_case
 
@@ -118,5 +121,10 @@ def dataset(spec: Spec, d: dict[str, np.ndarray], layout: Layout) -> Dataset:
     d = dict(d)
     t = d.pop("time")
     coords = {"time": Variable(t[0], ("time",), "s")}
-    dv = {k: layout.variable(v, ("time",), TIME_SERIES_UNITS.get(k, "1")) for k, v in d.items()}
-    return layout.dataset(KIND, coords, dv)
+    unknown = sorted(set(d) - set(TIME_SERIES_UNITS))
+    if unknown:  # every recorded output has its unit here (the simulator's OUTPUT_KEYS)
+        raise KeyError(f"time_domain dataset: no unit for {', '.join(unknown)}")
+    dv = {k: layout.variable(v, ("time",), TIME_SERIES_UNITS[k]) for k, v in d.items()}
+    ds = layout.dataset(KIND, coords, dv)
+    ds.attrs["wave_generator"] = f"{WAVE_GENERATOR} (version {WAVE_GENERATOR_VERSION})"
+    return ds
