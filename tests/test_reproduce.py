@@ -111,7 +111,9 @@ def test_current_numbers(done):
     for q in ("current.critical_speed_pitch_eq16_inf", "current.critical_speed_pitch_quartic_20ft",
               "current.critical_speed_heading_20ft", "current.critical_speed_heading_50ft"):
         assert _row(s, q).ratio == pytest.approx(1.0, abs=0.03), q
-    assert _row(s, "current.critical_speed_heading_inf").ours == 0.0  # "unstable at all current speeds"
+    never = _row(s, "current.critical_speed_heading_inf")  # "unstable at all current speeds": null, as stability
+    assert math.isnan(never.ours) and math.isnan(never.report), \
+        f"never stable: ours {never.ours}, report {never.report}"
     # +-23 deg: current.py takes the computed root (21.9 deg with the corrected Eq. 15a), 10 %
     assert _row(s, "current.pitch_equilibrium_infinite_speed").ours == pytest.approx(23 * DEG, rel=0.1)
     assert _row(s, "current.stable_heading").ours == pytest.approx(23 * DEG, rel=0.1)

@@ -28,7 +28,6 @@ def test_tui_subcommand_passes_case_units_and_theme(ran):
 
 
 @pytest.mark.parametrize("argv,words", [
-    (["tui", "--json"], ["--json", "allowed"]),
     (["tui", "--archive", "/no/such/file.h5"], ["--archive", "allowed an existing archive file"]),
     (["tui", "--units", "us", "--tension", "-5"], ["--tension", "allowed", "lbf"]),
     (["tui", "--theme", "nope"], ["--theme", "allowed one of", "textual-dark"]),
@@ -48,3 +47,19 @@ def test_entry_point(ran, tmp_path):
     with pytest.raises(SystemExit) as ei:
         tui_app.main(["--theme", "nope"])
     assert ei.value.code == 2
+
+
+def test_tui_help_lists_only_options_that_work(ran, capsys):
+    """``tui --help`` does not offer --json (the TUI draws on the terminal); given anyway, it is a usage error."""
+    with pytest.raises(SystemExit) as ei:
+        main(["tui", "--help"])
+    assert ei.value.code == 0
+    out = capsys.readouterr().out
+    assert "--json" not in out, f"tui --help lists --json:\n{out}"
+    assert "--units" in out and "--archive" in out, out
+    with pytest.raises(SystemExit) as ei:
+        main(["tui", "--json"])
+    assert ei.value.code == 2
+    err = capsys.readouterr().err
+    assert "unrecognized arguments: --json" in err and err.count("\n") == 1, err
+    assert not ran

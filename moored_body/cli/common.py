@@ -23,7 +23,7 @@ import numpy as np
 from ..model.body import Case, scheme_a
 from ..model.errors import MooredBodyError, ParameterError
 from ..model.parameters import CASE_PARAMETERS
-from ..model.units import ANGLE, FORCE, LENGTH, MASS
+from ..model.units import ANGLE, ANGLE_PER_LENGTH, FORCE, FORCE_PER_LENGTH, INERTIA, LENGTH, MASS, SPEED
 
 #: units of the echoed case fields (SI)
 CASE_UNITS = {
@@ -45,14 +45,16 @@ def parse_float(text: str) -> float:
         raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
 
 
-def add_units_option(p: argparse.ArgumentParser) -> None:
+def add_units_option(p: argparse.ArgumentParser, *, json: bool = True) -> None:
+    """``--units`` and, unless ``json=False`` (interactive commands), ``--json``."""
     p.add_argument("--units", choices=("si", "us"), default="si",
                    help="units of the inputs and of the human-readable output: si (m, N, rad, m/s) "
-                        "or us, the report's (ft, lbf, deg, knot). JSON output is always SI.")
-    p.add_argument("--json", action="store_true", help="write one JSON object (SI units) to stdout")
+                        "or us, the report's (ft, lbf, deg, knot)." + (" JSON output is always SI." if json else ""))
+    if json:
+        p.add_argument("--json", action="store_true", help="write one JSON object (SI units) to stdout")
 
 
-def add_case_options(p: argparse.ArgumentParser) -> None:
+def add_case_options(p: argparse.ArgumentParser, *, json: bool = True) -> None:
     """The case options every analysis takes (defaults: the report's nominal case)."""
     g = p.add_argument_group("case (defaults: Scheme A, 120 ft depth, 20 ft cable, 60 lbf, head seas)")
     g.add_argument("--depth", type=parse_float, help="water depth h [m | ft]; inf for deep water")
@@ -66,8 +68,12 @@ def add_case_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--zg", type=parse_float, help="vertical CG relative to the axis [m | ft] (Table 1: -0.1917 ft)")
     g.add_argument("--attachment-offset", type=parse_float,
                    help="cable attachment ahead of the CG [m | ft] (report: 2 ft)")
-    g.add_argument("--cd", type=parse_float, help="cross-flow drag coefficient C_D (default 1.0)")
-    add_units_option(p)
+    g.add_argument("--cd", type=parse_float,
+                   help="cross-flow drag coefficient C_D (default 1.0). In rao, seaway and current --wave-amplitude "
+                        "the damping is the product C_D A (--cda): C_D changes no amplitude there and only sets "
+                        "the wave amplitude of the validity flags, A = C_D A / C_D. It is the drag itself in "
+                        "simulate, seaway --damping stochastic and current --hs --damping stochastic")
+    add_units_option(p, json=json)
 
 
 #: option dest -> (case field, quantity, option name): the case parameters that have a CLI option with a unit
@@ -90,6 +96,21 @@ def nonnegative_option(args: argparse.Namespace, name: str, value: float, quanti
         u = quantity.unit(args.units)
         raise CliError(f"--{name}: allowed [0, inf) {u}. Got: {value:g} {u}")
     return quantity.to_si(value, args.units)
+
+
+#: archive (UDUNITS, SI) unit -> the quantity that converts it for display
+_BY_SI_UNIT = {q.si: q for q in (LENGTH, FORCE, FORCE_PER_LENGTH, MASS, INERTIA, SPEED, ANGLE, ANGLE_PER_LENGTH)}
+
+
+def display(values, units: str, system: str):
+    """``(values, unit)`` in ``system`` ("si" or "us") for an SI array with an archive unit string.
+
+    Units without a US counterpart (s, rad/s, 1, m/m, 1/h ...) are returned unchanged.
+    """
+    q = _BY_SI_UNIT.get(units)
+    if system == "si" or q is None:
+        return np.asarray(values), units
+    return np.asarray(q.from_si(np.asarray(values), system)), q.unit(system)
 
 
 def table(headers: list[str], rows: list[list]) -> str:

@@ -38,6 +38,8 @@ from .common import (
     table,
 )
 
+#: the module docstring without reST markup, for --help
+_DESCRIPTION = (__doc__ or "").replace("``", "")
 _SOURCE_HELP = ("mass properties in the stability equations: 'table' (Table 5's m', I', x'_G, the report's set) or "
                 "'case' (the case's own)")
 
@@ -218,22 +220,63 @@ def _stack(results: list[dict], cases) -> dict:
     return out
 
 
-def _print_block(res: dict, s: str) -> None:
+def _stable_headings(case, speed: float, source: str) -> list[float]:
+    """The stable heading equilibria (rad, >= 0: each non-zero one stands for its mirror image) at ``speed``."""
+    return sorted({abs(float(e.angle)) for e in st.horizontal_equilibria(case, speed, source=source) if e.stable})
+
+
+def _attitude(speed: float, pitch: float, headings: list[float], s: str) -> str:
+    """Which attitude the body takes, in words."""
+    au = ANGLE.unit(s)
+    if speed == 0:
+        return "at rest: no preferred heading"
+    if math.isnan(pitch):
+        return "no stable pitch equilibrium"
+    p = "level" if pitch == 0 else f"pitched {_fmt(pitch, ANGLE, s)} {au}"
+    nonzero = [h for h in headings if h > 0]
+    if not headings:
+        return f"{p}, no stable heading"
+    if headings == [0.0]:
+        return f"{p}, heads into the current"
+    yaw = " or ".join(f"+-{_fmt(h, ANGLE, s)} {au}" for h in nonzero)
+    if 0.0 in headings:
+        return f"{p}, heads into the current or yawed {yaw} (both stable)"
+    return f"{p}, yawed {yaw} (0 heading unstable)"
+
+
+def _print_block(res: dict, s: str, case=None, source: str = "table") -> dict:
+    """The table of one case; returns the stable non-zero headings found (rad) by speed."""
     su, au, fu = SPEED.unit(s), ANGLE.unit(s), FORCE.unit(s)
     print(f"Non-zero pitch equilibria exist above {_fmt(res['bifurcation_speed'], SPEED, s)} {su} (Eq. 15a)")
-    head = ["speed " + su, "pitch " + au, "heading " + au, "0-heading", "cable defl. " + au, "tension " + fu,
-            "regime"]
+    head = ["speed " + su, "pitch " + au, "stable headings " + au, "cable defl. " + au, "tension " + fu, "regime",
+            "attitude"]
     reg = res["regime"]
-    rows = [[_fmt(u, SPEED, s), _fmt(p, ANGLE, s), _fmt(h, ANGLE, s),
-             "-" if u == 0 else ("stable" if z else "unstable"),
-             _fmt(d, ANGLE, s), _fmt(t, FORCE, s), str(int(c))]
-            for u, p, h, z, d, t, c in zip(res["speed"], res["equilibrium_pitch"], res["equilibrium_heading"],
-                                           res["zero_heading_stable"], res["cable_deflection"],
-                                           res["static_tension"], reg["condition"])]
+    rows, found = [], {}
+    for u, p, d, t, c in zip(res["speed"], res["equilibrium_pitch"], res["cable_deflection"], res["static_tension"],
+                             reg["condition"]):
+        hs = [] if u == 0 or case is None else _stable_headings(case, float(u), source)
+        found[float(u)] = [h for h in hs if h > 0]
+        text = "-" if u == 0 else (", ".join("0" if h == 0 else f"+-{_fmt(h, ANGLE, s)}" for h in hs) or "none")
+        rows.append([_fmt(u, SPEED, s), _fmt(p, ANGLE, s), text, _fmt(d, ANGLE, s), _fmt(t, FORCE, s),
+                     str(int(c)), _attitude(float(u), float(p), hs, s)])
     print(table(head, rows))
     print(f"Oscillation velocity {_fmt(reg['oscillation_velocity'], SPEED, s)} {su} ({reg['source']})")
     if reg.get("converged") is False:
         print("  warning: the damping fixed point was not reached for this sea state; the velocity is not final")
+    return found
+
+
+def _computed_heading_text(found: dict, s: str) -> str:
+    """The stable non-zero headings of the tables, for the regime text (instead of the report's +-23 deg)."""
+    au, su = ANGLE.unit(s), SPEED.unit(s)
+    pairs = [(u, h) for u, hs in found.items() for h in hs]
+    if not pairs:
+        return "no stable non-zero heading at these speeds"
+    lo, hi = min(h for _, h in pairs), max(h for _, h in pairs)
+    if _fmt(lo, ANGLE, s) == _fmt(hi, ANGLE, s):
+        return f"+-{_fmt(hi, ANGLE, s)} {au}"
+    return f"+-{_fmt(lo, ANGLE, s)} to +-{_fmt(hi, ANGLE, s)} {au} over {_fmt(min(u for u, _ in pairs), SPEED, s)}-" \
+           f"{_fmt(max(u for u, _ in pairs), SPEED, s)} {su}"
 
 
 def _current(args) -> int:
@@ -257,19 +300,26 @@ def _current(args) -> int:
         return 0
     s = args.units
     print(f"Case: {describe_case(cases[0], s)}")
+    found: dict = {}
     for c, res in zip(cases, results):
         if len(cases) > 1:
             print(f"\nStatic tension T_s = B - W = {_fmt(c.body.static_tension, FORCE, s)} {FORCE.unit(s)}:")
-        _print_block(res, s)
-    print("Angles are +- (mirror-image equilibria are equally stable). Regimes:")
+        for u, hs in _print_block(res, s, c, args.mass_properties).items():
+            found.setdefault(u, []).extend(hs)
+    print("Angles are +- (mirror-image equilibria are equally stable); 'stable headings' lists every stable "
+          "heading equilibrium (Eq. 15b, C12-C13); where two are stable, which one the body takes depends on how "
+          "the current built up. Regimes:")
+    computed = _computed_heading_text(found, s)
     for c in sorted({int(c) for res in results for c in res["regime"]["condition"]}):
-        print(f"  {c}: {REGIMES[c][0]}. Valid: {REGIMES[c][1]}")
+        text = REGIMES[c][0].replace("heading +-23 deg, or 0 where stable",
+                                     f"heading as in the table: {computed}, or 0 where stable")
+        print(f"  {c}: {text}. Valid: {REGIMES[c][1]}")
     return 0
 
 
 def register(subparsers) -> None:
     p = subparsers.add_parser("stability", help="critical current speeds and stability of the equilibria (App. C)",
-                              description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+                              description=_DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--speed", type=parse_float, default=None,
                    help="current speed for the equilibria [m/s | knot] (default inf, the report's infinite speed)")
     p.add_argument("--mass-properties", choices=("table", "case"), default="table", help=_SOURCE_HELP)
@@ -277,7 +327,7 @@ def register(subparsers) -> None:
     p.set_defaults(func=_stability)
 
     p = subparsers.add_parser("current", help="stable attitude, cable deflection and tension against current speed",
-                              description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+                              description=_DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--speed", type=parse_float, nargs="+", required=True, metavar="U",
                    help="current speed(s) [m/s | knot], >= 0")
     p.add_argument("--wave-amplitude", type=parse_float, default=None,

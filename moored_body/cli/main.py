@@ -13,11 +13,14 @@ import logging
 import sys
 
 from ..model.errors import MooredBodyError
+from ..version import __version__
 
 _MODULES = (
     "moored_body.cli.waves_cmd",  # natural-frequencies, rao, seaway, spectrum, coefficients
     "moored_body.cli.current_cmd",  # stability, current
     "moored_body.cli.study_cmd",  # study, archive, reproduce
+    "moored_body.cli.simulate_cmd",  # simulate
+    "moored_body.cli.examples_cmd",  # examples
     "moored_body.cli.fmu_cmd",  # fmu build
     "moored_body.cli.tui_cmd",  # tui
 )
@@ -32,6 +35,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="moored-body", description="Moored Body Scheme A: motions, tension, stability, "
                                                 "time domain, studies (SI inside; --units us for the report's units)")
     p.add_argument("-v", "--verbose", action="store_true", help="log progress to stderr")
+    p.add_argument("--version", action="version", version=f"moored-body {__version__}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
     for name in _MODULES:
@@ -55,7 +59,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"moored-body {args.command}: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print(f"moored-body {args.command}: interrupted", file=sys.stderr)
+        hint = getattr(args, "interrupt_hint", None)
+        note = f"; {hint(args)}" if hint is not None else ""
+        print(f"moored-body {args.command}: interrupted{note}", file=sys.stderr)
         return 130
     except BrokenPipeError:  # e.g. piped into head
         return 0

@@ -12,7 +12,8 @@ import time
 import numpy as np
 
 from ..studies import archive as arc
-from .common import CliError, jsonable
+from .common import CliError, display, jsonable
+from .plots import check_png
 
 #: serial estimate (s) above which ``study run`` without --workers uses one worker process per core
 AUTO_PROCESSES_ABOVE = 3.0
@@ -109,7 +110,8 @@ def _study_run(args) -> int:
               file=sys.stderr)
     where = (f"dask scheduler {args.scheduler}" if args.scheduler else
              f"{workers} worker processes" if workers > 1 else "this process")
-    print(f"{n} cases in {len(studies)} studies; estimated {_fmt_s(serial / max(1, workers))} on {where}",
+    cases = f"{n} case{'s' if n != 1 else ''} in {len(studies)} stud{'ies' if len(studies) != 1 else 'y'}"
+    print(f"{cases}; estimated {_fmt_s(serial / max(1, workers))} on {where}",
           file=sys.stderr)
     if args.dry_run:
         return 0
@@ -124,6 +126,17 @@ def _study_run(args) -> int:
               f"{a['elapsed']:.2f} s", file=sys.stderr)
     print(f"wrote {args.output}", file=sys.stderr)
     return 0
+
+
+def _resume_hint(args) -> str:
+    """What an interrupted ``study run`` or ``reproduce`` keeps, and how to resume it."""
+    from ..studies.runner import checkpoint_folder
+
+    parts = checkpoint_folder(args.output)
+    if getattr(args, "no_resume", False) and not os.path.isdir(parts):
+        return "nothing was kept (--no-resume); the archive is unchanged"
+    return (f"the archive {args.output} is unchanged and the finished work units are kept in {parts}: "
+            "run the same command again to resume (--no-resume starts over)")
 
 
 # -- archive ----------------------------------------------------------------------------------
@@ -171,21 +184,32 @@ def _archive_show(args) -> int:
                                 for k, ds in r.analyses.items()}}
         _print_json(payload)
         return 0
+    if args.plot:
+        check_png(args.plot)
+    system = args.units
     a = r.attrs
+    n = a.get("n_cases")
     print(f"study {r.name}: {a.get('title', '')}")
-    print(f"  {a.get('n_cases')} cases, dims {a.get('dims')}, shape {a.get('shape')}, mode {a.get('mode')}, "
-          f"computed in {a.get('elapsed', math.nan):.2f} s")
+    print(f"  {n} case{'s' if n != 1 else ''}, dims {a.get('dims')}, shape {a.get('shape')}, mode {a.get('mode')}, "
+          f"computed in {a.get('elapsed', math.nan):.2f} s" + ("; units US customary" if system == "us" else ""))
     for kind, ds in r.analyses.items():
         print(f"  [{kind}]")
         for n, c in ds.coords.items():
-            vals = c.data
-            rng = f"{vals.min():.6g} .. {vals.max():.6g}" if vals.size and vals.dtype.kind in "fiu" else ""
-            print(f"    coord {n:<22} ({vals.size}) {c.units:<6} {rng}")
+            vals, unit = display(c.data, c.units, system)
+            rng = f"{np.nanmin(vals):.6g} .. {np.nanmax(vals):.6g}" if vals.size and vals.dtype.kind in "fiu" \
+                and np.isfinite(vals).any() else ""
+            print(f"    coord {n:<22} ({vals.size}) {unit:<8} {rng}")
         for n, v in ds.data_vars.items():
-            s = _summary(v)
+            data, unit = display(v.data, v.units, system)
+            s = _summary(arc.Variable(data, v.dims, unit))
             extra = (f"{s['min']:.6g} .. {s['max']:.6g}" if "min" in s else
                      f"{s.get('true', 0)} true of {v.data.size}" if "true" in s else "")
-            print(f"    {n:<28} {tuple(v.dims)!s:<48} {v.units:<6} {extra}")
+            print(f"    {n:<28} {tuple(v.dims)!s:<48} {unit:<8} {extra}")
+    if args.plot:
+        from .archive_plot import plot_study
+
+        plot_study(r, args.plot, system)
+        print(f"wrote {args.plot}")
     return 0
 
 
@@ -222,6 +246,9 @@ def _export_blocks(ds: arc.Dataset):
 
 
 def _archive_export(args) -> int:
+    if args.format == "json" and args.units != "si":
+        raise CliError(f"--units: allowed si with --format json (JSON is always SI, with a unit per variable). "
+                       f"Got: {args.units}")
     r = arc.load(args.archive, args.study)
     kinds = [args.analysis] if args.analysis else list(r.analyses)
     for k in kinds:
@@ -250,6 +277,9 @@ def _archive_export(args) -> int:
             first = True
             for k in kinds:
                 for dims, cols, units in _export_blocks(r.analyses[k]):
+                    if args.units != "si":
+                        for c in cols:
+                            cols[c], units[c] = display(cols[c], units[c], args.units)
                     if not first:
                         w.writerow([])
                     first = False
@@ -276,15 +306,17 @@ def _csv_num(x) -> str:
 
 
 def _archive_compare(args) -> int:
-    diffs = arc.compare(args.a, args.b, study=args.study, rtol=args.rtol, atol=args.atol)
+    from ..studies.compare import compare
+
+    if args.study_b is not None and args.study is None:
+        raise CliError(f"--study-b: allowed only with --study. Got: --study-b {args.study_b!r} alone")
+    result = compare(args.a, args.b, study=args.study, study_b=args.study_b, rtol=args.rtol, atol=args.atol,
+                     interpolate=not args.no_interpolate)
     if args.json:
-        _print_json({"equal": not diffs, "differences": [d.__dict__ for d in diffs]})
+        _print_json(result.as_dict())
     else:
-        for d in diffs:
-            print(f"{d.study}/{d.analysis}/{d.variable}: {d.reason}"
-                  + (f" (max abs {d.max_abs:.3g}, max rel {d.max_rel:.3g})" if d.reason == "values" else ""))
-        print("equal" if not diffs else f"{len(diffs)} differences")
-    return 0 if not diffs else 1
+        print(result.text())
+    return 0 if result.equal else 1
 
 
 # -- reproduce --------------------------------------------------------------------------------
@@ -307,7 +339,8 @@ def register(subparsers) -> None:
     sp = p.add_subparsers(dest="study_command", metavar="ACTION", parser_class=type(p))
     sp.required = True
     r = sp.add_parser("run", help="run a study definition (TOML) into an archive")
-    r.add_argument("spec", help="study definition, TOML (see docs/archive.md, docs/examples/)")
+    r.add_argument("spec", help="study definition, TOML (see docs/archive.md; 'moored-body examples' lists and copies "
+                                "the installed examples)")
     r.add_argument("-o", "--output", required=True, help="archive to write (HDF5); other studies in it are kept")
     r.add_argument("--scheduler", help="dask scheduler address (tcp://host:port), or 'local' for a LocalCluster")
     r.add_argument("--workers", type=int, help="local worker processes (1: in this process; default one per core "
@@ -318,7 +351,7 @@ def register(subparsers) -> None:
                    help="compression of large datasets (auto: gzip the flags and counters, store floats as is)")
     r.add_argument("--dry-run", action="store_true", help="validate, print the case count and estimate, stop")
     r.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
-    r.set_defaults(func=_study_run)
+    r.set_defaults(func=_study_run, interrupt_hint=_resume_hint)
 
     p = subparsers.add_parser("archive", help="inspect, export and compare result archives")
     sp = p.add_subparsers(dest="archive_command", metavar="ACTION", parser_class=type(p))
@@ -331,21 +364,38 @@ def register(subparsers) -> None:
     a.add_argument("archive")
     a.add_argument("study")
     a.add_argument("--json", action="store_true", help="one JSON object (SI)")
+    a.add_argument("--units", choices=("si", "us"), default="si",
+                   help="units of the readable output: si, or us (ft, lbf, deg, knot); JSON is always SI")
+    a.add_argument("--plot", metavar="FILE.png",
+                   help="draw the study's main results (one panel per analysis) to a PNG (needs the 'plot' extra)")
     a.set_defaults(func=_archive_show)
     a = sp.add_parser("export", help="export one study as CSV (tidy rows) or JSON (arrays)")
     a.add_argument("archive")
     a.add_argument("study")
     a.add_argument("--format", choices=("csv", "json"), required=True)
     a.add_argument("--analysis", help="only this analysis (default all)")
+    a.add_argument("--units", choices=("si", "us"), default="si",
+                   help="units of the CSV columns: si, or us (ft, lbf, deg, knot; the units row says which); "
+                        "JSON is always SI")
     a.add_argument("-o", "--output", help="file to write (default stdout)")
     a.set_defaults(func=_archive_export)
-    a = sp.add_parser("compare", help="compare two archives (exit 1 when they differ)")
-    a.add_argument("a")
-    a.add_argument("b")
-    a.add_argument("--study", help="only this study")
-    a.add_argument("--rtol", type=float, default=0.0)
-    a.add_argument("--atol", type=float, default=0.0)
-    a.add_argument("--json", action="store_true")
+    a = sp.add_parser("compare", help="compare two archives by coordinates (exit 1 when they differ)",
+                      description="Compare two archives, or one study of each, matching the arrays by their "
+                                  "coordinate values (not by position). Where the grids differ, b is interpolated "
+                                  "linearly at a's points inside b's range; points that cannot be matched are "
+                                  "listed. Differences: the largest |a - b| with its coordinates, and relative to "
+                                  "the variable's scale max(|a|, |b|). Exit status 0 equal, 1 different, 2 error.")
+    a.add_argument("a", help="first archive")
+    a.add_argument("b", help="second archive")
+    a.add_argument("--study", help="only this study (of both, unless --study-b)")
+    a.add_argument("--study-b", help="compare --study of a with this study of b")
+    a.add_argument("--rtol", type=float, default=0.0, help="relative tolerance, a fraction of each variable's "
+                                                           "scale max(|a|, |b|) (default 0: exact)")
+    a.add_argument("--atol", type=float, default=0.0, help="absolute tolerance in each variable's SI unit "
+                                                           "(default 0)")
+    a.add_argument("--no-interpolate", action="store_true",
+                   help="compare only the coordinate values found in both (no interpolation)")
+    a.add_argument("--json", action="store_true", help="one JSON object (SI)")
     a.set_defaults(func=_archive_compare)
 
     p = subparsers.add_parser("reproduce", help="run the report's whole case set into one archive, with a "
@@ -358,7 +408,7 @@ def register(subparsers) -> None:
     p.add_argument("--json", action="store_true", help="the summary as one JSON object (SI)")
     p.add_argument("--no-resume", action="store_true", help="discard finished work of an interrupted run")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
-    p.set_defaults(func=_reproduce)
+    p.set_defaults(func=_reproduce, interrupt_hint=_resume_hint)
 
 
 __all__ = ["register", "ProgressBar"]

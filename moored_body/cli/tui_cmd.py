@@ -13,15 +13,13 @@ def register(subparsers) -> None:
         "tui", help="terminal UI: explore cases, run studies, browse archives",
         description="Start the Textual terminal UI on a case (default: the report's nominal Scheme A case). "
                     "Needs the 'tui' extra (textual, textual-plotext).")
-    add_case_options(p)
+    add_case_options(p, json=False)  # interactive: no --json
     p.add_argument("--archive", help="open this archive file on start")
     p.add_argument("--theme", help="Textual theme, e.g. textual-dark or textual-light")
     p.set_defaults(func=handler)
 
 
 def handler(args: argparse.Namespace) -> int:
-    if getattr(args, "json", False):
-        raise CliError("--json: allowed only for non-interactive commands; the TUI draws on the terminal. Got: --json")
     case = case_from_args(args)
     if args.archive is not None and not os.path.isfile(args.archive):
         raise CliError(f"--archive: allowed an existing archive file. Got: {args.archive!r} (no such file)")

@@ -4,14 +4,15 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 
 import numpy as np
 
 from ..frequency.rao import CDA_A, MODES, natural_frequencies, rao
 from ..frequency.seaway import CDA_ENVELOPE, OMEGA_BAND, significant
 from ..model.hydrodynamics import DOF, coefficients, excitation
-from ..model.units import ANGLE, ANGLE_PER_LENGTH, FORCE, FORCE_PER_LENGTH, FREQUENCY, FT, LENGTH
-from ..model.waves import omega_from_wavelength, pm_characteristics
+from ..model.units import ANGLE, ANGLE_PER_LENGTH, FORCE, FORCE_PER_LENGTH, FREQUENCY, FT, LBF, LENGTH, SLUG
+from ..model.waves import omega_from_wavelength, pm_characteristics, pm_spectrum
 from .common import (
     CliError,
     add_case_options,
@@ -23,6 +24,7 @@ from .common import (
     positive_option,
     table,
 )
+from .plots import check_png, pyplot, save_figure
 
 #: per-unit-amplitude quantities of each mode: (quantity for display, SI unit of |xi|/A)
 _RAO_Q = {"surge": (LENGTH, "m/m"), "sway": (LENGTH, "m/m"), "pitch": (ANGLE_PER_LENGTH, "rad/m"),
@@ -49,16 +51,31 @@ def _natural(args) -> int:
     if args.json:
         emit_json(payload, {k: "rad/s" for k in payload}, case)
         return 0
-    print("Natural frequencies (rad/s): the report's uncoupled formulas (Table 2) and the coupled eigenfrequencies")
-    print(table(["mode", "report formula", "coupled"],
-                 [["pitch", float(nf.pitch[0]), float(nf.coupled[0, 1])],
-                  ["surge", float(nf.surge[0]), float(nf.coupled[0, 0])],
-                  ["sway-yaw", float(nf.sway_yaw[0]), float(nf.coupled[0, 3])]]))
+    print("Natural frequencies: the report's uncoupled formulas (Table 2) and the coupled eigenfrequencies, "
+          "with their periods 2 pi / omega")
+    print(table(["mode", "report formula [rad/s]", "period [s]", "coupled [rad/s]", "period [s]"],
+                 [[name, float(w), _period(w), float(wc), _period(wc)]
+                  for name, w, wc in (("pitch", nf.pitch[0], nf.coupled[0, 1]),
+                                      ("surge", nf.surge[0], nf.coupled[0, 0]),
+                                      ("sway-yaw", nf.sway_yaw[0], nf.coupled[0, 3]))]))
+    if any(float(w) == 0.0 for w in (nf.surge[0], nf.sway_yaw[0])):
+        print("period inf: no restoring in that mode (infinite cable)")
     return 0
+
+
+def _period(omega) -> float | str:
+    """2 pi / omega (s); "inf" for a zero frequency."""
+    w = float(omega)
+    return "inf" if w == 0.0 else (2.0 * math.pi / w if math.isfinite(w) and w > 0 else "-")
 
 
 # -- rao ---------------------------------------------------------------------------------
 def _rao(args) -> int:
+    if args.plot:
+        check_png(args.plot)
+    if args.cd is not None and args.cd == 0:
+        raise CliError("--cd: allowed (0, 10] in rao: C_D only sets the wave amplitude of the validity flags, "
+                       "A = C_D A / C_D (the damping is --cda), and C_D 0 leaves no amplitude to check. Got: 0")
     case = case_from_args(args)
     cda = _cda(args)
     if args.omega:
@@ -91,23 +108,56 @@ def _rao(args) -> int:
         emit_json(payload, units, case)
         return 0
     s = args.units
-    heads = [f"wavelength [{LENGTH.unit(s)}]", "omega [rad/s]"] + [
-        f"{m} [{_RAO_Q[m][0].unit(s)}]" for m in MODES] + ["flags"]
+    au = ANGLE.unit(s)
+    heads = [f"wavelength [{LENGTH.unit(s)}]", "omega [rad/s]"]
+    for m in MODES:
+        heads += [f"{m} [{_RAO_Q[m][0].unit(s)}]", f"phase [{au}]"]
+    heads.append("flags")
+    phases = {m: ANGLE.from_si(np.angle(getattr(r, m)[0]), s) for m in MODES}
     rows = []
     for j in range(r.omega.shape[1]):
         fl = "".join(c for c, k in zip("TAX", ("tension_limit", "angle_limit", "excursion_limit")) if r.flags[k][0, j])
         fl += "" if r.converged[0, j] else "!"
-        rows.append([float(LENGTH.from_si(r.wavelength[0, j], s)), float(r.omega[0, j])]
-                    + [float(_RAO_Q[m][0].from_si(amps[m][0, j], s)) for m in MODES] + [fl or "-"])
-    print(f"Response amplitude operators per unit wave amplitude, C_D A = {LENGTH.from_si(cda, s):g} {LENGTH.unit(s)}")
+        row = [float(LENGTH.from_si(r.wavelength[0, j], s)), float(r.omega[0, j])]
+        for m in MODES:
+            row += [float(_RAO_Q[m][0].from_si(amps[m][0, j], s)), f"{float(phases[m][j]):.4g}"]
+        rows.append(row + [fl or "-"])
+    a = float(r.amplitude[0])
+    print(f"Response amplitude operators per unit wave amplitude, C_D A = {LENGTH.from_si(cda, s):g} {LENGTH.unit(s)}; "
+          f"phases relative to the wave crest at the origin O, time factor exp(-i omega t) (Eq. 4)")
     print(table(heads, rows))
-    print("flags at A = C_D A / C_D: T tension limit (Eq. 11), A angle > 30 deg, X excursion > cable/2, "
+    print(f"flags at A = C_D A / C_D = {LENGTH.from_si(a, s):.4g} {LENGTH.unit(s)} (C_D {case.body.drag_coefficient:g} "
+          "sets only this amplitude): T tension limit (Eq. 11), A angle > 30 deg, X excursion > cable/2, "
           "! not converged")
+    if args.plot:
+        _plot_rao(args.plot, r, amps, phases, s, by_omega=bool(args.omega))
     return 0
+
+
+def _plot_rao(path: str, r, amps, phases, s: str, *, by_omega: bool) -> None:
+    plt = pyplot()
+    x = r.omega[0] if by_omega else LENGTH.from_si(r.wavelength[0], s)
+    xlabel = "omega [rad/s]" if by_omega else f"wavelength [{LENGTH.unit(s)}]"
+    fig, axes = plt.subplots(len(MODES), 2, figsize=(10, 2.2 * len(MODES)), sharex=True)
+    for i, m in enumerate(MODES):
+        q = _RAO_Q[m][0]
+        axes[i, 0].plot(x, q.from_si(amps[m][0], s), marker="." if len(x) < 30 else None)
+        axes[i, 0].set_ylabel(f"{m} [{q.unit(s)}]")
+        axes[i, 1].plot(x, phases[m], color="C1", marker="." if len(x) < 30 else None)
+        axes[i, 1].set_ylabel(f"phase [{ANGLE.unit(s)}]")
+        for ax in axes[i]:
+            ax.grid(True, alpha=0.3)
+    axes[-1, 0].set_xlabel(xlabel)
+    axes[-1, 1].set_xlabel(xlabel)
+    axes[0, 0].set_title("RAO amplitude per unit wave amplitude")
+    axes[0, 1].set_title("phase")
+    save_figure(fig, path)
 
 
 # -- seaway --------------------------------------------------------------------------------
 def _seaway(args) -> int:
+    if args.plot:
+        check_png(args.plot)
     case = case_from_args(args)
     hs = np.array([_positive(args, "hs", h, LENGTH) for h in args.hs])
     if not (args.duration > 0 and math.isfinite(args.duration)):
@@ -117,6 +167,9 @@ def _seaway(args) -> int:
                        f"Got: {args.omega_min:g}, {args.omega_max:g}")
     omega = np.linspace(args.omega_min, args.omega_max, args.points)
     kw = dict(omega=omega, duration=args.duration * 3600.0)
+    if args.cd is not None and args.damping == "equivalent" and not args.json:
+        print("note: --cd changes no number here: with --damping equivalent the damping is C_D A (--cda) and the "
+              "flags use the significant amplitudes; C_D is the drag with --damping stochastic", file=sys.stderr)
     if args.damping == "stochastic":
         sw = significant(case, hs, damping="stochastic", **kw)
     else:
@@ -166,11 +219,31 @@ def _seaway(args) -> int:
             f"{_SIG_Q[m].from_si(payload['envelope'][m]['max'][j], s):.4g}" for m in MODES]
             for j, h in enumerate(hs)]))
     print("flags: T significant tension >= static (Eq. 11), A angle > 30 deg, X excursion > cable/2")
+    if args.plot:
+        plt = pyplot()
+        x = LENGTH.from_si(hs, s)
+        fig, axes = plt.subplots(len(MODES), 1, figsize=(7, 2.2 * len(MODES)), sharex=True)
+        for ax, m in zip(axes, MODES):
+            q = _SIG_Q[m]
+            ax.plot(x, q.from_si(sw.significant[m][0, 0], s), marker="o", label="significant (Eq. 12)")
+            ax.plot(x, q.from_si(sw.most_probable_max[m][0, 0], s), marker=".", ls="--",
+                    label=f"most probable max in {args.duration:g} h")
+            if args.envelope:
+                lo, hi = env.envelope(m)
+                ax.fill_between(x, q.from_si(lo[0], s), q.from_si(hi[0], s), alpha=0.2, label="C_D A envelope")
+            ax.set_ylabel(f"{m} [{q.unit(s)}]")
+            ax.grid(True, alpha=0.3)
+        axes[0].legend(fontsize=8)
+        axes[0].set_title(f"Pierson-Moskowitz seas, {damp}")
+        axes[-1].set_xlabel(f"h1/3 [{LENGTH.unit(s)}]")
+        save_figure(fig, args.plot)
     return 0
 
 
 # -- spectrum ------------------------------------------------------------------------------
 def _spectrum(args) -> int:
+    if args.plot:
+        check_png(args.plot)
     hs = _positive(args, "hs", args.hs, LENGTH)
     c = pm_characteristics(hs)
     payload = {"hs": hs, "peak_period": float(c["peak_period"]), "average_period": float(c["average_period"]),
@@ -187,6 +260,20 @@ def _spectrum(args) -> int:
     print(f"  average period             {payload['average_period']:.3f} s")
     print(f"  significant range          {lo:.3f} - {hi:.3f} s")
     print(f"  average wavelength         {LENGTH.from_si(payload['average_wavelength'], s):.4g} {LENGTH.unit(s)}")
+    if args.plot:
+        plt = pyplot()
+        w = np.linspace(0.05, 3.0, 600)
+        spec = pm_spectrum(w, hs)
+        unit = f"{LENGTH.unit(s)}^2 s/rad"
+        fig, ax = plt.subplots(figsize=(7, 4))
+        ax.plot(w, spec * LENGTH.from_si(1.0, s) ** 2)
+        ax.axvline(2 * math.pi / payload["peak_period"], color="0.5", ls=":", label="period of maximum energy")
+        ax.set_xlabel("omega [rad/s]")
+        ax.set_ylabel(f"S(omega) [{unit}]")
+        ax.set_title(f"Pierson-Moskowitz spectrum (Eq. 13), h1/3 = {args.hs:g} {LENGTH.unit(s)}")
+        ax.legend(fontsize=8)
+        ax.grid(True, alpha=0.3)
+        save_figure(fig, args.plot)
     return 0
 
 
@@ -228,13 +315,30 @@ def _coefficients(args) -> int:
     if args.json:
         emit_json(payload, units, case)
         return 0
+    s = args.units
     np.set_printoptions(precision=5, suppress=False, linewidth=140)
-    print(f"Strip-theory coefficients (SI) at wavelength {args.wavelength:g} {LENGTH.unit(args.units)}, "
+    # divisors SI -> display units: translation rows/columns carry a length, rotation rows/columns an angle (rad)
+    rot = np.array([i in (3, 4) for i in range(5)])
+    n_rot = rot[:, None].astype(int) + rot[None, :].astype(int)
+    if s == "us":
+        mass_div = SLUG * FT ** n_rot  # slug, slug ft, slug ft2
+        rest_div = np.choose(n_rot, [LBF / FT, LBF, LBF * FT])  # lbf/ft, lbf/rad, lbf ft/rad
+        exc_div = np.where(rot, LBF, LBF / FT)  # lbf/ft, lbf ft/ft
+        units_text = ("slug, slug ft, slug ft2", "lbf/ft, lbf/rad, lbf ft/rad", "lbf/ft, lbf ft/ft")
+    else:
+        mass_div, rest_div, exc_div = 1.0, 1.0, 1.0
+        units_text = ("kg, kg m, kg m2", "N/m, N/rad, N m/rad", "N/m, N m/m")
+    system = "US customary" if s == "us" else "SI"
+    print(f"Strip-theory coefficients ({system}) at wavelength {args.wavelength:g} {LENGTH.unit(s)}, "
           f"omega {omega:.5f} rad/s; DOF order {', '.join(DOF)}")
-    print("added mass A_ij (kg, kg m, kg m2):\n", payload["added_mass"])
-    print("restoring C_ij (N/m, N/rad, N m/rad):\n", payload["restoring"])
-    print("excitation F_0i per unit amplitude (N/m, N m/m):\n", f)
+    print(f"added mass A_ij ({units_text[0]}):\n", payload["added_mass"] / mass_div)
+    print(f"restoring C_ij ({units_text[1]}):\n", payload["restoring"] / rest_div)
+    print(f"excitation F_0i per unit amplitude ({units_text[2]}):\n", f / exc_div)
     return 0
+
+
+def _plot_option(p: argparse.ArgumentParser, what: str) -> None:
+    p.add_argument("--plot", metavar="FILE.png", help=f"also draw {what} to a PNG file (needs the 'plot' extra)")
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -249,6 +353,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--wavelength-max", type=parse_float, default=None, help="[m | ft] (default 2000 ft)")
     p.add_argument("--points", type=int, default=91, help="wavelength grid points (default 91)")
     p.add_argument("--omega", type=parse_float, nargs="+", help="frequencies [rad/s] instead of wavelengths")
+    _plot_option(p, "amplitudes and phases against wavelength (or omega)")
     p.set_defaults(func=_rao)
 
     p = sub.add_parser("seaway", help="significant amplitudes, maxima and slack events in P-M seas")
@@ -262,11 +367,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--omega-min", type=parse_float, default=OMEGA_BAND[0], help="[rad/s] (default 0.25)")
     p.add_argument("--omega-max", type=parse_float, default=OMEGA_BAND[1], help="[rad/s] (default 1.4)")
     p.add_argument("--points", type=int, default=116, help="frequency grid points (default 116)")
+    _plot_option(p, "significant amplitudes and most probable maxima against h1/3")
     p.set_defaults(func=_seaway)
 
     p = sub.add_parser("spectrum", help="Pierson-Moskowitz characteristics (Table 3)")
     p.add_argument("--hs", type=parse_float, required=True, help="significant wave height [m | ft]")
     add_units_option(p)
+    _plot_option(p, "the spectrum S(omega)")
     p.set_defaults(func=_spectrum)
 
     p = sub.add_parser("coefficients", help="added inertia, restoring terms and exciting forces")

@@ -41,6 +41,8 @@ class Row:
     note: str = ""
     #: stable identifier of the row (``table2.pitch.row01``, ``current.critical_speed_heading_20ft`` ...)
     key: str = ""
+    #: how the table shows a NaN value (a critical speed that does not exist is NaN: "never", null in JSON)
+    nan_text: str = ""
 
     def __post_init__(self) -> None:
         if not self.key:
@@ -75,7 +77,8 @@ class Summary:
             rep = r.q.from_si(r.report, units)
             our = r.q.from_si(r.ours, units)
             chk = {True: "bound holds", False: "bound not met", None: ""}[r.holds]
-            body.append([r.quantity, r.source, f"{r.relation if r.relation != '~' else ''}{_g(rep)}", _g(our),
+            body.append([r.quantity, r.source, f"{r.relation if r.relation != '~' else ''}{_g(rep, r.nan_text)}",
+                         _g(our, r.nan_text),
                          "" if math.isnan(r.ratio) else f"{r.ratio:.3f}", r.q.unit(units), chk])
         w = [max(len(str(x[i])) for x in [head] + body) for i in range(len(head))]
         lines = ["  ".join(str(c).ljust(w[i]) if i < 2 else str(c).rjust(w[i]) for i, c in enumerate(row)).rstrip()
@@ -93,7 +96,9 @@ class Summary:
             for r in self.rows]}
 
 
-def _g(x: float) -> str:
+def _g(x: float, nan_text: str = "") -> str:
+    if math.isnan(x) and nan_text:
+        return nan_text
     if not math.isfinite(x):
         return str(x)
     return f"{x:.4g}"
@@ -249,6 +254,11 @@ def summarize(path) -> Summary:
     return Summary(archive=str(path), rows=rows, notes=notes)
 
 
+def _never(critical_speed: float) -> float:
+    """A critical speed of the archive (0: never stable) as the summary states it (NaN: never)."""
+    return math.nan if critical_speed == 0.0 else critical_speed
+
+
 def current_rows(result) -> list[Row]:
     """Summary rows of the report's current numbers (study ``fig34_current`` of :mod:`.cases`)."""
     ds = result.analyses["current"]
@@ -266,9 +276,11 @@ def current_rows(result) -> list[Row]:
             at("critical_speed_horizontal", 20.0), SPEED, key="current.critical_speed_heading_20ft"),
         Row("critical speed, zero heading, h_B 50 ft", "p. current (C-13)", 1.10 * _KNOT,
             at("critical_speed_horizontal", 50.0), SPEED, key="current.critical_speed_heading_50ft"),
-        Row("critical speed, zero heading, h_B inf (0: never stable)", "p. current", 0.0,
-            at("critical_speed_horizontal", math.inf), SPEED, "=",
-            note="'unstable at all current speeds'", key="current.critical_speed_heading_inf"),
+        # the archive stores 0 for "never stable"; here, as in `stability --json`, a speed that does not exist is
+        # null (NaN), shown as "never"
+        Row("critical speed, zero heading, h_B inf (never stable: null)", "p. current", math.nan,
+            _never(at("critical_speed_horizontal", math.inf)), SPEED, "=",
+            note="'unstable at all current speeds'", key="current.critical_speed_heading_inf", nan_text="never"),
         Row("non-zero pitch equilibria appear above", "Fig. 34 text", 2.0 * _KNOT,
             at("bifurcation_speed", math.inf), SPEED, note="'approximately two knots'",
             key="current.bifurcation_speed"),

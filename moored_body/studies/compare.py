@@ -468,7 +468,8 @@ def compare_studies(x: arc.StudyResult, y: arc.StudyResult, *, rtol: float = 0.0
         if kind not in x.analyses or kind not in y.analyses:
             side = "b" if kind in x.analyses else "a"
             out.append(VariableDifference(study=name, analysis=kind, status="missing",
-                                          detail=f"analysis {kind} is not in {side} ({(y if side == 'b' else x).name})"))
+                                          detail=f"analysis {kind} is not in {side} "
+                                                 f"({(y if side == 'b' else x).name})"))
             continue
         dsa, dsb = x.analyses[kind], y.analyses[kind]
         dims = [d for d in dsa.coords if d in dsb.coords]

@@ -9,7 +9,7 @@ Everything inside a :class:`Study` is SI.  A TOML file may say ``units = "us"`` 
 top; its numbers are then read in the report's units (ft, lbf, deg, knot, s) and
 converted once, here.  :func:`dumps` always writes SI.
 
-TOML layout (see ``docs/archive.md`` and ``docs/examples/*.toml``)::
+TOML layout (see ``docs/archive.md`` and the installed examples, ``moored_body/studies/examples/*.toml``)::
 
     name = "cable_length"            # group name in the archive
     title = "Pitch against cable length"

@@ -14,6 +14,7 @@ import numpy as np
 from ...model.errors import ParameterError
 from ...model.units import ANGLE, FORCE, FREQUENCY, LENGTH, SPEED, TIME
 from ...time_domain import TimeDomainSettings, WaveField, simulate
+from ...time_domain.statistics import STATISTIC_KEYS, STATISTICS, statistics
 from ..archive import Dataset, Variable
 from ..spec import StudyError, check_value, parameter_message
 from .base import Layout, one_per_case
@@ -29,6 +30,15 @@ TIME_SERIES_UNITS = {
     "sway_velocity": "m/s", "heave_velocity": "m/s", "pitch_rate": "rad/s", "yaw_rate": "rad/s",
     "tension": "N", "tension_oscillatory": "N", "cable_angle": "rad", "slack": "1", "slack_count": "1",
     "snap_count": "1", "wave_elevation": "m", "tension_limit": "1", "angle_limit": "1",
+}
+#: the per-run statistics stored beside the series (:mod:`moored_body.time_domain.statistics`, from the end of
+#: the wave ramp): name -> (units, long name); one value per case
+STATISTIC_VARIABLES = {
+    **{f"{k}_{s}": ("s" if s == "zero_crossing_period" else TIME_SERIES_UNITS[k], f"{s.replace('_', ' ')} of {k}")
+       for k in STATISTIC_KEYS for s in STATISTICS},
+    "slack_events": ("1", "slack-cable onsets after the wave ramp"),
+    "slack_rate": ("1/h", "slack-cable onsets per hour after the wave ramp"),
+    "slack_fraction": ("1", "fraction of the samples with a slack cable, after the wave ramp"),
 }
 work_units = one_per_case
 
@@ -111,6 +121,9 @@ def compute(study, spec: Spec, start: int, stop: int, progress=None) -> dict[str
     out = {"time": np.asarray(ts.t, float)[None]}
     for k in series_keys(ts):
         out[k] = np.asarray(getattr(ts, k) if hasattr(ts, k) else ts[k], float)[None]
+    start = min(settings.ramp_time, float(ts.t[-2])) if len(ts.t) > 2 else 0.0
+    stats = statistics(ts.t, ts.data, start=start).flat()
+    out |= {k: np.array([stats.get(k, np.nan)], float) for k in STATISTIC_VARIABLES}
     return out
 
 
@@ -118,5 +131,7 @@ def dataset(spec: Spec, d: dict[str, np.ndarray], layout: Layout) -> Dataset:
     d = dict(d)
     t = d.pop("time")
     coords = {"time": Variable(t[0], ("time",), "s")}
+    stats = {k: d.pop(k) for k in STATISTIC_VARIABLES if k in d}
     dv = {k: layout.variable(v, ("time",), TIME_SERIES_UNITS.get(k, "1")) for k, v in d.items()}
+    dv |= {k: layout.variable(v, (), *STATISTIC_VARIABLES[k]) for k, v in stats.items()}
     return layout.dataset(KIND, coords, dv)
