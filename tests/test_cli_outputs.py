@@ -348,3 +348,48 @@ def test_time_domain_study_stores_statistics(tmp_path, capsys):
 def test_entry_point_version():
     proc = subprocess.run([sys.executable, "-m", "moored_body", "--version"], capture_output=True, text=True)
     assert proc.returncode == 0 and proc.stdout.strip() == f"moored-body {__version__}", proc
+
+
+# -- study run: quiet with a local dask cluster, Ctrl-C -----------------------------------------------------
+def test_study_run_local_scheduler_quiet(tmp_path):
+    pytest.importorskip("distributed")
+    spec = tmp_path / "s.toml"
+    spec.write_text('name = "s"\n[[axes]]\nname = "static_tension"\nvalues = [200.0, 300.0]\n'
+                    '[analyses.natural_frequencies]\n')
+    proc = subprocess.run([sys.executable, "-m", "moored_body", "study", "run", str(spec), "-o", str(tmp_path / "s.h5"),
+                           "--scheduler", "local", "-q"], capture_output=True, text=True, timeout=600, cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stderr == "" and proc.stdout == "", f"-q printed:\n{proc.stdout}{proc.stderr}"
+    assert arc.load(tmp_path / "s.h5", "s").attrs["n_cases"] == 2
+
+
+def test_ctrl_c_says_a_rerun_resumes(tmp_path):
+    """SIGINT during a real run: exit 130, the message says how to resume, and the rerun does resume."""
+    import signal
+    import time
+
+    spec = tmp_path / "td.toml"
+    spec.write_text('name = "td"\n[[axes]]\nname = "static_tension"\nvalues = [150.0, 200.0, 250.0, 300.0, 350.0, '
+                    '400.0]\n[analyses.time_domain]\nduration = 300.0\ndt = 0.05\n')
+    out = tmp_path / "td.h5"
+    parts = tmp_path / ".td.h5.parts"
+    cmd = [sys.executable, "-m", "moored_body", "study", "run", str(spec), "-o", str(out), "--workers", "1", "-q"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path)
+    try:
+        deadline = time.monotonic() + 300
+        while not (parts.is_dir() and any(p.suffix != ".tmp" for p in parts.rglob("*") if p.is_file())):
+            assert proc.poll() is None, f"the run ended before a work unit was kept: {proc.communicate()}"
+            assert time.monotonic() < deadline, "no finished work unit after 300 s"
+            time.sleep(0.05)
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=300)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 130, (proc.returncode, err)
+    assert "interrupted; the archive" in err and "run the same command again to resume" in err, err
+    assert "Traceback" not in err, err
+    rerun = subprocess.run(cmd[:-1], capture_output=True, text=True, timeout=600, cwd=tmp_path)
+    assert rerun.returncode == 0, rerun.stderr
+    m = re.search(r"td: 6 cases, (\d+) units computed, (\d+) resumed", rerun.stderr)
+    assert m and int(m.group(2)) >= 1, f"the rerun did not resume:\n{rerun.stderr}"

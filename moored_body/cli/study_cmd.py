@@ -104,15 +104,16 @@ def _study_run(args) -> int:
         workers = 1 if serial < AUTO_PROCESSES_ABOVE else max(1, min(os.cpu_count() or 1, n))
     else:
         workers = _workers(args)
-    for s in studies:
+    talk = args.dry_run or not args.quiet  # -q: nothing on stderr on success (errors only)
+    for s in studies if talk else ():
         kinds = ", ".join(a.kind for a in s.analyses)
-        print(f"study {s.name}: {s.n_cases} cases ({' x '.join(map(str, s.shape))} {s.mode}), {kinds}",
-              file=sys.stderr)
+        print(f"study {s.name}: {s.n_cases} case{'s' if s.n_cases != 1 else ''} "
+              f"({' x '.join(map(str, s.shape))} {s.mode}), {kinds}", file=sys.stderr)
     where = (f"dask scheduler {args.scheduler}" if args.scheduler else
              f"{workers} worker processes" if workers > 1 else "this process")
     cases = f"{n} case{'s' if n != 1 else ''} in {len(studies)} stud{'ies' if len(studies) != 1 else 'y'}"
-    print(f"{cases}; estimated {_fmt_s(serial / max(1, workers))} on {where}",
-          file=sys.stderr)
+    if talk:
+        print(f"{cases}; estimated {_fmt_s(serial / max(1, workers))} on {where}", file=sys.stderr)
     if args.dry_run:
         return 0
     bar = ProgressBar(enabled=not args.quiet)
@@ -120,10 +121,12 @@ def _study_run(args) -> int:
     results = run_to_archive(studies, args.output, title=title, definition=text,
                              workers=workers, scheduler=args.scheduler, progress=bar, resume=not args.no_resume,
                              compression=args.compression)
+    if args.quiet:
+        return 0
     for r in results:
         a = r.attrs
-        print(f"{r.name}: {a['n_cases']} cases, {a['computed']} units computed, {a['resumed']} resumed, "
-              f"{a['elapsed']:.2f} s", file=sys.stderr)
+        print(f"{r.name}: {a['n_cases']} case{'s' if a['n_cases'] != 1 else ''}, {a['computed']} units computed, "
+              f"{a['resumed']} resumed, {a['elapsed']:.2f} s", file=sys.stderr)
     print(f"wrote {args.output}", file=sys.stderr)
     return 0
 
@@ -350,7 +353,8 @@ def register(subparsers) -> None:
     r.add_argument("--compression", choices=("auto", "gzip", "lzf", "none"), default="auto",
                    help="compression of large datasets (auto: gzip the flags and counters, store floats as is)")
     r.add_argument("--dry-run", action="store_true", help="validate, print the case count and estimate, stop")
-    r.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    r.add_argument("-q", "--quiet", action="store_true",
+                   help="nothing on stderr on success: no progress bar, no summary lines, no dask logging")
     r.set_defaults(func=_study_run, interrupt_hint=_resume_hint)
 
     p = subparsers.add_parser("archive", help="inspect, export and compare result archives")

@@ -138,11 +138,26 @@ class _Dask:
             raise MooredBodyError("--scheduler: allowed with the dask extra installed "
                                   "(pip install 'moored-body[dask]'). Got: distributed not importable") from None
         self.cluster = None
+        self._logger, self._level = None, logging.NOTSET
         if scheduler in (None, "", "local"):
-            with _SingleThreadedChildren():
-                self.cluster = LocalCluster(n_workers=max(1, workers), threads_per_worker=1, processes=True,
-                                            host="127.0.0.1", dashboard_address=None)
-            self.client = Client(self.cluster)
+            # distributed logs every start, cancel and close of a LocalCluster at INFO (~40 lines on stderr, with
+            # a CommClosedError traceback when the client leaves first), through the root logger's handler when
+            # the application configured one: while our own cluster runs, the 'distributed' logger passes only
+            # errors, unless our logger is at INFO (moored-body -v)
+            self._logger = logging.getLogger("distributed")
+            self._level = self._logger.level
+            if not log.isEnabledFor(logging.INFO):
+                self._logger.setLevel(logging.ERROR)
+            try:
+                with _SingleThreadedChildren():
+                    self.cluster = LocalCluster(n_workers=max(1, workers), threads_per_worker=1, processes=True,
+                                                host="127.0.0.1", dashboard_address=None)
+                self.client = Client(self.cluster)
+            except BaseException:
+                if self.cluster is not None:
+                    self.cluster.close()
+                self._logger.setLevel(self._level)
+                raise
         else:
             try:
                 self.client = Client(scheduler, timeout=10)
@@ -166,9 +181,13 @@ class _Dask:
                 f.cancel()
 
     def close(self) -> None:
-        self.client.close()
-        if self.cluster is not None:
-            self.cluster.close()
+        try:
+            self.client.close()
+            if self.cluster is not None:
+                self.cluster.close()
+        finally:
+            if self._logger is not None:
+                self._logger.setLevel(self._level)
 
 
 def _noop(i: int) -> int:
