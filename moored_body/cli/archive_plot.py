@@ -15,7 +15,7 @@ from .plots import pyplot, save_figure
 #: analysis -> (x coordinates in order of preference, variables drawn)
 PANELS = {
     "rao": (("wavelength", "omega"), ("pitch", "surge", "tension")),
-    "seaway": (("hs",), ("pitch", "surge", "tension")),
+    "seaway": (("hs",), ("significant_pitch", "significant_surge", "significant_tension")),
     "time_domain": (("time",), ("pitch", "surge", "tension")),
     "current": (("speed",), ("cable_deflection", "cable_tension", "pitch_equilibrium")),
     "spectrum": (("hs",), ("peak_period", "average_period", "average_wavelength")),
@@ -82,7 +82,7 @@ def plot_study(result: arc.StudyResult, path: str, system: str = "si") -> None:
                 shown += 1
             n_all = int(np.prod(data.shape[:-1])) if others else 1
             more = f" (first {shown} of {n_all} curves)" if n_all > shown else ""
-            ax.set_title(f"{kind}: {name}{' amplitude' if np.iscomplexobj(v.data) else ''}{more}", fontsize=9)
+            ax.set_title(f"{kind}: {name}{' amplitude' if np.iscomplexobj(v.data) else ''}{more}", fontsize=8)
             ax.set_xlabel(f"{xd} [{xunit}]")
             ax.set_ylabel(unit)
             ax.grid(True, alpha=0.3)

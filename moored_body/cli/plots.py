@@ -36,6 +36,7 @@ def save_figure(fig, path: str, dpi: int = 100) -> None:
     """Write ``fig`` to ``path`` (PNG) atomically and close it."""
     plt = pyplot()
     try:
+        fig.tight_layout()  # titles and labels of neighbouring panels do not overlap
         atomic_write(path, lambda tmp: fig.savefig(tmp, format="png", dpi=dpi, bbox_inches="tight"))
     finally:
         plt.close(fig)
