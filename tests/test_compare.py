@@ -112,6 +112,14 @@ def test_zip_studies_match_cases_by_their_parameters():
     assert res.equal, res.text()
 
 
+def test_infinite_coordinates_match():
+    """An infinite cable length (deep water) is the same coordinate in both studies."""
+    lam = np.linspace(100, 1000, 4)
+    a = _study("s", [10, np.inf], lam)
+    res = compare(a, _study("s", [10, np.inf], lam))
+    assert res.equal, res.text()
+
+
 @pytest.fixture(scope="module")
 def two_real_archives(tmp_path_factory):
     """Two real RAO studies: cable lengths 10, 20, 50 ft against 10, 20, 40 ft; 31 against 16 wavelengths."""

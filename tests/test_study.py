@@ -17,7 +17,7 @@ from moored_body.studies import archive as arc
 from moored_body.studies import definition as S
 from moored_body.studies import runner as ex
 
-EXAMPLES = Path(__file__).resolve().parents[1] / "docs" / "examples"
+EXAMPLES = Path(__file__).resolve().parents[1] / "moored_body" / "studies" / "examples"  # installed with the package
 
 
 def small_study(**kw) -> S.Study:

@@ -273,8 +273,8 @@ def _same(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     if x.dtype.kind not in "fc" and y.dtype.kind not in "fc":
         return x == y
     with np.errstate(invalid="ignore"):
-        close = np.abs(x - y) <= COORD_RTOL * np.maximum(np.abs(x), np.abs(y))
-    return close | (np.isnan(x) & np.isnan(y))
+        close = (np.abs(x - y) <= COORD_RTOL * np.maximum(np.abs(x), np.abs(y))) & np.isfinite(x) & np.isfinite(y)
+    return close | (x == y) | (np.isnan(x) & np.isnan(y))  # x == y: inf equals inf
 
 
 def _case_keys(ds: arc.Dataset) -> np.ndarray | None:
@@ -416,8 +416,9 @@ def _diff_variable(study: str, kind: str, name: str, dsa: arc.Dataset, dsb: arc.
     both = nan_x & nan_y
     one = nan_x ^ nan_y
     with np.errstate(invalid="ignore", over="ignore"):
-        err = np.where(nan_x | nan_y, 0.0, np.abs(x - y))
-        mag = np.where(nan_x, 0.0, np.abs(x)), np.where(nan_y, 0.0, np.abs(y))
+        err = np.where(nan_x | nan_y | (x == y), 0.0, np.abs(x - y))  # x == y: inf equals inf
+        mag = np.abs(x), np.abs(y)
+        mag = np.where(np.isfinite(mag[0]), mag[0], 0.0), np.where(np.isfinite(mag[1]), mag[1], 0.0)  # finite scale
     fin = np.isfinite(err)
     scale = float(max(np.max(mag[0], initial=0.0), np.max(mag[1], initial=0.0)))
     inf_mismatch = ~fin & ~both
