@@ -319,6 +319,8 @@ def test_simulate_irregular_sea_slack_events(capsys):
     (["--waves", "irregular", "--components", "0"], ["--components:", "[1, 5000]"]),
     (["-o", "x.txt"], ["--output: allowed a .csv or .h5 file"]),
     (["--duration", "10", "--stats-start", "50"], ["--stats-start: allowed"]),
+    (["--plot", "x.svg"], ["--plot: allowed a file name ending in .png"]),
+    (["-o", "/no/such/folder/r.csv"], ["--output: allowed a file in an existing folder"]),
 ])
 def test_simulate_errors(argv, words, capsys):
     _, err = _out(capsys, "simulate", "-q", "--duration", "20", *argv, rc=2)

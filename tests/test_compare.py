@@ -7,6 +7,8 @@ import json
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as hs
 from numpy.testing import assert_allclose, assert_array_equal
 
 from moored_body.cli.main import main
@@ -183,3 +185,29 @@ def test_cli_compare_text_and_json(two_real_archives, capsys):
     assert main(["archive", "compare", str(pa), str(pb), "--study", "nope"]) == 2
     err = capsys.readouterr().err
     assert "--study: allowed a study of" in err and "'nope'" in err, err
+
+
+@settings(max_examples=60, deadline=None)
+@given(n=hs.integers(3, 12), keep=hs.lists(hs.booleans(), min_size=12, max_size=12), reverse=hs.booleans(),
+       shuffle_seed=hs.integers(0, 2**16))
+def test_property_linear_data_agree_on_any_subgrid(n, keep, reverse, shuffle_seed):
+    """b holds a linear function on a subset of a's wavelengths (kept ends, any order of the cable axis,
+    increasing or decreasing wavelengths): every a point is matched or interpolated, and the values agree."""
+    lam_a = np.linspace(100.0, 1000.0, n)
+    mask = np.array(keep[:n])
+    mask[0] = mask[-1] = True  # b spans a's range: nothing is outside it
+    lam_b = lam_a[mask][::-1] if reverse else lam_a[mask]
+    cables = np.array([10.0, 20.0, 50.0])
+    order = np.random.default_rng(shuffle_seed).permutation(3)
+    a = _study("s", cables, lam_a)
+    b = _study("s", cables[order], lam_b)
+    res = compare(a, b, rtol=1e-12)
+    values = [d for d in res.differences if d.status != "grid"]
+    assert not values, res.text()
+    grid = {d.variable: d.detail for d in res.differences if d.status == "grid"}
+    assert "cable_length" not in grid, f"the same cable lengths in another order are the same grid: {grid}"
+    n_interp = int((~mask).sum())
+    if n_interp:
+        assert f"{n_interp} interpolated in b" in grid["wavelength"], grid
+    else:
+        assert reverse or "wavelength" not in grid, grid

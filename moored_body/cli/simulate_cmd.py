@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import csv
 import math
+import os
 import time
 
 import numpy as np
@@ -36,7 +37,7 @@ from .common import (
     reraise_for_cli,
     table,
 )
-from .plots import save_figure
+from .plots import check_png, save_figure
 
 #: display quantity of each analysed output
 _QUANTITY = {"surge": LENGTH, "sway": LENGTH, "heave": LENGTH, "pitch": ANGLE, "yaw": ANGLE, "tension": FORCE,
@@ -130,6 +131,10 @@ def _simulate(args) -> int:
     s = args.units
     if args.output is not None and not args.output.lower().endswith((".csv", ".h5", ".hdf5", ".nc")):
         raise CliError(f"--output: allowed a .csv or .h5 file. Got: {args.output!r}")
+    if args.output is not None and not os.path.isdir(os.path.dirname(os.path.abspath(args.output))):
+        raise CliError(f"--output: allowed a file in an existing folder. Got: {args.output!r}")
+    if args.plot:
+        check_png(args.plot)
     if args.exposure is not None and not (args.exposure > 0 and math.isfinite(args.exposure)):
         raise CliError(f"--exposure: allowed (0, inf) h. Got: {args.exposure:g} h")
     study = Study(name="simulate", title="moored-body simulate", base=_base(case), analyses=(spec,))

@@ -153,7 +153,8 @@ def _archive_list(args) -> int:
     print(f"{args.archive}: {root.get('format')} {root.get('format_version')}, {root.get('title', '')!s}")
     for s in studies:
         shape = " x ".join(map(str, s.shape))
-        print(f"  {s.name:<28} {s.n_cases:>7} cases  [{', '.join(s.dims)}] ({shape})  {', '.join(s.analyses)}")
+        cases = "case " if s.n_cases == 1 else "cases"
+        print(f"  {s.name:<28} {s.n_cases:>7} {cases}  [{', '.join(s.dims)}] ({shape})  {', '.join(s.analyses)}")
     return 0
 
 
