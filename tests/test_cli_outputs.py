@@ -186,6 +186,8 @@ def test_archive_show_us_units(small_archive, capsys):
     assert " ft " in line and "10 .. 20" in line, line
     pitch = next(ln for ln in out.splitlines() if ln.strip().startswith("pitch") and "deg/ft" in ln)
     assert pitch, out
+    _, err = _out(capsys, "archive", "show", str(small_archive), "s", "--units", "us", "--json", rc=2)
+    assert "--units: allowed si with --json" in err, err
 
 
 def test_archive_export_csv_us(small_archive, capsys, tmp_path):
@@ -253,6 +255,8 @@ def test_examples_list_and_copy(tmp_path, capsys):
     assert (tmp_path / "cable_length.toml").is_file(), err
     _, err = _out(capsys, "examples", "cable_length", "--copy", str(tmp_path), rc=2)
     assert "exists" in err and "--force" in err, err
+    out, _ = _out(capsys, "examples", "current", "--print")
+    assert out == (Path(__file__).parent.parent / "moored_body" / "studies" / "examples" / "current.toml").read_text()
     _, err = _out(capsys, "examples", "nope", rc=2)
     assert "example: allowed one of" in err and "'nope'" in err, err
     # the copied example runs (dry run: validated, counted)

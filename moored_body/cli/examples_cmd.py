@@ -15,7 +15,7 @@ def _examples(args) -> int:
             dest = ex.copy(n, args.copy, overwrite=args.force)
             print(f"copied {n} to {dest}", file=sys.stderr)
         return 0
-    if args.names and args.print:
+    if args.print:
         for n in chosen:
             sys.stdout.write(ex.text(n))
         return 0
@@ -34,7 +34,7 @@ def register(subparsers) -> None:
     p.add_argument("names", nargs="*", metavar="NAME", help="examples to show or copy (default all)")
     p.add_argument("--copy", metavar="DIR", help="copy the examples into this existing folder")
     p.add_argument("--force", action="store_true", help="with --copy: overwrite existing files")
-    p.add_argument("--print", action="store_true", help="print the TOML of the named examples to stdout")
+    p.add_argument("--print", action="store_true", help="print the TOML of the examples (default all) to stdout")
     p.set_defaults(func=_examples)
 
 

@@ -180,6 +180,9 @@ def _summary(v: arc.Variable) -> dict:
 
 
 def _archive_show(args) -> int:
+    if args.json and args.units != "si":
+        raise CliError(f"--units: allowed si with --json (JSON is always SI, with a unit per variable). "
+                       f"Got: {args.units}")
     r = arc.load(args.archive, args.study)
     if args.json:
         payload = {"study": r.name, "attrs": r.attrs, "definition": r.definition,
