@@ -348,6 +348,7 @@ def test_time_domain_study_stores_statistics(tmp_path, capsys):
                         err_msg=f"case {i}: stored pitch_std against the stored series after the ramp")
         assert_allclose(ds["tension_max"].data[i], ds["tension"].data[i][t >= 10.0].max(), rtol=1e-12)
     assert ds["slack_events"].dims == ("static_tension",)
+    assert ds.attrs["statistics_start"] == 10.0, ds.attrs
 
 
 # -- the real entry point ----------------------------------------------------------------------------------

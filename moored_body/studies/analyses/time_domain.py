@@ -112,6 +112,12 @@ def series_keys(ts) -> list[str]:
     return [k for k in ts if k != "t"]
 
 
+def statistics_start(spec: Spec, t) -> float:
+    """Where the stored statistics start (s): the end of the wave ramp, or 0 when the run ends before it."""
+    ramp = spec.build()[1].ramp_time
+    return ramp if len(t) > 2 and ramp < float(t[-2]) else 0.0
+
+
 def compute(study, spec: Spec, start: int, stop: int, progress=None) -> dict[str, np.ndarray]:
     """The run of case ``start`` (``progress(fraction)`` is called during the run, as by ``simulate``)."""
     waves, settings = spec.build()
@@ -121,8 +127,7 @@ def compute(study, spec: Spec, start: int, stop: int, progress=None) -> dict[str
     out = {"time": np.asarray(ts.t, float)[None]}
     for k in series_keys(ts):
         out[k] = np.asarray(getattr(ts, k) if hasattr(ts, k) else ts[k], float)[None]
-    start = min(settings.ramp_time, float(ts.t[-2])) if len(ts.t) > 2 else 0.0
-    stats = statistics(ts.t, ts.data, start=start).flat()
+    stats = statistics(ts.t, ts.data, start=statistics_start(spec, ts.t)).flat()
     out |= {k: np.array([stats.get(k, np.nan)], float) for k in STATISTIC_VARIABLES}
     return out
 
@@ -134,4 +139,7 @@ def dataset(spec: Spec, d: dict[str, np.ndarray], layout: Layout) -> Dataset:
     stats = {k: d.pop(k) for k in STATISTIC_VARIABLES if k in d}
     dv = {k: layout.variable(v, ("time",), TIME_SERIES_UNITS.get(k, "1")) for k, v in d.items()}
     dv |= {k: layout.variable(v, (), *STATISTIC_VARIABLES[k]) for k, v in stats.items()}
-    return layout.dataset(KIND, coords, dv)
+    ds = layout.dataset(KIND, coords, dv)
+    if stats:
+        ds.attrs["statistics_start"] = statistics_start(spec, t[0])  # s
+    return ds
