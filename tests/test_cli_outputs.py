@@ -400,3 +400,13 @@ def test_ctrl_c_says_a_rerun_resumes(tmp_path):
     assert rerun.returncode == 0, rerun.stderr
     m = re.search(r"td: 6 cases, (\d+) units computed, (\d+) resumed", rerun.stderr)
     assert m and int(m.group(2)) >= 1, f"the rerun did not resume:\n{rerun.stderr}"
+
+
+def test_cd_sets_only_the_flag_amplitude_in_rao(capsys):
+    """What --help says: in rao the amplitudes do not depend on C_D; the flags' wave amplitude is C_D A / C_D."""
+    runs = {cd: json.loads(_out(capsys, "rao", "--omega", "0.3", "0.32", "0.5", "--cd", cd, "--json")[0])
+            for cd in ("0.5", "2")}
+    for m in ("surge", "pitch", "tension"):
+        assert runs["0.5"][m] == runs["2"][m], f"{m} RAO changed with --cd: {runs['0.5'][m]} vs {runs['2'][m]}"
+    for cd, d in runs.items():
+        assert_allclose(d["wave_amplitude"], d["cda"] / float(cd), rtol=1e-15, err_msg=f"A = C_D A / C_D at C_D {cd}")

@@ -69,10 +69,11 @@ def add_case_options(p: argparse.ArgumentParser, *, json: bool = True) -> None:
     g.add_argument("--attachment-offset", type=parse_float,
                    help="cable attachment ahead of the CG [m | ft] (report: 2 ft)")
     g.add_argument("--cd", type=parse_float,
-                   help="cross-flow drag coefficient C_D (default 1.0). In rao, seaway and current --wave-amplitude "
-                        "the damping is the product C_D A (--cda): C_D changes no amplitude there and only sets "
-                        "the wave amplitude of the validity flags, A = C_D A / C_D. It is the drag itself in "
-                        "simulate, seaway --damping stochastic and current --hs --damping stochastic")
+                   help="cross-flow drag coefficient C_D (default 1.0). In rao and seaway the damping is the "
+                        "product C_D A (--cda): C_D changes no amplitude there and only sets the wave amplitude "
+                        "of the validity flags, A = C_D A / C_D. It is the drag itself in simulate, with "
+                        "--damping stochastic, and in current --wave-amplitude without --cda (C_D A = C_D times "
+                        "the wave amplitude)")
     add_units_option(p, json=json)
 
 
