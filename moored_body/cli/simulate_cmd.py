@@ -52,7 +52,6 @@ _SPEC_OPTIONS = {"analyses.time_domain.waves.n_components": "--components", "ana
                  "analyses.time_domain.waves.hs": "--hs", "analyses.time_domain.waves.amplitude": "--amplitude",
                  "analyses.time_domain.waves.omega": "--omega", "analyses.time_domain.settings.cda": "--cda",
                  "analyses.time_domain.settings.ramp_time": "--ramp-time",
-                 "analyses.time_domain.settings.axial_stiffness": "--axial-stiffness",
                  "analyses.time_domain.duration": "--duration", "analyses.time_domain.dt": "--dt",
                  "analyses.time_domain.current_speed": "--current-speed",
                  "analyses.time_domain.current_direction": "--current-direction"}
