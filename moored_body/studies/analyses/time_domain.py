@@ -14,6 +14,7 @@ import numpy as np
 from ...model.errors import ParameterError
 from ...model.units import ANGLE, FORCE, FREQUENCY, LENGTH, SPEED, TIME
 from ...time_domain import TimeDomainSettings, WaveField, simulate
+from ...time_domain.statistics import STATISTIC_KEYS, STATISTICS, statistics
 from ...time_domain.wave_field import WAVE_GENERATOR, WAVE_GENERATOR_VERSION
 from ..archive import Dataset, Variable
 from ..spec import StudyError, check_value, parameter_message
@@ -32,6 +33,15 @@ TIME_SERIES_UNITS = {
     "snap_count": "1", "overload_count": "1", "wave_elevation": "m", "tension_limit": "1", "angle_limit": "1",
     "tension_linear": "N", "attachment_x": "m", "attachment_y": "m", "attachment_z": "m",
     "attachment_vx": "m/s", "attachment_vy": "m/s", "attachment_vz": "m/s",
+}
+#: the per-run statistics stored beside the series (:mod:`moored_body.time_domain.statistics`, from the end of
+#: the wave ramp): name -> (units, long name); one value per case
+STATISTIC_VARIABLES = {
+    **{f"{k}_{s}": ("s" if s == "zero_crossing_period" else TIME_SERIES_UNITS[k], f"{s.replace('_', ' ')} of {k}")
+       for k in STATISTIC_KEYS for s in STATISTICS},
+    "slack_events": ("1", "slack-cable onsets after the wave ramp"),
+    "slack_rate": ("1/h", "slack-cable onsets per hour after the wave ramp"),
+    "slack_fraction": ("1", "fraction of the samples with a slack cable, after the wave ramp"),
 }
 work_units = one_per_case
 
@@ -105,6 +115,12 @@ def series_keys(ts) -> list[str]:
     return [k for k in ts if k != "t"]
 
 
+def statistics_start(spec: Spec, t) -> float:
+    """Where the stored statistics start (s): the end of the wave ramp, or 0 when the run ends before it."""
+    ramp = spec.build()[1].ramp_time
+    return ramp if len(t) > 2 and ramp < float(t[-2]) else 0.0
+
+
 def compute(study, spec: Spec, start: int, stop: int, progress=None) -> dict[str, np.ndarray]:
     """The run of case ``start`` (``progress(fraction)`` is called during the run, as by ``simulate``)."""
     waves, settings = spec.build()
@@ -114,6 +130,8 @@ def compute(study, spec: Spec, start: int, stop: int, progress=None) -> dict[str
     out = {"time": np.asarray(ts.t, float)[None]}
     for k in series_keys(ts):
         out[k] = np.asarray(getattr(ts, k) if hasattr(ts, k) else ts[k], float)[None]
+    stats = statistics(ts.t, ts.data, start=statistics_start(spec, ts.t)).flat()
+    out |= {k: np.array([stats.get(k, np.nan)], float) for k in STATISTIC_VARIABLES}
     return out
 
 
@@ -121,10 +139,14 @@ def dataset(spec: Spec, d: dict[str, np.ndarray], layout: Layout) -> Dataset:
     d = dict(d)
     t = d.pop("time")
     coords = {"time": Variable(t[0], ("time",), "s")}
+    stats = {k: d.pop(k) for k in STATISTIC_VARIABLES if k in d}
     unknown = sorted(set(d) - set(TIME_SERIES_UNITS))
     if unknown:  # every recorded output has its unit here (the simulator's OUTPUT_KEYS)
         raise KeyError(f"time_domain dataset: no unit for {', '.join(unknown)}")
     dv = {k: layout.variable(v, ("time",), TIME_SERIES_UNITS[k]) for k, v in d.items()}
+    dv |= {k: layout.variable(v, (), *STATISTIC_VARIABLES[k]) for k, v in stats.items()}
     ds = layout.dataset(KIND, coords, dv)
     ds.attrs["wave_generator"] = f"{WAVE_GENERATOR} (version {WAVE_GENERATOR_VERSION})"
+    if stats:
+        ds.attrs["statistics_start"] = statistics_start(spec, t[0])  # s
     return ds
