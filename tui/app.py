@@ -17,19 +17,18 @@ from textual import on, work
 from textual.app import App, ComposeResult
 from textual.binding import Binding
 from textual.containers import Horizontal
+from textual.reactive import reactive
 from textual.widgets import Footer, Header, TabbedContent, TabPane
 from textual.worker import get_current_worker
-
-from moored_body.body import Case
-from moored_body.errors import MooredBodyError
 
 from .archive_tab import ArchiveView
 from .case_panel import CasePanel
 from .commands import MooredBodyCommands
+from .core import Case, MooredBodyError
 from .current_tab import CurrentView
 from .help_screen import HelpScreen
 from .jobs import Results, compute_results, relabel
-from .messages import CaseApplied, CaseInvalid, UnitsChanged
+from .messages import CaseApplied, CaseInvalid
 from .natural_tab import NaturalView
 from .rao_tab import RaoView
 from .seaway_tab import SeawayView
@@ -39,6 +38,13 @@ from .time_tab import TimeView
 log = logging.getLogger(__name__)
 
 TABS = ("tab-rao", "tab-natural", "tab-seaway", "tab-current", "tab-time", "tab-study", "tab-archive")
+#: (tab, title) in key order: Alt+1 .. Alt+7 show them
+#: Textual reads ESC + digit (what a terminal sends for Alt+digit) as the macOS Option
+#: characters; those keys are bound as well so that Alt+digit works in every terminal
+ALT_DIGIT_KEYS = ("inverted_exclamation_mark", "trade_mark_sign", "pound_sign", "cent_sign", "infinity",
+                  "section_sign", "pilcrow_sign")
+TAB_TITLES = (("tab-rao", "RAO"), ("tab-natural", "Natural"), ("tab-seaway", "Seaway"), ("tab-current", "Current"),
+              ("tab-time", "Time"), ("tab-study", "Study"), ("tab-archive", "Archive"))
 
 
 class MooredBodyApp(App[None]):
@@ -48,6 +54,8 @@ class MooredBodyApp(App[None]):
     SUB_TITLE = "Moored Body Scheme A"
     CSS_PATH = "app.tcss"
     COMMANDS = App.COMMANDS | {MooredBodyCommands}
+    #: under 110 columns the case panel narrows (app.tcss, Screen.-narrow)
+    HORIZONTAL_BREAKPOINTS = [(0, "-narrow"), (110, "-wide")]
     BINDINGS = [
         Binding("f1", "help", "Help"),
         Binding("f2", "toggle_units", "Units"),
@@ -58,11 +66,21 @@ class MooredBodyApp(App[None]):
         Binding("f9", "next_theme", "Theme"),
         Binding("ctrl+o", "open_archive", "Open archive"),
         Binding("f12", "ping", "Ping", show=False),
+        *(Binding(f"alt+{i},{ALT_DIGIT_KEYS[i - 1]}", f"show_tab('{tab}')", f"{title} tab", show=False,
+                  priority=True)
+          for i, (tab, title) in enumerate(TAB_TITLES, start=1)),
+        Binding("ctrl+pagedown", "next_tab(1)", "Next tab", show=False, priority=True),
+        Binding("ctrl+pageup", "next_tab(-1)", "Previous tab", show=False, priority=True),
     ]
+
+    #: the unit system of everything displayed and typed ("si" or "us"); inputs keep their values
+    units: reactive[str] = reactive("us", init=False)
 
     def __init__(self, *, system: str = "us", archive: str | None = None, case: Case | None = None) -> None:
         super().__init__()
-        self.system = system
+        if system not in ("si", "us"):
+            raise ValueError(f"units: allowed si or us. Got: {system!r}")
+        self.set_reactive(MooredBodyApp.units, system)
         self.initial_archive = archive
         self.initial_case = case
         self.results: Results | None = None
@@ -92,8 +110,12 @@ class MooredBodyApp(App[None]):
                     yield ArchiveView(id="archive-view")
         yield Footer()
 
+    @property
+    def system(self) -> str:
+        """The unit system (alias of :attr:`units`)."""
+        return self.units
+
     def on_mount(self) -> None:
-        self._set_view_units()  # views start in US units
         self.query_one(CasePanel).apply()  # the nominal case, results shown on start
         if self.initial_archive:
             self.query_one(ArchiveView).open_path(self.initial_archive)
@@ -101,7 +123,6 @@ class MooredBodyApp(App[None]):
     # -- case -> results --------------------------------------------------------------------
     @on(CaseApplied)
     def _case_applied(self, event: CaseApplied) -> None:
-        self.system = event.system
         self.sub_title = "computing..."
         self.compute(event.members, event.cda, event.system)
         self.query_one(TimeView).set_case(event.members[0][1])
@@ -112,17 +133,10 @@ class MooredBodyApp(App[None]):
     def _case_invalid(self, event: CaseInvalid) -> None:
         self.notify(event.text, title="Invalid case", severity="error", timeout=8)
 
-    @on(UnitsChanged)
-    def _units_changed(self, event: UnitsChanged) -> None:
-        self.system = event.system
+    def watch_units(self, system: str) -> None:
+        """Every widget watches :attr:`units` itself; the app restates the results' texts."""
         if self.results is not None:
             self._show_results(self.results)  # its texts restated in the new units, no recompute
-        self._set_view_units()
-
-    def _set_view_units(self) -> None:
-        """The unit system of the views that convert their own inputs."""
-        for view in (TimeView, StudyView, ArchiveView, CurrentView):
-            self.query_one(view).set_units(self.system)
 
     @work(thread=True, exclusive=True, group="results")
     def compute(self, members: Sequence[tuple[str, Case]], cda: Sequence[float], system: str = "us") -> None:
@@ -153,16 +167,41 @@ class MooredBodyApp(App[None]):
             self.push_screen(HelpScreen())
 
     def action_toggle_units(self) -> None:
-        panel = self.query_one(CasePanel)
-        target = "si" if panel.system == "us" else "us"
-        self.query_one(f"#units-{target}").value = True  # the RadioSet posts the change
+        self.units = "si" if self.units == "us" else "us"
 
     def action_recompute(self) -> None:
         self.query_one(CasePanel).apply()
 
     def action_show_tab(self, tab: str) -> None:
-        if tab in TABS:
-            self.query_one(TabbedContent).active = tab
+        """Show ``tab`` from anywhere: the focus moves into it (a focused widget left in another
+        tab would otherwise pull that tab back when the palette or a dialog restores focus)."""
+        if tab not in TABS:
+            return
+        tabs = self.query_one(TabbedContent)
+        pane = tabs.get_pane(tab)
+        screen = tabs.screen
+        focused = screen.focused
+        if focused is not None and not any(a is pane for a in focused.ancestors_with_self):
+            if not any(isinstance(a, TabPane) for a in focused.ancestors_with_self):
+                focused = None  # focus outside the tabs (the case panel) stays where it is
+            else:
+                screen.set_focus(None)  # else its pane comes back when focus is restored to it
+        tabs.active = tab
+        if focused is not None:
+            self.call_after_refresh(self._focus_in, tab)
+
+    def _focus_in(self, tab: str) -> None:
+        tabs = self.query_one(TabbedContent)
+        if tabs.active != tab or tabs.screen.focused is not None:
+            return
+        for w in tabs.get_pane(tab).query("*"):
+            if w.focusable:
+                tabs.screen.set_focus(w)
+                return
+
+    def action_next_tab(self, step: int) -> None:
+        i = TABS.index(self.query_one(TabbedContent).active)
+        self.action_show_tab(TABS[(i + step) % len(TABS)])
 
     def action_run_study(self) -> None:
         self.action_show_tab("tab-study")

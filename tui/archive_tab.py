@@ -1,67 +1,83 @@
 """Archive tab: open an archive (file picker), list its studies, load one, compare two (of
-this archive, or one of this archive with one of a second archive file), export."""
+this archive, or one of this archive with one of a second archive file) at matching
+coordinates with their curves overlaid, export (CSV with coordinates, NetCDF, HDF5)."""
 
 from __future__ import annotations
 
-from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 from rich.text import Text
 from textual import on, work
 from textual.app import ComposeResult
-from textual.containers import Horizontal, Vertical
-from textual.widgets import Button, DataTable, Input, Label, Static
+from textual.containers import Horizontal, VerticalScroll
+from textual.widgets import Button, DataTable, Input, Label, Select, Static
 
-from moored_body.errors import ArchiveError, MooredBodyError
-
+from .compare import Comparison, compare_studies, overlay
+from .core import FORCE, FREQUENCY, LENGTH, MODES, SPEED, TIME, ArchiveError, MooredBodyError, archive
+from .export import export_study
 from .file_picker import FilePicker
 from .messages import JobFinished
-from .plots import StudyPlot
+from .plots import AMPLITUDE_QUANTITY, RAO_QUANTITY, PlotPanel, StudyPlot, unit_label
 from .study_results import show_result
 
+#: x quantity of the overlaid curves by grid dimension
+GRID_QUANTITY = {"wavelength": LENGTH, "omega": FREQUENCY, "hs": LENGTH, "time": TIME, "speed": SPEED}
 
-class ArchiveView(Vertical):
+
+class ArchiveView(VerticalScroll):
     """Browse a moored-body HDF5 archive (``moored_body.archive``)."""
 
     def __init__(self, **kw) -> None:
-        super().__init__(**kw)
+        super().__init__(classes="tab-view", **kw)
         self.path: Path | None = None
         self.studies: list = []
         self.loaded = None
-        self.system = "us"
         self.marked: list[str] = []
+        #: the last comparison: (Comparison, study a, study b)
+        self.compared: tuple[Comparison, object, object] | None = None
+
+    @property
+    def system(self) -> str:
+        return self.app.units
 
     def compose(self) -> ComposeResult:
         with Horizontal(classes="toolbar"):
-            yield Button("Open... (Ctrl+O)", id="ar-open")
-            yield Input("", placeholder="archive path", id="ar-path", classes="st-path")
-            yield Button("Load", id="ar-load", disabled=True)
-            yield Button("Mark for compare", id="ar-mark", disabled=True)
-            yield Button("Compare", id="ar-compare", disabled=True)
+            yield Button("Open (Ctrl+O)", id="ar-open", compact=True)
+            yield Input("", placeholder="archive path (Enter lists it)", id="ar-path", classes="st-path",
+                        compact=True)
+            yield Button("Load", id="ar-load", disabled=True, compact=True)
         with Horizontal(classes="toolbar"):
-            yield Label("export to", markup=False)
-            yield Input("", placeholder="export path (.h5, or .csv for the table)", id="ar-export-path",
-                        classes="st-path")
-            yield Button("Export", id="ar-export", disabled=True)
+            yield Button("Mark", id="ar-mark", disabled=True, compact=True, tooltip="mark for compare")
+            yield Button("Compare marked", id="ar-compare", disabled=True, compact=True)
+            yield Label("or with", markup=False)
+            yield Input("", placeholder="(same name)", id="ar-other-study", classes="st-short", compact=True)
+            yield Button("of file...", id="ar-compare-file", disabled=True, compact=True)
         with Horizontal(classes="toolbar"):
-            yield Label("compare the selected study with study", markup=False)
-            yield Input("", placeholder="(same name)", id="ar-other-study", classes="st-short")
-            yield Button("of another archive...", id="ar-compare-file", disabled=True)
+            yield Label("export", markup=False)
+            yield Input("", placeholder="file .csv, .nc or .h5", id="ar-export-path", classes="st-path", compact=True)
+            yield Button("Export", id="ar-export", disabled=True, compact=True)
+        with Horizontal(classes="toolbar"):
+            yield Label("show mode", markup=False)
+            yield Select([(m, m) for m in MODES], value="pitch", allow_blank=False, id="ar-mode", compact=True)
         yield DataTable(id="ar-studies", cursor_type="row", zebra_stripes=True)
         yield Static("Open an archive (Ctrl+O) to list its studies.", id="ar-status", classes="tab-note", markup=False)
-        with Horizontal(id="ar-results"):
-            yield DataTable(id="ar-table", zebra_stripes=True, cursor_type="row")
-            yield StudyPlot(id="ar-plot")
+        yield DataTable(id="ar-table", zebra_stripes=True, cursor_type="row")
+        yield PlotPanel(StudyPlot(id="ar-plot"))
 
     def on_mount(self) -> None:
         self.query_one("#ar-studies", DataTable).add_columns("study", "title", "cases", "dims", "analyses",
                                                              "elapsed [s]")
+        self.watch(self.app, "units", self._units_changed, init=False)
 
-    def set_units(self, system: str) -> None:
-        self.system = system
-        if self.loaded is not None:
+    def _units_changed(self, system: str) -> None:
+        if self.compared is not None:
+            self._show_compared()
+        elif self.loaded is not None:
             self._show_loaded()
+
+    def mode(self) -> str:
+        return str(self.query_one("#ar-mode", Select).value)
 
     # -- opening --------------------------------------------------------------------------------
     def pick(self) -> None:
@@ -78,8 +94,6 @@ class ArchiveView(Vertical):
 
     @work(thread=True, exclusive=True, group="archive")
     def _list(self, path: Path) -> None:
-        from moored_body import archive
-
         try:
             studies = archive.list_studies(path)
         except (MooredBodyError, OSError) as exc:
@@ -89,8 +103,6 @@ class ArchiveView(Vertical):
 
     @work(thread=True, exclusive=True, group="archive")
     def _load(self, path: Path, name: str) -> None:
-        from moored_body import archive
-
         try:
             res = archive.load(path, name)
         except (MooredBodyError, OSError) as exc:
@@ -100,15 +112,13 @@ class ArchiveView(Vertical):
 
     @work(thread=True, exclusive=True, group="archive")
     def _compare(self, path: Path, a: str, b: str) -> None:
-        from moored_body import archive
-
         try:
-            # same-named comparison of the two studies' analyses
-            diffs = archive.compare(archive.load(path, a), replace(archive.load(path, b), name=a))
+            ra, rb = archive.load(path, a), archive.load(path, b)
+            cmp = compare_studies(ra, rb, name_a=a, name_b=b)
         except (MooredBodyError, OSError) as exc:
             self.post_message(JobFinished("archive-compare", error=str(exc)))
             return
-        self.post_message(JobFinished("archive-compare", result=(a, b, diffs)))
+        self.post_message(JobFinished("archive-compare", result=(cmp, ra, rb)))
 
     def selected_study(self) -> str | None:
         t = self.query_one("#ar-studies", DataTable)
@@ -158,55 +168,48 @@ class ArchiveView(Vertical):
 
     @work(thread=True, exclusive=True, group="archive")
     def _compare_files(self, path: Path, a: str, other: Path, b: str | None) -> None:
-        from moored_body import archive
-
         try:
             names = [s.name for s in archive.list_studies(other)]
             if b is None:
                 if a not in names and len(names) != 1:
                     raise ArchiveError(f"vs study: allowed one of {', '.join(names)} "
-                                               f"(no study {a!r} in {other.name}). Got: (same name)")
+                                       f"(no study {a!r} in {other.name}). Got: (same name)")
                 b = a if a in names else names[0]
             elif b not in names:
                 raise ArchiveError(f"vs study: allowed one of {', '.join(names)}. Got: {b!r}")
-            if a == b:
-                diffs = archive.compare(path, other, study=a)
-            else:  # studies of different names: compare their analyses as if same-named
-                diffs = archive.compare(archive.load(path, a), replace(archive.load(other, b), name=a))
+            ra, rb = archive.load(path, a), archive.load(other, b)
+            cmp = compare_studies(ra, rb, name_a=f"{path.name}:{a}", name_b=f"{other.name}:{b}")
         except (MooredBodyError, OSError) as exc:
             self.post_message(JobFinished("archive-compare", error=f"{other}: {exc}"))
             return
-        self.post_message(JobFinished("archive-compare", result=(f"{path.name}:{a}", f"{other.name}:{b}", diffs)))
+        self.post_message(JobFinished("archive-compare", result=(cmp, ra, rb)))
 
     def compare_marked(self) -> None:
         if len(self.marked) == 2 and self.path is not None:
             self._compare(self.path, *self.marked)
 
     def export(self, target: str | None = None) -> bool:
-        """Start exporting the loaded study (thread worker) as HDF5 or, for ``.csv``, a long table."""
+        """Start exporting the loaded study (thread worker): ``.csv`` tidy blocks with coordinate
+        columns and re/im/abs/phase columns, ``.nc`` NetCDF (xarray), else an HDF5 archive
+        (:func:`moored_body.tui.export.export_study`)."""
         if self.loaded is None:
             self.app.notify("Load a study first.", severity="warning")
             return False
         target = target or self.query_one("#ar-export-path", Input).value.strip()
         if not target:
-            self.app.notify("Export: allowed a file path (.h5 or .csv). Got: empty", severity="error")
+            self.app.notify("Export: allowed a file path (.csv, .nc or .h5). Got: empty", severity="error")
             return False
         self._export(target, self.loaded)
         return True
 
     @work(thread=True, group="archive-export")
     def _export(self, target: str, loaded) -> None:
-        from moored_body import archive
-
         try:
-            if target.endswith(".csv"):
-                archive.atomic_write(target, lambda tmp: _write_csv(tmp, loaded))
-            else:
-                archive.write(target, [loaded], history=f"TUI exported {loaded.name}")
+            fmt = export_study(loaded, target)
         except (MooredBodyError, OSError, ValueError) as exc:
             self.post_message(JobFinished("archive-export", error=f"export {target}: {exc}"))
             return
-        self.post_message(JobFinished("archive-export", result=(loaded.name, target)))
+        self.post_message(JobFinished("archive-export", result=(loaded.name, target, fmt)))
 
     # -- results ------------------------------------------------------------------------------
     @on(JobFinished)
@@ -233,28 +236,46 @@ class ArchiveView(Vertical):
             status.update(f"{self.path.name}: {len(self.studies)} studies. Enter or Load opens the selected one.")
         elif event.job == "archive-load":
             self.loaded = event.result
+            self.compared = None
             self.query_one("#ar-export", Button).disabled = False
             self._show_loaded()
             status.update(f"loaded {self.loaded.name!r}: " + ", ".join(self.loaded.analyses))
         elif event.job == "archive-export":
-            name, target = event.result
-            status.update(f"exported {name!r} to {target}")
-            self.app.notify(f"Exported {name!r} to {Path(target).name}.")
+            name, target, fmt = event.result
+            status.update(f"exported {name!r} to {target} ({fmt})")
+            self.app.notify(f"Exported {name!r} to {Path(target).name} ({fmt}).")
         elif event.job == "archive-compare":
-            a, b, diffs = event.result
-            if not diffs:
-                text = f"{a} and {b}: identical results (bit for bit)."
-            else:
-                lines = [f"{d.analysis}/{d.variable}: {d.reason}" + (
-                    f" (max abs {d.max_abs:.3g}, max rel {d.max_rel:.3g})" if d.reason == "values" else "")
-                    for d in diffs[:12]]
-                text = f"{a} vs {b}: {len(diffs)} differences\n  " + "\n  ".join(lines)
-            status.update(text)
-            self.app.notify(f"Compared {a} and {b}: {len(diffs)} differences.")
+            self.compared = event.result
+            cmp = self.compared[0]
+            status.update(cmp.text())
+            self._show_compared()
+            self.app.notify(f"Compared {cmp.a} and {cmp.b}: {len(cmp.differences)} variables differ.")
 
     def _show_loaded(self) -> None:
         show_result(self.loaded, self.query_one("#ar-table", DataTable), self.query_one("#ar-plot", StudyPlot),
-                    self.system)
+                    self.system, self.mode())
+
+    def _show_compared(self) -> None:
+        """The two studies' curves of the mode overlaid at their matching cases."""
+        cmp, ra, rb = self.compared
+        plot = self.query_one("#ar-plot", StudyPlot)
+        mode, s = self.mode(), self.system
+        ov = overlay(ra, rb, mode, name_a=cmp.a, name_b=cmp.b)
+        if ov is None:
+            plot.message(f"{cmp.a} and {cmp.b}: no curve of {mode} at matching cases to overlay")
+            return
+        q = (RAO_QUANTITY[mode] if ov.analysis == "rao" else FORCE if ov.analysis == "current"
+             else AMPLITUDE_QUANTITY[mode])
+        xq = GRID_QUANTITY[ov.grid]
+        ylab = unit_label(q, s, mode) if ov.analysis == "rao" else q.unit(s)
+        plot.draw([xq.from_si(x, s) for _, _, x, _ in ov.curves], [q.from_si(y, s) for *_, y in ov.curves],
+                  [f"{who}: {label}" for who, label, _, _ in ov.curves],
+                  title=f"{ov.analysis}/{ov.variable}: {cmp.a} vs {cmp.b} at {ov.matched} matching cases",
+                  xlabel=f"{ov.grid} [{xq.unit(s)}]", ylabel=f"|{ov.variable}| [{ylab}]", xq=xq, system=s)
+
+    @on(Select.Changed, "#ar-mode")
+    def _mode_changed(self) -> None:
+        self._units_changed(self.system)
 
     @on(DataTable.RowSelected, "#ar-studies")
     def _row(self) -> None:
@@ -288,18 +309,3 @@ class ArchiveView(Vertical):
     @on(Button.Pressed, "#ar-export")
     def _export_pressed(self) -> None:
         self.export()
-
-
-def _write_csv(tmp: str, result) -> None:
-    """Every data variable of every analysis, flattened with its dims and units (one long table)."""
-    import csv
-
-    with open(tmp, "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(["analysis", "variable", "units", "dims", "index", "value"])
-        for kind, ds in result.analyses.items():
-            for name, v in ds.data_vars.items():
-                flat = np.asarray(v.data).ravel()
-                for i, x in enumerate(flat):
-                    w.writerow([kind, name, v.units, " ".join(v.dims), i, repr(complex(x) if np.iscomplexobj(flat)
-                                                                                else x.item())])

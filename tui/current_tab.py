@@ -15,17 +15,25 @@ import numpy as np
 from rich.text import Text
 from textual import work
 from textual.app import ComposeResult
-from textual.containers import Horizontal, Vertical
+from textual.containers import VerticalScroll
 from textual.widgets import DataTable, Static
 
-from moored_body import current, stability
-from moored_body.body import Case, scheme_a
-from moored_body.errors import MooredBodyError
-from moored_body.frequency_domain import ANGLE_LIMIT
-from moored_body.units import ANGLE, FORCE, SPEED
-
+from .core import (
+    ANGLE,
+    ANGLE_LIMIT,
+    FORCE,
+    SPEED,
+    TABLE_4,
+    TABLE_5,
+    Case,
+    MooredBodyError,
+    bifurcation_speed,
+    scheme_a,
+    stability_summary,
+    steady_attitude,
+)
 from .messages import JobFinished
-from .plots import LinePlot
+from .plots import LinePlot, PlotPanel
 
 #: current speeds of the attitude curves, 0 to 3 knots (m/s)
 SPEEDS = np.linspace(0.0, 3.0, 31) * SPEED.factor
@@ -48,11 +56,11 @@ class CurrentSummary:
 
 def current_summary(case: Case) -> CurrentSummary:
     """Call the library's steady-current and stability functions for ``case`` (worker thread)."""
-    tables = (("Table 4", current.TABLE_4), ("Table 5", current.TABLE_5))
+    tables = (("Table 4", TABLE_4), ("Table 5", TABLE_5))
     try:
-        att = stability.steady_attitude(case, SPEEDS)
-        summ = stability.summary(case)
-        bif = float(current.bifurcation_speed(case))
+        att = steady_attitude(case, SPEEDS)
+        summ = stability_summary(case)
+        bif = float(bifurcation_speed(case))
     except MooredBodyError as exc:
         return CurrentSummary(tables=tables, error=str(exc))
     return CurrentSummary(att, summ, bif, tables)
@@ -64,32 +72,35 @@ def _speed_text(v, system: str) -> str:
     return f"{SPEED.from_si(float(v), system):.3g} {SPEED.unit(system)}"
 
 
-class CurrentView(Vertical):
+class CurrentView(VerticalScroll):
     """Stability and current summary (report: "Body attitude in a steady current")."""
 
     def __init__(self, **kw) -> None:
-        super().__init__(**kw)
+        super().__init__(classes="tab-view", **kw)
         self.case: Case = scheme_a()
-        self.system = "us"
         self.data: CurrentSummary | None = None
+
+    @property
+    def system(self) -> str:
+        return self.app.units
 
     def compose(self) -> ComposeResult:
         yield Static("Steady current: stable attitude and cable (Figures 34-36), dynamic stability (Eq. 16, "
                      "App. C), Tables 4-5", classes="tab-note", markup=False)
-        with Horizontal(id="cur-body"):
-            yield DataTable(id="cur-table", zebra_stripes=True)
-            yield CurrentPlot(id="cur-plot")
+        yield DataTable(id="cur-table", zebra_stripes=True, show_cursor=False)
         yield Static("", id="cur-note", classes="warnings", markup=False)
+        yield PlotPanel(CurrentPlot(id="cur-plot"))
+        yield Static("", id="cur-coefficients", markup=False)
 
     def on_mount(self) -> None:
         self.query_one(DataTable).add_columns("quantity", "value")
+        self.watch(self.app, "units", self._units_changed, init=False)
 
-    def set_case(self, case: Case, system: str) -> None:
-        self.case, self.system = case, system
+    def set_case(self, case: Case, system: str = "") -> None:
+        self.case = case
         self._compute(case)
 
-    def set_units(self, system: str) -> None:
-        self.system = system
+    def _units_changed(self, system: str) -> None:
         self.redraw()
 
     @work(thread=True, exclusive=True, group="current")
@@ -125,9 +136,12 @@ class CurrentView(Vertical):
                     rows.append((k, str(v)))
         if d.bifurcation_speed is not None:
             rows.append(("pitch bifurcation speed (Eqs. 14-15)", _speed_text(d.bifurcation_speed, s)))
+        coef = []
         for title, tab in d.tables:
-            for f in dataclasses.fields(tab):
-                rows.append((f"{title} {f.name}", f"{getattr(tab, f.name):.6g}"))
+            items = [f"{f.name}={getattr(tab, f.name):.4g}" for f in dataclasses.fields(tab)]
+            coef.append(f"{title}:")
+            coef += ["  " + "  ".join(f"{it:<17}" for it in items[i:i + 3]).rstrip() for i in range(0, len(items), 3)]
+        self.query_one("#cur-coefficients", Static).update("\n".join(coef))
         for k, v in rows:
             t.add_row(Text(k), Text(v))
         att = d.attitude
@@ -140,7 +154,7 @@ class CurrentView(Vertical):
                                                        att.equilibrium_pitch)]
         plot.draw(x, ys, ["cable deflection", "stable heading", "stable pitch"],
                   title="steady current: attitude and cable", xlabel=f"current speed [{SPEED.unit(s)}]",
-                  ylabel=f"[{ANGLE.unit(s)}]")
+                  ylabel=f"[{ANGLE.unit(s)}]", xq=SPEED, system=s)
         big = np.flatnonzero(np.asarray(att.cable_deflection) > ANGLE_LIMIT)
         lines = []
         if big.size:

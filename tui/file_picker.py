@@ -37,7 +37,7 @@ class FilePicker(ModalScreen[Path | None]):
             yield ArchiveTree(self.start if self.start.is_dir() else self.start.parent, id="picker-tree")
             yield Input(str(self.start) if self.start.is_file() else "", placeholder="path to an archive (.h5)",
                         id="picker-path")
-            with Horizontal(classes="toolbar"):
+            with Horizontal(id="picker-buttons"):
                 yield Button("Open", id="picker-open", variant="primary")
                 yield Button("Cancel", id="picker-cancel")
 

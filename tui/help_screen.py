@@ -13,27 +13,51 @@ HELP = """\
 
 Motions and cable tension of the DTNSRDC **Moored Body Scheme A** (one taut cable, waves and
 current).  The UI computes nothing itself: every number comes from the `moored_body` library,
-in SI inside; the units switch only changes what is shown and typed.
+in SI inside.
+
+## Units
+**F2** (or the switch at the top of the case panel) changes the units of everything shown:
+SI (m, N, rad) or the report's US units (ft, lbf, deg, knot).  It converts only what is
+displayed: every input keeps the text you typed and the units you typed it in, and the value
+sent to the library is computed from that text.  "20, 60, 120" lbf shown in SI and back is
+"20, 60, 120" again, and a study runs at exactly 60 lbf.
 
 ## Case panel (left)
-Every case parameter, in SI or the report's US units (ft, lbf, deg).  **Enter** in a field or
-**Apply** validates the whole case; a rejected value is marked and the message names the
-allowed range and its unit.  *Preset* picks one of the report's case families (water depth,
-cable length, static tension, z_G, heading); its members are overlaid in the plots.
-*Damping C_D A* is a comma-separated list of damping factors (report: 0.2 to 2.0 ft).
+Every case parameter.  **Enter** in a field or **Apply** validates the whole case; a rejected
+value is marked and the message names the allowed range and its unit.  *Preset* picks one of
+the report's case families (water depth, cable length, static tension, z_G, heading, infinite
+depth); its members are overlaid in the plots.  After an edit the line under the preset and
+the case names in the tabs say "edited" and list the changed values.  *Damping C_D A* is a
+comma-separated list of damping factors (report: 0.2 to 2.0 ft).
 
-## Tabs
-- **RAO**: |response| per unit wave amplitude of surge, sway, pitch, yaw and tension, against
-  wavelength or frequency (Figures 3, 6-19), with validity warnings (Eq. 11 tension limit,
-  angles above 30 deg, excursions above half the cable length).
-- **Natural**: resonant frequencies (Table 2) and the coupled eigenfrequencies.
-- **Seaway**: significant amplitudes (Eq. 12) in Pierson-Moskowitz seas against h_1/3, the
-  envelope over C_D A (Figures 21-32).
-- **Current**: steady-current and stability summary (when the library provides it).
-- **Time**: time-domain run of a sea state: motions, tension, slack events.
-- **Study**: sweep axes, case count, run in the background (progress, ETA, cancel), table and
-  curves, save to an archive.
-- **Archive**: open an archive file, list and load its studies, compare two, export.
+## Tabs (Alt+1 .. Alt+7, Ctrl+PageDown / Ctrl+PageUp, or the palette's "Show ... tab")
+1. **RAO**: |response| per unit wave amplitude of surge, sway, pitch, yaw and tension against
+   wavelength or frequency (Figures 3, 6-19), with validity warnings (Eq. 11 tension limit,
+   angles above 30 deg, excursions above half the cable length).  The grid reaches past the
+   pitch resonance of every member.
+2. **Natural**: resonant frequencies (Table 2), coupled eigenfrequencies, pitch period and
+   resonant wavelength, one column per case.
+3. **Seaway**: significant amplitudes (Eq. 12) in Pierson-Moskowitz seas against h_1/3, the
+   envelope over C_D A (Figures 21-32), slack-cable rate.
+4. **Current**: steady-current attitude and cable against speed (Figures 34-36), critical
+   speeds (Eq. 16, App. C), Tables 4 and 5.
+5. **Time**: time-domain run of a sea state (F7): motions, tension, slack events; progress in
+   simulated seconds with an ETA; Escape cancels.
+6. **Study**: up to three sweep axes, the analyses, the case count; F6 runs it in the
+   background.  Progress counts case-analyses (one case of one analysis); the ETA uses the
+   measured rate of each analysis kind.  Table, curves, save to an archive.
+7. **Archive**: open an archive, list and load its studies; compare two (Mark, Mark,
+   Compare marked, or one of another file): differences at matching coordinates (grids
+   interpolated, values only in one study stated) and the curves overlaid; export the loaded
+   study as `.csv` (coordinate columns; complex values as re, im, abs, phase), `.nc`
+   (NetCDF via xarray) or `.h5` (archive).
+
+## Plots
+Axes follow the data.  Above each plot, *x range* takes `lo:hi` in the axis unit (or
+`auto`); **-** / **+** zoom out and in, **auto** follows the data again.  With the plot
+focused (click it or Tab to it): **+** / **-** zoom, **Left** / **Right** pan, **0** resets;
+the mouse wheel zooms about the pointer.  A record longer than the plot is wide is drawn
+as its min/max envelope per column, so it cannot alias.
 
 ## Keys
 | key | action |
@@ -44,6 +68,8 @@ cable length, static tension, z_G, heading); its members are overlaid in the plo
 | F6 | run the study |
 | F7 | run the time-domain case |
 | Escape | cancel the running job |
+| Alt+1 .. Alt+7 | show the RAO, Natural, Seaway, Current, Time, Study, Archive tab |
+| Ctrl+PageDown / Ctrl+PageUp | next / previous tab |
 | F9 | next theme |
 | Ctrl+O | open an archive |
 | Ctrl+P | command palette (every action) |

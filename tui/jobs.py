@@ -15,18 +15,30 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from moored_body import seaway
-from moored_body.body import Case
-from moored_body.frequency_domain import MODES, RAO, NaturalFrequencies, natural_frequencies, rao
-from moored_body.units import FT, LENGTH
-from moored_body.waves import wavelength_from_omega
+from .core import (
+    CDA_ENVELOPE,
+    FT,
+    LENGTH,
+    MODES,
+    RAO,
+    Case,
+    NaturalFrequencies,
+    natural_frequencies,
+    rao,
+    significant,
+    wavelength_from_omega,
+)
 
 log = logging.getLogger(__name__)
 
-#: Wavelength axis of the report's regular-wave figures, 50 to 1500 ft (m).
+#: Wavelength axis of the report's regular-wave figures, 50 to 1500 ft (m); extended to hold
+#: every resonance of the family (:func:`grids`)
 WAVELENGTH_RANGE = (50.0 * FT, 1500.0 * FT)
-#: Frequency axis, 0.1 to 1.6 rad/s, spanning the report's 0.25..1.4 rad/s band.
+#: Frequency axis, 0.1 to 1.6 rad/s, spanning the report's 0.25..1.4 rad/s band; extended
+#: down to hold the lowest resonance
 OMEGA_RANGE = (0.1, 1.6)
+#: the grids reach this factor past the resonance furthest out (a peak and its flank are drawn)
+RESONANCE_MARGIN = 1.6
 N_POINTS = 241
 #: Significant wave heights of the report's seaway figures, 1 to 35 ft (m).
 HS_RANGE = (1.0 * FT, 35.0 * FT)
@@ -122,6 +134,22 @@ def tension_limit_notes(r: RAO, members: Sequence[str], n_cda: int, system: str 
     return out
 
 
+def grids(nat: NaturalFrequencies, members: Sequence[tuple[str, Case]]) -> tuple[np.ndarray, np.ndarray]:
+    """Wavelength (m) and frequency (rad/s) grids of the RAO curves: the report's axes, extended
+    so that the pitch resonance wavelength of every member (Eq. 3 at its depth) and every
+    natural frequency (pitch, surge, sway-yaw) lie on them with :data:`RESONANCE_MARGIN` to
+    spare (at 400 ft depth the pitch peak is past 1500 ft)."""
+    lam_hi, om_lo = WAVELENGTH_RANGE[1], OMEGA_RANGE[0]
+    for wp, (_, case) in zip(np.ravel(nat.pitch), members):  # one per family member
+        if np.isfinite(wp) and wp > 0:
+            lam_hi = max(lam_hi, RESONANCE_MARGIN * float(wavelength_from_omega(float(wp), case.mooring.depth)))
+    w = np.concatenate([np.ravel(nat.pitch), np.ravel(nat.surge), np.ravel(nat.sway_yaw)])
+    w = w[np.isfinite(w) & (w > 0)]
+    if w.size:
+        om_lo = min(om_lo, float(w.min()) / RESONANCE_MARGIN)
+    return np.linspace(WAVELENGTH_RANGE[0], lam_hi, N_POINTS), np.linspace(max(om_lo, 0.01), OMEGA_RANGE[1], N_POINTS)
+
+
 def compute_results(members: Sequence[tuple[str, Case]], cda: Sequence[float], *, system: str = "us",
                     with_seaway: bool = True) -> Results:
     """RAOs on both axes, natural frequencies and the seaway envelope of a case family.
@@ -134,17 +162,16 @@ def compute_results(members: Sequence[tuple[str, Case]], cda: Sequence[float], *
         Units of the labels and warning texts (the arrays are SI).
     """
     cases, cdas, _ = curve_cases(members, cda, system)
-    lam = np.linspace(*WAVELENGTH_RANGE, N_POINTS)
-    om = np.linspace(*OMEGA_RANGE, N_POINTS)
-    r_l = rao(cases, wavelength=lam, cda=cdas)
-    r_w = rao(cases, omega=om, cda=cdas)
     nat = natural_frequencies([c for _, c in members])
     lam_p = tuple(float(wavelength_from_omega(float(w), c.mooring.depth)) if w > 0 else math.inf
                   for w, (_, c) in zip(nat.pitch, members))
+    lam, om = grids(nat, members)
+    r_l = rao(cases, wavelength=lam, cda=cdas)
+    r_w = rao(cases, omega=om, cda=cdas)
     sw, sw_labels = None, ()
     if with_seaway:
-        env = np.array(sorted({*seaway.CDA_ENVELOPE, *cda}))
-        sw = seaway.significant([c for _, c in members], np.linspace(*HS_RANGE, N_HS), cda=env)
+        env = np.array(sorted({*CDA_ENVELOPE, *cda}))
+        sw = significant([c for _, c in members], np.linspace(*HS_RANGE, N_HS), cda=env)
         sw_labels = tuple(lab for lab, _ in members)
     res = Results(members=tuple(members), cda=tuple(cda), labels=(), rao_lambda=r_l, rao_omega=r_w, natural=nat,
                   seaway=sw, seaway_labels=sw_labels, pitch_wavelength=lam_p)
@@ -178,4 +205,4 @@ def mode_values(r: RAO, mode: str) -> np.ndarray:
 
 
 __all__ = ["Results", "compute_results", "relabel", "curve_cases", "mode_values", "warnings_for",
-           "FLAG_TEXT", "WAVELENGTH_RANGE", "OMEGA_RANGE", "HS_RANGE"]
+           "FLAG_TEXT", "WAVELENGTH_RANGE", "OMEGA_RANGE", "HS_RANGE", "grids"]

@@ -7,17 +7,20 @@ from dataclasses import dataclass
 
 from textual.message import Message
 
-from moored_body.body import Case
+from .core import Case
 
 
 class CaseApplied(Message):
     """The case form produced a valid case family (SI) and damping factors (m)."""
 
-    def __init__(self, members: Sequence[tuple[str, Case]], cda: Sequence[float], system: str) -> None:
+    def __init__(self, members: Sequence[tuple[str, Case]], cda: Sequence[float], system: str,
+                 edited: Sequence[str] = ()) -> None:
         super().__init__()
         self.members = tuple(members)
         self.cda = tuple(cda)
         self.system = system
+        #: the fields edited after the preset was chosen ("T_s=120 lbf"), display units
+        self.edited = tuple(edited)
 
 
 class CaseInvalid(Message):
@@ -29,22 +32,17 @@ class CaseInvalid(Message):
         self.text = text
 
 
-class UnitsChanged(Message):
-    """The unit system of the display changed ("si" or "us")."""
-
-    def __init__(self, system: str) -> None:
-        super().__init__()
-        self.system = system
-
-
 @dataclass
 class JobProgress(Message):
-    """A background job advanced: ``done`` (may be fractional) of ``total`` units, ``eta`` s left (None unknown)."""
+    """A background job advanced: ``done`` (may be fractional) of ``total`` ``what`` (e.g. "case-analyses"),
+    ``eta`` s left (None: unknown); ``detail`` is shown beside it."""
 
     job: str
     done: float
     total: int
     eta: float | None = None
+    what: str = ""
+    detail: str = ""
 
 
 @dataclass

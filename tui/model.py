@@ -13,10 +13,23 @@ import re
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-from moored_body.body import Case, scheme_a
-from moored_body.errors import MooredBodyError, ParameterError
-from moored_body.frequency_domain import CDA_A
-from moored_body.units import ANGLE, DIMENSIONLESS, FORCE, FT, INERTIA, LBF, LENGTH, SLUG, Quantity
+from .core import (
+    ANGLE,
+    CDA_A,
+    DIMENSIONLESS,
+    FORCE,
+    FT,
+    INERTIA,
+    LBF,
+    LENGTH,
+    SLUG,
+    Case,
+    MooredBodyError,
+    ParameterError,
+    Quantity,
+    scheme_a,
+)
+from .units_input import Codec
 
 #: axial drag X_uu: kg/m in SI, slug/ft in US units
 DRAG_PER_LENGTH = Quantity("kg/m", "slug/ft", SLUG / FT)
@@ -36,21 +49,26 @@ class Field:
     optional: bool = False
     allow_inf: bool = False
     help: str = ""
+    #: short symbol for the "edited" notes (T_s=120 lbf)
+    symbol: str = ""
 
 
 FIELDS: tuple[Field, ...] = (
-    Field("depth", "Water depth h", LENGTH, allow_inf=True, help="inf for deep water"),
-    Field("cable_length", "Cable length h_B", LENGTH, allow_inf=True, help="bottom to baseline; inf with depth inf"),
+    Field("depth", "Water depth h", LENGTH, allow_inf=True, help="inf for deep water", symbol="h"),
+    Field("cable_length", "Cable length h_B", LENGTH, allow_inf=True, help="bottom to baseline; inf with depth inf",
+          symbol="h_B"),
     Field("submergence", "Submergence", LENGTH, optional=True,
-          help="baseline depth; only with infinite depth (blank: depth - cable)"),
-    Field("static_tension", "Static tension T_s", FORCE, help="net buoyancy B - W (Eq. 1)"),
-    Field("snap_tension", "Snap tension", FORCE, allow_inf=True, help="cable breaking tension (Eq. 9)"),
-    Field("heading", "Wave heading beta", ANGLE, help="180 deg = head seas"),
-    Field("zg", "Vertical CG z_G", LENGTH, help="relative to the axis (Table 1: -0.1917 ft)"),
-    Field("attachment_offset", "Attachment ahead of CG", LENGTH, help="report: 2 ft"),
-    Field("inertia_cg", "Inertia about CG I_G", INERTIA, optional=True, help="blank: Table 1 interpolation"),
-    Field("drag_coefficient", "Cross-flow C_D", DIMENSIONLESS, help="report: 0.4 to 1.2"),
-    Field("surge_drag", "Axial drag X_uu", DRAG_PER_LENGTH, help="report: 0"),
+          help="baseline depth; only with infinite depth (blank: depth - cable)", symbol="sub"),
+    Field("static_tension", "Static tension T_s", FORCE, help="net buoyancy B - W (Eq. 1)", symbol="T_s"),
+    Field("snap_tension", "Snap tension", FORCE, allow_inf=True, help="cable breaking tension (Eq. 9)",
+          symbol="T_snap"),
+    Field("heading", "Wave heading beta", ANGLE, help="180 deg = head seas", symbol="beta"),
+    Field("zg", "Vertical CG z_G", LENGTH, help="relative to the axis (Table 1: -0.1917 ft)", symbol="z_G"),
+    Field("attachment_offset", "Attachment fwd of CG", LENGTH, help="report: 2 ft", symbol="x_att"),
+    Field("inertia_cg", "Inertia about CG I_G", INERTIA, optional=True, help="blank: Table 1 interpolation",
+          symbol="I_G"),
+    Field("drag_coefficient", "Cross-flow C_D", DIMENSIONLESS, help="report: 0.4 to 1.2", symbol="C_D"),
+    Field("surge_drag", "Axial drag X_uu", DRAG_PER_LENGTH, help="report: 0", symbol="X_uu"),
 )
 FIELD_BY_NAME: dict[str, Field] = {f.name: f for f in FIELDS}
 
@@ -58,7 +76,7 @@ FIELD_BY_NAME: dict[str, Field] = {f.name: f for f in FIELDS}
 CDA_REPORT = (0.2 * FT, CDA_A, 2.0 * FT)
 
 
-class FormError(MooredBodyError):
+class FormError(MooredBodyError, ValueError):
     """A form value is not acceptable; ``field`` names the form field."""
 
     def __init__(self, field: str, message: str) -> None:
@@ -161,16 +179,25 @@ def case_from_texts(texts: Mapping[str, str], system: str) -> Case:
         naming the field, the allowed range and the unit (parse errors, or the core's
         ParameterError restated).
     """
-    vals = {f.name: parse_field(f, texts.get(f.name, ""), system) for f in FIELDS}
+    vals = {f.name: (parse_field(f, texts.get(f.name, ""), system), texts.get(f.name, ""), system) for f in FIELDS}
+    return case_from_values(vals, system)
+
+
+def case_from_values(values: Mapping[str, tuple[float | None, str, str]], system: str = "us") -> Case:
+    """Build a :class:`Case` from parsed fields: name -> (SI value or None, text, unit system of
+    the text).  Messages name the text in its unit; the core's range in ``system``."""
+    vals = {k: v[0] for k, v in values.items()}
+
+    def text(name: str) -> str:
+        return f"{values[name][1].strip()} {LENGTH.unit(values[name][2])}"
+
     changes = {k: v for k, v in vals.items() if v is not None or k == "inertia_cg"}
     depth, hb = changes["depth"], changes["cable_length"]
     if math.isinf(hb) and not math.isinf(depth):
-        raise FormError("depth", f"Water depth h: allowed inf when the cable length is inf. "
-                                 f"Got: {texts['depth'].strip()} {LENGTH.unit(system)}")
+        raise FormError("depth", f"Water depth h: allowed inf when the cable length is inf. Got: {text('depth')}")
     if vals["submergence"] is not None and not math.isinf(depth):
         raise FormError("submergence", "Submergence: allowed only with infinite depth (blank otherwise: it is "
-                                       f"depth - cable length). Got: {texts['submergence'].strip()} "
-                                       f"{LENGTH.unit(system)}")
+                                       f"depth - cable length). Got: {text('submergence')}")
     try:
         return scheme_a(**changes)
     except ParameterError as exc:
@@ -251,6 +278,32 @@ def cda_text(cda: tuple[float, ...], system: str) -> str:
     return ", ".join(fmt(LENGTH.from_si(v, system), 4) for v in cda)
 
 
+# -- codecs of the unit-keeping inputs (units_input.QuantityInput) ------------------------------
+def field_codec(field: Field) -> Codec:
+    """Text <-> SI value of one case field (blank optional fields are None)."""
+    return Codec(parse=lambda text, system: parse_field(field, text, system),
+                 format=lambda v, system: fmt(None if v is None else field.quantity.from_si(v, system)))
+
+
+#: the damping factors C_D A list (m)
+CDA_CODEC = Codec(parse=cda_from_text, format=cda_text)
+
+
+def edits(case: Case, reference: Case, system: str, skip: frozenset[str] | set[str] = frozenset()) -> list[str]:
+    """The fields in which ``case`` differs from ``reference``, as ``"T_s=120 lbf"`` in ``system``
+    (``skip``: fields a preset family varies itself)."""
+    a, b = case_values(case), case_values(reference)
+    out = []
+    for f in FIELDS:
+        if f.name in skip or a[f.name] == b[f.name]:
+            continue
+        v = a[f.name]
+        text = "default" if v is None else fmt(f.quantity.from_si(v, system), 4)
+        unit = f.quantity.unit(system)
+        out.append(f"{f.symbol}={text}" + (f" {unit}" if unit != "1" and v is not None else ""))
+    return out
+
+
 __all__ = ["FIELDS", "FIELD_BY_NAME", "Field", "FormError", "PRESETS", "PRESET_BY_KEY", "Preset", "CDA_REPORT",
-           "case_from_texts", "case_values", "form_texts", "parse_field", "restate", "family", "cda_from_text",
-           "cda_text", "fmt"]
+           "case_from_texts", "case_from_values", "case_values", "form_texts", "parse_field", "restate", "family",
+           "cda_from_text", "cda_text", "fmt", "field_codec", "CDA_CODEC", "edits"]

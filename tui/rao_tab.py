@@ -5,21 +5,20 @@ from __future__ import annotations
 import numpy as np
 from textual import on
 from textual.app import ComposeResult
-from textual.containers import Horizontal, Vertical
-from textual.widgets import Label, RadioButton, RadioSet, Select, Static
+from textual.containers import Horizontal, VerticalScroll
+from textual.widgets import Label, RadioSet, Select, Static
 
-from moored_body.frequency_domain import MODES
-from moored_body.units import FREQUENCY, LENGTH
-
+from .core import FREQUENCY, LENGTH, MODES
 from .jobs import Results, mode_values
-from .plots import RAO_QUANTITY, RaoPlot, unit_label
+from .plots import RAO_QUANTITY, PlotPanel, RaoPlot, unit_label
+from .toggles import Radio
 
 
-class RaoView(Vertical):
+class RaoView(VerticalScroll):
     """Regular-wave responses per unit wave amplitude (report Figures 3, 6-19)."""
 
     def __init__(self, **kw) -> None:
-        super().__init__(**kw)
+        super().__init__(classes="tab-view", **kw)
         self.results: Results | None = None
         self.system = "us"
         self.mode = "pitch"
@@ -28,11 +27,11 @@ class RaoView(Vertical):
     def compose(self) -> ComposeResult:
         with Horizontal(classes="toolbar"):
             yield Label("Mode", markup=False)
-            yield Select([(m, m) for m in MODES], value=self.mode, allow_blank=False, id="rao-mode")
-            with RadioSet(id="rao-axis"):
-                yield RadioButton("wavelength", value=True, id="axis-wavelength")
-                yield RadioButton("frequency", id="axis-frequency")
-        yield RaoPlot(id="rao-plot")
+            yield Select([(m, m) for m in MODES], value=self.mode, allow_blank=False, id="rao-mode", compact=True)
+            with RadioSet(id="rao-axis", compact=True):
+                yield Radio("wavelength", value=True, id="axis-wavelength", compact=True)
+                yield Radio("frequency", id="axis-frequency", compact=True)
+        yield PlotPanel(RaoPlot(id="rao-plot"))
         yield Static("", id="rao-warnings", classes="warnings", markup=False)
 
     def show(self, results: Results | None = None, system: str | None = None) -> None:
@@ -42,7 +41,7 @@ class RaoView(Vertical):
             self.system = system
         self.redraw()
 
-    def redraw(self) -> None:
+    def redraw(self, keep_xlim: bool = True) -> None:
         r = self.results
         if r is None:
             return
@@ -51,13 +50,14 @@ class RaoView(Vertical):
         q = RAO_QUANTITY[self.mode]
         ys = [q.from_si(v, s) for v in mode_values(res, self.mode)]
         if self.axis == "wavelength":
-            x = [LENGTH.from_si(v, s) for v in res.wavelength]
+            xq, x = LENGTH, [LENGTH.from_si(v, s) for v in res.wavelength]
             xlabel = f"wavelength [{LENGTH.unit(s)}]"
         else:
-            x = [np.asarray(v) for v in res.omega]
+            xq, x = FREQUENCY, [np.asarray(v) for v in res.omega]
             xlabel = f"frequency [{FREQUENCY.unit(s)}]"
-        self.query_one(RaoPlot).draw(x, ys, r.labels, title=f"{self.mode} per unit wave amplitude",
-                                     xlabel=xlabel, ylabel=f"|{self.mode}|/A [{unit_label(q, s, self.mode)}]")
+        self.query_one(RaoPlot).draw(x, ys, r.labels, title=f"{self.mode} per unit wave amplitude", xlabel=xlabel,
+                                     ylabel=f"|{self.mode}|/A [{unit_label(q, s, self.mode)}]", keep_xlim=keep_xlim,
+                                     xq=xq, system=s)
         warn = self.query_one("#rao-warnings", Static)
         lines = [f"  {x}" for x in r.limits]
         if r.warnings:
@@ -79,4 +79,4 @@ class RaoView(Vertical):
     @on(RadioSet.Changed, "#rao-axis")
     def _axis(self, event: RadioSet.Changed) -> None:
         self.axis = "frequency" if event.pressed.id == "axis-frequency" else "wavelength"
-        self.redraw()
+        self.redraw(keep_xlim=False)

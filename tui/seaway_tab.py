@@ -5,14 +5,12 @@ from __future__ import annotations
 import numpy as np
 from textual import on
 from textual.app import ComposeResult
-from textual.containers import Horizontal, Vertical
+from textual.containers import Horizontal, VerticalScroll
 from textual.widgets import Label, Select, Static
 
-from moored_body.frequency_domain import MODES
-from moored_body.units import LENGTH, TIME
-
+from .core import LENGTH, MODES, TIME
 from .jobs import Results
-from .plots import AMPLITUDE_QUANTITY, SeawayPlot
+from .plots import AMPLITUDE_QUANTITY, PlotPanel, SeawayPlot
 
 #: Seaway attribute -> label
 STATISTICS = {
@@ -22,11 +20,11 @@ STATISTICS = {
 }
 
 
-class SeawayView(Vertical):
+class SeawayView(VerticalScroll):
     """Pierson-Moskowitz seas (Eq. 13): envelope over C_D A of the significant amplitude."""
 
     def __init__(self, **kw) -> None:
-        super().__init__(**kw)
+        super().__init__(classes="tab-view", **kw)
         self.results: Results | None = None
         self.system = "us"
         self.mode = "pitch"
@@ -35,11 +33,12 @@ class SeawayView(Vertical):
     def compose(self) -> ComposeResult:
         with Horizontal(classes="toolbar"):
             yield Label("Mode", markup=False)
-            yield Select([(m, m) for m in MODES], value=self.mode, allow_blank=False, id="seaway-mode")
+            yield Select([(m, m) for m in MODES], value=self.mode, allow_blank=False, id="seaway-mode",
+                         compact=True)
             yield Label("Statistic", markup=False)
             yield Select([(label, key) for key, label in STATISTICS.items()], value=self.statistic,
-                         allow_blank=False, id="seaway-stat")
-        yield SeawayPlot(id="seaway-plot")
+                         allow_blank=False, id="seaway-stat", compact=True)
+        yield PlotPanel(SeawayPlot(id="seaway-plot"))
         yield Static("", id="seaway-note", classes="tab-note", markup=False)
 
     def show(self, results: Results | None = None, system: str | None = None) -> None:
@@ -72,7 +71,7 @@ class SeawayView(Vertical):
         plot.draw(hs, ys, labels, title=f"{STATISTICS[stat]}{extra} of {self.mode}, envelope "
                   f"{LENGTH.from_si(float(np.min(sw.cda)), s):.3g}..{LENGTH.from_si(float(np.max(sw.cda)), s):.3g} "
                   f"{LENGTH.unit(s)} C_D A", xlabel=f"h_1/3 [{LENGTH.unit(s)}]",
-                  ylabel=f"{self.mode} [{q.unit(s)}]")
+                  ylabel=f"{self.mode} [{q.unit(s)}]", xq=LENGTH, system=s)
         slack = np.asarray(sw.slack_rate)
         slack_txt = (f" Slack-cable events (Rice) at h_1/3 = {hs[-1]:.3g} {LENGTH.unit(s)}: "
                      f"{np.min(slack[..., -1]):.3g}..{np.max(slack[..., -1]):.3g} per hour.")

@@ -8,13 +8,17 @@ form's values and adapts the runner's hooks to the TUI's worker.
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
-from moored_body.body import Case
-
+from .core import Case, executors, simulate, study_layer
 from .model import case_values
+
+#: what the study progress counts: one case of one analysis
+WORK_UNIT = "case-analyses"
 
 
 class StudyCancelled(Exception):
@@ -70,25 +74,85 @@ def case_count(lengths: Sequence[int], mode: str = "grid") -> int:
     return int(math.prod(lengths))
 
 
-def run_study(study, *, progress: Callable[[float, int], None] | None = None,
+@dataclass(frozen=True)
+class StudyProgress:
+    """Where a study run is: ``done`` of ``total`` case-analyses (cases x analyses; fractional
+    inside a time-domain case), ``eta`` s left from the measured rate of each analysis kind
+    (None until every kind still to run has a rate), and per kind (done, total, s per case)."""
+
+    done: float
+    total: int
+    eta: float | None
+    kinds: tuple[tuple[str, float, int, float | None], ...]
+
+    def detail(self) -> str:
+        parts = []
+        for kind, done, total, rate in self.kinds:
+            r = "" if rate is None else (f", {rate * 1e3:.3g} ms/case" if rate < 1 else f", {rate:.3g} s/case")
+            parts.append(f"{kind.replace('_', ' ')} {done:,.0f}/{total:,}{r}")
+        return "; ".join(parts)
+
+
+class WorkRates:
+    """Measured seconds per case of each analysis kind, and the ETA they give.
+
+    Mixed studies (fast frequency-domain batches, slow time-domain cases) need one rate per
+    kind: a single average over the units done so far is far off when the kinds still to
+    run are slower or faster than those done.
+    """
+
+    def __init__(self, units) -> None:
+        self.total: dict[str, int] = {}
+        for u in units:
+            self.total[u.kind] = self.total.get(u.kind, 0) + u.size
+        self.done = dict.fromkeys(self.total, 0.0)
+        self.spent = dict.fromkeys(self.total, 0.0)
+        self.timed = dict.fromkeys(self.total, 0.0)  # cases whose time is in spent
+
+    def add(self, kind: str, cases: float, seconds: float) -> None:
+        self.done[kind] += cases
+        self.spent[kind] += seconds
+        self.timed[kind] += cases
+
+    def rate(self, kind: str, partial: tuple[str, float, float] | None = None) -> float | None:
+        spent, timed = self.spent[kind], self.timed[kind]
+        if partial is not None and partial[0] == kind:
+            timed += partial[1]
+            spent += partial[2]
+        return spent / timed if timed > 0 and spent > 0 else None
+
+    def progress(self, partial: tuple[str, float, float] | None = None) -> StudyProgress:
+        """``partial``: (kind, cases, seconds) of the unit under way (a time-domain case)."""
+        eta = 0.0
+        kinds = []
+        for kind, total in self.total.items():
+            done = self.done[kind] + (partial[1] if partial is not None and partial[0] == kind else 0.0)
+            r = self.rate(kind, partial)
+            left = total - done
+            if left > 1e-9:
+                eta = None if (eta is None or r is None) else eta + left * r
+            kinds.append((kind, done, total, r))
+        done_all = sum(k[1] for k in kinds)
+        return StudyProgress(done_all, sum(self.total.values()), eta, tuple(kinds))
+
+
+def run_study(study, *, progress: Callable[[StudyProgress], None] | None = None,
               cancelled: Callable[[], bool] = lambda: False):
     """Run ``study`` with the library's runner (:func:`moored_body.executors.run`, serial, in
     this worker thread); return its :class:`moored_body.archive.StudyResult`.
 
-    ``progress(done, total)`` counts cases x analyses and is called after every work unit and,
-    inside a time-domain run, about a hundred times per case (``done`` then fractional).
-    When ``cancelled()`` returns True the runner stops at the next unit boundary, or a
-    time-domain run at its next progress point, and :class:`StudyCancelled` is raised
-    (nothing partial is returned).
+    ``progress(StudyProgress)`` counts case-analyses (cases x analyses) and is called after
+    every work unit and, inside a time-domain run, about a hundred times per case.  The first
+    unit of every analysis kind runs first, so that each kind has a measured rate early and the
+    ETA holds when fast and slow kinds mix.  When ``cancelled()`` returns True the runner stops
+    at the next unit boundary, or a time-domain run at its next progress point, and
+    :class:`StudyCancelled` is raised (nothing partial is returned).
     """
-    from moored_body import executors
-
     ex = _WorkerExecutor(progress, cancelled)
 
     def cb(done: int, total: int, message: str = "") -> None:
-        ex.done, ex.total = done, total
-        if progress is not None:
-            progress(done, total)
+        if progress is not None and ex.rates is not None:
+            progress(ex.rates.progress())
 
     try:
         return executors.run(study, executor=ex, progress=cb, cancel=cancelled)
@@ -96,30 +160,43 @@ def run_study(study, *, progress: Callable[[float, int], None] | None = None,
         raise StudyCancelled(str(exc)) from None
 
 
+def first_of_each_kind(todo: Sequence) -> list:
+    """The units with the first one of every kind moved to the front (results do not depend on
+    the order: the runner assembles them by unit)."""
+    seen: set[str] = set()
+    first = []
+    for u in todo:
+        if u.kind not in seen:
+            seen.add(u.kind)
+            first.append(u)
+    picked = {id(u) for u in first}
+    return first + [u for u in todo if id(u) not in picked]
+
+
 class _WorkerExecutor:
     """The runner's serial executor (:func:`moored_body.executors.compute_unit` for every work
     unit, in this thread), except that a time-domain unit passes a progress hook to
     :func:`moored_body.time_domain.simulate` so that a long run reports progress and can be
-    cancelled half-way.  Its arrays are those of ``compute_unit`` (same call, same packing;
-    checked bit for bit against :func:`moored_body.executors.run` in the tests)."""
+    cancelled half-way, and that every unit is timed for the per-kind rates (:class:`WorkRates`).
+    Its arrays are those of ``compute_unit`` (same call, same packing; checked bit for bit
+    against :func:`moored_body.executors.run` in the tests)."""
 
     def __init__(self, progress, cancelled) -> None:
         self.progress, self.cancelled = progress, cancelled
-        self.done, self.total = 0, 0
+        self.rates: WorkRates | None = None
 
     def map_units(self, study, todo):
-        from moored_body import executors
-
-        for u in todo:
+        self.rates = WorkRates(todo)
+        for u in first_of_each_kind(todo):
+            t0 = time.perf_counter()
             if u.kind == "time_domain":
-                yield u, self._time_unit(study, u)
+                arrays = self._time_unit(study, u, t0)
             else:
-                yield u, executors.compute_unit(study, u.kind, u.start, u.stop)
+                arrays = executors.compute_unit(study, u.kind, u.start, u.stop)
+            self.rates.add(u.kind, u.size, time.perf_counter() - t0)
+            yield u, arrays
 
-    def _time_unit(self, study, u) -> dict[str, np.ndarray]:
-        from moored_body import executors
-        from moored_body.time_domain import simulate
-
+    def _time_unit(self, study, u, t0: float) -> dict[str, np.ndarray]:
         a = study.analysis("time_domain")
         waves, settings = a.build()
 
@@ -127,7 +204,7 @@ class _WorkerExecutor:
             if self.cancelled():
                 raise StudyCancelled(f"{study.name}: cancelled in time-domain case {u.start}")
             if self.progress is not None:
-                self.progress(self.done + fraction * u.size, self.total)
+                self.progress(self.rates.progress(("time_domain", fraction * u.size, time.perf_counter() - t0)))
 
         ts = simulate(study.cases(u.start, u.stop)[0], waves, settings, duration=a.duration, dt=a.dt,
                       record_every=a.record_every, current_speed=a.current_speed,
@@ -143,8 +220,7 @@ class _WorkerExecutor:
 
 def make_study(spec: dict):
     """A :class:`moored_body.study.Study` from :meth:`StudyView.form_spec` (validated by the study layer)."""
-    from moored_body import study as st
-
+    st = study_layer
     kinds = {"natural_frequencies": st.NaturalFrequencyAnalysis, "rao": st.RAOAnalysis,
              "seaway": st.SeawayAnalysis, "time_domain": st.TimeDomainAnalysis, "current": st.CurrentAnalysis}
     base_case: Case = spec["base"]
@@ -189,5 +265,5 @@ TIME_DT = 0.1
 TIME_SAMPLES = 1000
 
 
-__all__ = ["StudyCancelled", "parse_values", "case_count", "run_study", "make_study", "analysis_settings",
-           "TIME_DURATION", "TIME_DT"]
+__all__ = ["StudyCancelled", "StudyProgress", "WorkRates", "WORK_UNIT", "parse_values", "case_count", "run_study",
+           "first_of_each_kind", "make_study", "analysis_settings", "TIME_DURATION", "TIME_DT"]

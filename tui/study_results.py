@@ -8,14 +8,19 @@ import numpy as np
 from rich.text import Text
 from textual.widgets import DataTable
 
-from moored_body.study import CASE_PARAMETERS
-from moored_body.units import ANGLE, FORCE, FREQUENCY, LENGTH, SPEED, TIME
-
-from .model import fmt
+from .core import ANGLE, CASE_PARAMETERS, FORCE, FREQUENCY, LENGTH, SPEED, TIME
+from .model import FIELD_BY_NAME, fmt
 from .plots import AMPLITUDE_QUANTITY, RAO_QUANTITY, StudyPlot, unit_label
 
 TABLE_ROWS = 200
 MAX_CURVES = 9
+
+
+def column_name(param: str) -> str:
+    """The short symbol of a case parameter in table headers (h_B for cable_length), as the case
+    panel labels it; the parameter name itself when it has none."""
+    f = FIELD_BY_NAME.get(param)
+    return f.symbol if f is not None and f.symbol else param
 
 
 def study_parameters() -> dict:
@@ -64,7 +69,8 @@ def show_result(result, table: DataTable, plot: StudyPlot, system: str, mode: st
     params = _param_columns(result)
     quantities = study_parameters()
     table.clear(columns=True)
-    cols = [f"{n} [{quantities[n].unit(system)}]" if n in quantities else f"{n} [{u}]" for n, _, u in params]
+    cols = [f"{column_name(n)} [{quantities[n].unit(system)}]" if n in quantities else f"{n} [{u}]"
+            for n, _, u in params]
     nat = result.analyses.get("natural_frequencies")
     rao_ds = result.analyses.get("rao")
     sw_ds = result.analyses.get("seaway")
@@ -76,7 +82,7 @@ def show_result(result, table: DataTable, plot: StudyPlot, system: str, mode: st
     if td_ds is not None and mode not in td_ds.data_vars:
         td_ds = None
     if nat is not None:
-        cols += ["w pitch", "w surge", "w sway-yaw"]
+        cols += ["w pitch", "w surge", "w sway"]
     q = RAO_QUANTITY[mode]
     qs = AMPLITUDE_QUANTITY[mode]
     if rao_ds is not None:
@@ -136,25 +142,26 @@ def show_result(result, table: DataTable, plot: StudyPlot, system: str, mode: st
         amp = np.abs(var.data).reshape(n, -1, x.size)
         plot.draw(xq.from_si(x, system), [q.from_si(amp[i, 0], system) for i in pick], labels,
                   title=f"{result.name}: |{mode}|/A, first C_D A ({len(pick)} of {n} cases)",
-                  xlabel=f"{grid} [{xq.unit(system)}]", ylabel=f"[{unit_label(q, system, mode)}]")
+                  xlabel=f"{grid} [{xq.unit(system)}]", ylabel=f"[{unit_label(q, system, mode)}]", xq=xq, system=system)
     elif sw_ds is not None and "hs" in sw_ds.coords:
         hs = sw_ds.coords["hs"].data
         a = np.asarray(sw_ds.data_vars[sig_name].data, dtype=float).reshape(n, -1, hs.size)
         plot.draw(LENGTH.from_si(hs, system), [qs.from_si(np.nanmax(a[i], axis=0), system) for i in pick], labels,
                   title=f"{result.name}: A_1/3 of {mode}, max over C_D A ({len(pick)} of {n} cases)",
-                  xlabel=f"h_1/3 [{LENGTH.unit(system)}]", ylabel=f"[{qs.unit(system)}]")
+                  xlabel=f"h_1/3 [{LENGTH.unit(system)}]", ylabel=f"[{qs.unit(system)}]", xq=LENGTH, system=system)
     elif td_ds is not None and "time" in td_ds.coords:
         t = td_ds.coords["time"].data
         series = np.asarray(td_ds.data_vars[mode].data, dtype=float).reshape(n, t.size)
         plot.draw(TIME.from_si(t, system), [qs.from_si(series[i], system) for i in pick], labels,
                   title=f"{result.name}: {mode}(t), time domain ({len(pick)} of {n} cases)",
-                  xlabel=f"t [{TIME.unit(system)}]", ylabel=f"[{qs.unit(system)}]")
+                  xlabel=f"t [{TIME.unit(system)}]", ylabel=f"[{qs.unit(system)}]", xq=TIME, system=system)
     elif cur_ds is not None and "speed" in cur_ds.coords:
         name, what, cq, ys = _current_curve(cur_ds, mode, n, params)
         sp = cur_ds.coords["speed"].data
         plot.draw(SPEED.from_si(sp, system), [cq.from_si(ys[i], system) for i in pick], labels,
                   title=f"{result.name}: {what} against current speed ({len(pick)} of {n} cases)",
-                  xlabel=f"current speed [{SPEED.unit(system)}]", ylabel=f"{name} [{cq.unit(system)}]")
+                  xlabel=f"current speed [{SPEED.unit(system)}]", ylabel=f"{name} [{cq.unit(system)}]", xq=SPEED,
+                  system=system)
     else:
         plot.message("no RAO, seaway, time-domain or current analysis in this study")
 

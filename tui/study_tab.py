@@ -10,94 +10,112 @@ from pathlib import Path
 
 from textual import on, work
 from textual.app import ComposeResult
-from textual.containers import Horizontal, Vertical
-from textual.widgets import Button, Checkbox, DataTable, Input, Label, ProgressBar, Select, Static
+from textual.containers import Horizontal, VerticalScroll
+from textual.widgets import Button, DataTable, Input, Label, ProgressBar, Select, Static
 from textual.worker import Worker, get_current_worker
 
-from moored_body.body import Case, scheme_a
-from moored_body.errors import MooredBodyError
-from moored_body.frequency_domain import MODES
-from moored_body.units import SPEED
-
+from .core import DIMENSIONLESS, MODES, SPEED, Case, MooredBodyError, archive, scheme_a
 from .messages import JobFinished, JobProgress
 from .model import fmt
-from .plots import StudyPlot
+from .plots import PlotPanel, StudyPlot
 from .study_jobs import (
     TIME_DT,
     TIME_DURATION,
+    WORK_UNIT,
     StudyCancelled,
+    StudyProgress,
     case_count,
     make_study,
     parse_values,
     run_study,
 )
 from .study_results import show_result, study_parameters
+from .toggles import Check
+from .units_input import Codec, QuantityInput
 
 N_AXES = 3
 DEFAULT_AXES = (("cable_length", "10, 20, 50"), ("static_tension", "20, 60, 120"), ("", ""))
-#: current speeds of the current analysis, display units (kn in US units; converted by set_units)
+#: current speeds of the current analysis as first shown (knot in US units; kept as typed across unit switches)
 CURRENT_SPEEDS = "0:3:31"
 ANALYSIS_BOXES = (("natural_frequencies", "#st-an-natural"), ("rao", "#st-an-rao"), ("seaway", "#st-an-seaway"),
                   ("time_domain", "#st-an-time"), ("current", "#st-an-current"))
 
 
-class StudyView(Vertical):
+def values_codec(q) -> Codec:
+    """Sweep values ``a, b, c`` or ``start:stop:num[:log]`` of quantity ``q`` <-> SI tuple."""
+    return Codec(parse=lambda text, system: parse_values(text, lambda v: q.to_si(v, system)),
+                 format=lambda vals, system: _format_values(q, vals, system))
+
+
+class StudyView(VerticalScroll):
     """Parameter studies over the form's case (the base case)."""
 
     def __init__(self, **kw) -> None:
-        super().__init__(**kw)
+        super().__init__(classes="tab-view", **kw)
         self.base: Case = scheme_a()
-        self.system = "us"
         self.params = study_parameters()
         self.result = None
         self._worker: Worker | None = None
         self.saving: Worker | None = None
         self._t0 = 0.0
 
+    @property
+    def system(self) -> str:
+        return self.app.units
+
     def compose(self) -> ComposeResult:
+        system = self.app.units
         opts = [(k, k) for k in self.params]
         for i, (name, values) in enumerate(DEFAULT_AXES):
             with Horizontal(classes="toolbar axis-row"):
                 yield Label(f"Axis {i + 1}", markup=False)
                 yield Select(opts, value=name if name else Select.NULL, prompt="(none)", id=f"st-axis-{i}",
-                             classes="st-axis")
-                yield Input(values, id=f"st-values-{i}", classes="st-values",
-                            placeholder="a, b, c  or  start:stop:num")
-                yield Label(self._unit(name), id=f"st-unit-{i}", classes="field-unit", markup=False)
+                             classes="st-axis", compact=True)
+                yield QuantityInput(values_codec(self.params.get(name, DIMENSIONLESS)), values, system,
+                                    id=f"st-values-{i}", classes="st-values", compact=True,
+                                    placeholder="a, b, c  or  start:stop:num")
+                yield Label(self._unit(name), id=f"st-unit-{i}", classes="field-unit st-axis-unit", markup=False)
         with Horizontal(classes="toolbar"):
-            yield Checkbox("natural freq.", True, id="st-an-natural")
-            yield Checkbox("RAO", True, id="st-an-rao")
-            yield Checkbox("seaway", False, id="st-an-seaway")
+            yield Check("natural freq.", True, id="st-an-natural", compact=True)
+            yield Check("RAO", True, id="st-an-rao", compact=True)
+            yield Check("seaway", False, id="st-an-seaway", compact=True)
+            yield Check("current", False, id="st-an-current", compact=True)
+        with Horizontal(classes="toolbar"):
+            yield Check("time domain", False, id="st-an-time", compact=True)
+            yield Label("for", markup=False)
+            yield Input(fmt(TIME_DURATION, 5), id="st-td-duration", classes="st-num", tooltip="duration (s)",
+                        compact=True)
+            yield Label("s, dt", markup=False)
+            yield Input(fmt(TIME_DT, 5), id="st-td-dt", classes="st-num", tooltip="time step (s)", compact=True)
+            yield Label("s", markup=False)
+        with Horizontal(classes="toolbar"):
+            yield Label("current speeds", markup=False)
+            yield QuantityInput(values_codec(SPEED), CURRENT_SPEEDS, system, id="st-cur-speeds",
+                                classes="st-values", placeholder="speeds a, b  or  start:stop:num",
+                                tooltip="current speeds of the current analysis", compact=True)
+            yield Label(SPEED.unit(system), id="st-cur-unit", classes="st-unit", markup=False)
+        with Horizontal(classes="toolbar"):
             yield Label("name", markup=False)
-            yield Input("study", id="st-name", classes="st-short")
+            yield Input("study", id="st-name", classes="st-short", compact=True)
             yield Label("", id="st-count", markup=False)
         with Horizontal(classes="toolbar"):
-            yield Checkbox("time domain", False, id="st-an-time")
-            yield Label("for", markup=False)
-            yield Input(fmt(TIME_DURATION, 5), id="st-td-duration", classes="st-num", tooltip="duration (s)")
-            yield Label("s dt", markup=False)
-            yield Input(fmt(TIME_DT, 5), id="st-td-dt", classes="st-num", tooltip="time step (s)")
-            yield Label("s", markup=False)
-            yield Checkbox("current", False, id="st-an-current")
-            yield Input(CURRENT_SPEEDS, id="st-cur-speeds", classes="st-values",
-                        placeholder="speeds a, b  or  start:stop:num", tooltip="current speeds")
-            yield Label(SPEED.unit(self.system), id="st-cur-unit", classes="st-unit", markup=False)
-        with Horizontal(classes="toolbar"):
-            yield Button("Run (F6)", id="st-run", variant="primary")
-            yield Button("Cancel", id="st-cancel", variant="error", disabled=True)
-            yield ProgressBar(total=100, show_eta=True, id="st-progress")
-            yield Static("", id="st-status", markup=False)
+            yield Button("Run (F6)", id="st-run", variant="primary", compact=True)
+            yield Button("Cancel (Esc)", id="st-cancel", variant="error", disabled=True, compact=True)
+            yield ProgressBar(total=100, show_eta=False, id="st-progress")
+        yield Static("idle", id="st-status", markup=False)
         with Horizontal(classes="toolbar"):
             yield Label("archive", markup=False)
-            yield Input("moored-body-tui.h5", id="st-archive", classes="st-path")
-            yield Button("Save", id="st-save", disabled=True)
-            yield Select([(m, m) for m in MODES], value="pitch", allow_blank=False, id="st-mode")
-        with Horizontal(id="st-results"):
-            yield DataTable(id="st-table", zebra_stripes=True, cursor_type="row")
-            yield StudyPlot(id="st-plot")
+            yield Input("moored-body-tui.h5", id="st-archive", classes="st-path", compact=True)
+            yield Button("Save", id="st-save", disabled=True, compact=True)
+        with Horizontal(classes="toolbar"):
+            yield Label("show mode", markup=False)
+            yield Select([(m, m) for m in MODES], value="pitch", allow_blank=False, id="st-mode", compact=True)
+        yield DataTable(id="st-table", zebra_stripes=True, cursor_type="row")
+        yield PlotPanel(StudyPlot(id="st-plot"))
 
     def on_mount(self) -> None:
         self.update_count()
+        self.watch(self.app, "units", self._units_changed, init=False)
 
     # -- form ------------------------------------------------------------------------------
     def _unit(self, name: str) -> str:
@@ -107,27 +125,11 @@ class StudyView(Vertical):
     def set_base(self, case: Case) -> None:
         self.base = case
 
-    def set_units(self, system: str) -> None:
-        old, self.system = self.system, system
+    def _units_changed(self, system: str) -> None:
         for i in range(N_AXES):
-            name = self._axis_name(i)
-            q = self.params.get(name)
-            inp = self.query_one(f"#st-values-{i}", Input)
-            if q is not None and inp.value.strip():
-                try:
-                    vals = parse_values(inp.value, lambda v, q=q: q.to_si(v, old))
-                except ValueError:
-                    pass
-                else:
-                    inp.value = _format_values(q, vals, system)
-            self.query_one(f"#st-unit-{i}", Label).update(self._unit(name))
-        sp = self.query_one("#st-cur-speeds", Input)
-        try:
-            vals = parse_values(sp.value, lambda v: SPEED.to_si(v, old))
-        except ValueError:
-            pass
-        else:
-            sp.value = _format_values(SPEED, vals, system)
+            self.query_one(f"#st-values-{i}", QuantityInput).show_units(system)
+            self.query_one(f"#st-unit-{i}", Label).update(self._unit(self._axis_name(i)))
+        self.query_one("#st-cur-speeds", QuantityInput).show_units(system)
         self.query_one("#st-cur-unit", Label).update(SPEED.unit(system))
         if self.result is not None:
             self.show_result(self.result)
@@ -143,14 +145,17 @@ class StudyView(Vertical):
             name = self._axis_name(i)
             if not name:
                 continue
-            q = self.params[name]
-            text = self.query_one(f"#st-values-{i}", Input).value
+            inp = self.query_one(f"#st-values-{i}", QuantityInput)
             try:
-                vals = parse_values(text, lambda v, q=q: q.to_si(v, self.system))
+                vals = inp.si()
             except ValueError as exc:
-                raise ValueError(f"axis {i + 1} ({name}, {q.unit(self.system)}): {exc}") from None
-            out.append((name, vals))
+                unit = self.params[name].unit(inp.typed_system())
+                raise ValueError(f"axis {i + 1} ({name}, {unit}): {exc}") from None
+            out.append((name, tuple(vals)))
         return out
+
+    def analyses(self) -> tuple[str, ...]:
+        return tuple(k for k, wid in ANALYSIS_BOXES if self.query_one(wid, Check).value)
 
     def update_count(self) -> int:
         label = self.query_one("#st-count", Label)
@@ -160,22 +165,26 @@ class StudyView(Vertical):
             label.update(f"! {exc}")
             return 0
         n = case_count([len(v) for _, v in axes])
-        label.update(f"{n:,} cases")
+        k = len(self.analyses())
+        label.update(f"{n:,} cases x {k} analyses = {n * k:,} {WORK_UNIT}")
         return n
 
     @on(Select.Changed, ".st-axis")
     def _axis_changed(self, event: Select.Changed) -> None:
         i = int(str(event.select.id).rsplit("-", 1)[1])
-        self.query_one(f"#st-unit-{i}", Label).update(self._unit(self._axis_name(i)))
+        name = self._axis_name(i)
+        self.query_one(f"#st-values-{i}", QuantityInput).set_codec(values_codec(self.params.get(name, DIMENSIONLESS)))
+        self.query_one(f"#st-unit-{i}", Label).update(self._unit(name))
         self.update_count()
 
     @on(Input.Changed, ".st-values")
+    @on(Check.Changed)
     def _values_changed(self) -> None:
         self.update_count()
 
     def form_spec(self) -> dict:
         """The form read into plain values (UI thread); :func:`make_study` builds the Study."""
-        analyses = tuple(k for k, wid in ANALYSIS_BOXES if self.query_one(wid, Checkbox).value)
+        analyses = self.analyses()
         return {
             "name": self.query_one("#st-name", Input).value.strip() or "study",
             "axes": self.axes(),
@@ -197,11 +206,11 @@ class StudyView(Vertical):
                     raise ValueError(f"time domain {key}: allowed a number of seconds. Got: {text!r}") from None
             out["time_domain"] = td
         if "current" in analyses:
+            inp = self.query_one("#st-cur-speeds", QuantityInput)
             try:
-                speeds = parse_values(self.query_one("#st-cur-speeds", Input).value,
-                                      lambda v: SPEED.to_si(v, self.system))
+                speeds = tuple(inp.si())
             except ValueError as exc:
-                raise ValueError(f"current speeds ({SPEED.unit(self.system)}): {exc}") from None
+                raise ValueError(f"current speeds ({SPEED.unit(inp.typed_system())}): {exc}") from None
             out["current"] = {"speeds": speeds}
         return out
 
@@ -221,20 +230,23 @@ class StudyView(Vertical):
         self.query_one("#st-run", Button).disabled = True
         self.query_one("#st-cancel", Button).disabled = False
         self.query_one(ProgressBar).update(total=None, progress=0)
-        self.query_one("#st-status", Static).update("building cases...")
+        self.query_one("#st-status", Static).update("building and validating the cases...")
         self._t0 = time.perf_counter()
         self._worker = self._run(spec)
 
     @work(thread=True, exclusive=True, group="study")
     def _run(self, spec: dict) -> None:
         worker = get_current_worker()
-        t0 = time.perf_counter()
+        last = [0.0]
         try:
             study = make_study(spec)  # builds and validates every case: in the worker, not the UI thread
-            def progress(done: float, total: int) -> None:
-                el = time.perf_counter() - t0
-                eta = el / done * (total - done) if done else None
-                self.post_message(JobProgress("study", done, total, eta))
+
+            def progress(p: StudyProgress) -> None:
+                now = time.perf_counter()
+                if now - last[0] > 0.05 or p.done >= p.total:  # at most 20 screen updates a second
+                    last[0] = now
+                    self.post_message(JobProgress("study", p.done, p.total, p.eta, what=WORK_UNIT,
+                                                  detail=p.detail()))
 
             res = run_study(study, progress=progress, cancelled=lambda: worker.is_cancelled)
         except StudyCancelled:
@@ -258,8 +270,9 @@ class StudyView(Vertical):
             return
         event.stop()
         self.query_one(ProgressBar).update(total=event.total, progress=event.done)
-        eta = f", ETA {event.eta:.1f} s" if event.eta is not None else ""
-        self.query_one("#st-status", Static).update(f"{int(event.done):,}/{event.total:,} cases{eta}")
+        eta = f"ETA {event.eta:.1f} s" if event.eta is not None else "ETA: measuring"
+        self.query_one("#st-status", Static).update(
+            f"{event.done:,.0f}/{event.total:,} {event.what}, {eta}\n{event.detail}")
 
     @on(JobFinished)
     def _finished(self, event: JobFinished) -> None:
@@ -280,7 +293,8 @@ class StudyView(Vertical):
         self.result = event.result
         self.query_one("#st-save", Button).disabled = False
         n = int(self.result.attrs.get("n_cases", 0))
-        status.update(f"done: {n:,} cases in {time.perf_counter() - self._t0:.1f} s")
+        k = len(self.result.analyses)
+        status.update(f"done: {n:,} cases x {k} analyses in {time.perf_counter() - self._t0:.1f} s")
         self.show_result(self.result)
         self.app.notify(f"Study {self.result.name!r} finished: {n:,} cases.")
 
@@ -309,8 +323,6 @@ class StudyView(Vertical):
 
     @work(thread=True, group="study-save")
     def _save(self, path: str, result) -> None:
-        from moored_body import archive
-
         try:
             archive.write(path, [result], history=f"TUI saved study {result.name}")  # atomic
         except (MooredBodyError, OSError) as exc:

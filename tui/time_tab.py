@@ -9,18 +9,15 @@ import time
 import numpy as np
 from textual import on, work
 from textual.app import ComposeResult
-from textual.containers import Horizontal, Vertical
+from textual.containers import Horizontal, VerticalScroll
 from textual.widgets import Button, Input, Label, ProgressBar, Select, Static
 from textual.worker import Worker, get_current_worker
 
-from moored_body import time_domain as td
-from moored_body.body import Case, scheme_a
-from moored_body.errors import MooredBodyError
-from moored_body.units import FREQUENCY, LENGTH, TIME
-
+from .core import FREQUENCY, LENGTH, TIME, Case, MooredBodyError, TimeDomainSettings, WaveField, scheme_a, simulate
 from .messages import JobFinished, JobProgress
 from .model import FormError, fmt
-from .plots import AMPLITUDE_QUANTITY, TimePlot
+from .plots import AMPLITUDE_QUANTITY, PlotPanel, TimePlot
+from .units_input import Codec, QuantityInput
 
 OUTPUTS = ("pitch", "surge", "sway", "heave", "yaw", "tension", "tension_oscillatory", "cable_angle",
            "wave_elevation")
@@ -51,8 +48,8 @@ def run_time_domain(case: Case, kind: str, values: dict[str, float], damping: st
         wkw.update(amplitude=values["amplitude"], omega=values["omega"])
     elif kind == "irregular":
         wkw.update(hs=values["amplitude"], seed=int(values["seed"]))
-    waves = td.WaveField(**wkw)
-    settings = td.TimeDomainSettings(damping=damping, cable=cable)
+    waves = WaveField(**wkw)
+    settings = TimeDomainSettings(damping=damping, cable=cable)
     duration = values["duration"]
 
     def cb(frac: float) -> None:  # simulate() calls it with the fraction done, about 100 times
@@ -61,73 +58,109 @@ def run_time_domain(case: Case, kind: str, values: dict[str, float], damping: st
         if progress is not None:
             progress(min(max(float(frac), 0.0), 1.0))
 
-    return td.simulate(case, waves, settings, duration=duration, dt=values["dt"], progress=cb)
+    return simulate(case, waves, settings, duration=duration, dt=values["dt"], progress=cb)
 
 
-class TimeView(Vertical):
+def _codec(name: str, label: str, q) -> Codec:
+    """Text <-> SI of one run field; the refusal names the field, the range and the unit."""
+
+    def parse(text: str, system: str) -> float:
+        t = text.strip()
+        unit = q.unit(system)
+        try:
+            v = float(t)
+        except ValueError:
+            raise FormError(name, f"time domain {label}: allowed a number {unit}. Got: {t!r}") from None
+        if not math.isfinite(v) or v < 0 or (v == 0 and name in ("duration", "dt")):
+            rng = "(0, inf)" if name in ("duration", "dt", "omega") else "[0, inf)"
+            raise FormError(name, f"time domain {label}: allowed {rng} {unit}. Got: {t} {unit}")
+        return q.to_si(v, system)
+
+    return Codec(parse=parse, format=lambda v, system: fmt(q.from_si(v, system)))
+
+
+class TimeView(VerticalScroll):
     """Time series of a sea state (regular or Pierson-Moskowitz irregular)."""
 
     def __init__(self, **kw) -> None:
-        super().__init__(**kw)
+        super().__init__(classes="tab-view", **kw)
         self.case: Case = scheme_a()
-        self.system = "us"
         self.series = None
         self.output = "pitch"
         self._worker: Worker | None = None
         self._t0 = 0.0
+        self._duration = 0.0
+
+    @property
+    def system(self) -> str:
+        return self.app.units
 
     def compose(self) -> ComposeResult:
+        system = self.app.units
+        rows = (("amplitude", "omega"), ("duration", "dt", "seed"))
         with Horizontal(classes="toolbar"):
+            yield Label("Sea", markup=False)
             yield Select([("regular", "regular"), ("irregular", "irregular"), ("none", "none")], value="regular",
-                         allow_blank=False, id="td-kind")
-            for name, (label, q, default) in TIME_FIELDS.items():
-                yield Label(f"{label} [{q.unit(self.system)}]" if q else label, id=f"td-l-{name}", markup=False)
-                yield Input(fmt(q.from_si(default, self.system) if q else default), id=f"td-{name}",
-                            classes="td-input")
+                         allow_blank=False, id="td-kind", compact=True)
+        for row in rows:
+            with Horizontal(classes="toolbar"):
+                for name in row:
+                    label, q, default = TIME_FIELDS[name]
+                    yield Label(f"{label} [{q.unit(system)}]" if q else label, id=f"td-l-{name}", markup=False)
+                    if q is None:
+                        yield Input(fmt(default), id=f"td-{name}", classes="td-input", compact=True)
+                    else:
+                        inp = QuantityInput(_codec(name, label, q), "", system, id=f"td-{name}", classes="td-input",
+                                            compact=True)
+                        inp.set_si(default, system)
+                        yield inp
         with Horizontal(classes="toolbar"):
             yield Select([("quadratic drag", "quadratic"), ("linear (C_D A)", "linear")], value="quadratic",
-                         allow_blank=False, id="td-damping")
+                         allow_blank=False, id="td-damping", compact=True)
             yield Select([("taut cable", "taut"), ("elastic cable", "elastic")], value="taut", allow_blank=False,
-                         id="td-cable")
-            yield Button("Run (F7)", id="td-run", variant="primary")
-            yield Button("Cancel", id="td-cancel", variant="error", disabled=True)
+                         id="td-cable", compact=True)
+        with Horizontal(classes="toolbar"):
+            yield Button("Run (F7)", id="td-run", variant="primary", compact=True)
+            yield Button("Cancel (Esc)", id="td-cancel", variant="error", disabled=True, compact=True)
             yield ProgressBar(total=100, show_eta=False, id="td-progress")
+        yield Static("", id="td-status", markup=False)
         with Horizontal(classes="toolbar"):
             yield Label("Plot", markup=False)
-            yield Select([(o, o) for o in OUTPUTS], value=self.output, allow_blank=False, id="td-output")
-        yield TimePlot(id="td-plot")
+            yield Select([(o, o) for o in OUTPUTS], value=self.output, allow_blank=False, id="td-output",
+                         compact=True)
+        yield PlotPanel(TimePlot(id="td-plot"))
         yield Static("Press F7 to run the time-domain model for this sea state.", id="td-summary",
                      classes="tab-note", markup=False)
+
+    def on_mount(self) -> None:
+        self.watch(self.app, "units", self._units_changed, init=False)
 
     def set_case(self, case: Case) -> None:
         self.case = case
 
-    def set_units(self, system: str) -> None:
-        old, self.system = self.system, system
+    def _units_changed(self, system: str) -> None:
         for name, (label, q, _) in TIME_FIELDS.items():
             if q is None:
                 continue
-            inp = self.query_one(f"#td-{name}", Input)
-            try:
-                inp.value = fmt(q.from_si(q.to_si(float(inp.value), old), system))
-            except ValueError:
-                pass
+            self.query_one(f"#td-{name}", QuantityInput).show_units(system)
             self.query_one(f"#td-l-{name}", Label).update(f"{label} [{q.unit(system)}]")
         self.redraw()
 
     def values(self) -> dict[str, float]:
+        """The run's SI values, each from the text as typed in its units (raises FormError)."""
         out = {}
         for name, (label, q, _) in TIME_FIELDS.items():
+            if q is not None:
+                out[name] = self.query_one(f"#td-{name}", QuantityInput).si()
+                continue
             text = self.query_one(f"#td-{name}", Input).value.strip()
-            unit = q.unit(self.system) if q else ""
             try:
                 v = float(text)
             except ValueError:
-                raise FormError(name, f"time domain {label}: allowed a number {unit}. Got: {text!r}") from None
-            if not math.isfinite(v) or v < 0 or (v == 0 and name in ("duration", "dt")):
-                rng = "(0, inf)" if name in ("duration", "dt", "omega") else "[0, inf)"
-                raise FormError(name, f"time domain {label}: allowed {rng} {unit}. Got: {text} {unit}")
-            out[name] = q.to_si(v, self.system) if q else v
+                raise FormError(name, f"time domain {label}: allowed a number. Got: {text!r}") from None
+            if not math.isfinite(v) or v < 0:
+                raise FormError(name, f"time domain {label}: allowed [0, inf). Got: {text}")
+            out[name] = v
         return out
 
     # -- running ---------------------------------------------------------------------------------
@@ -145,8 +178,10 @@ class TimeView(Vertical):
         cable = str(self.query_one("#td-cable", Select).value)
         self.query_one("#td-run", Button).disabled = True
         self.query_one("#td-cancel", Button).disabled = False
-        self.query_one(ProgressBar).update(total=100, progress=0)
+        self.query_one(ProgressBar).update(total=values["duration"], progress=0)
+        self.query_one("#td-status", Static).update(f"0 of {fmt(values['duration'], 5)} s simulated")
         self.query_one("#td-summary", Static).update("running...")
+        self._duration = values["duration"]
         self._t0 = time.perf_counter()
         self._worker = self._run(self.case, kind, values, damping, cable)
 
@@ -155,11 +190,15 @@ class TimeView(Vertical):
         worker = get_current_worker()
         last = [0.0]
 
+        t0 = time.perf_counter()
+
         def progress(frac: float) -> None:
             now = time.perf_counter()
             if now - last[0] > 0.05 or frac >= 1.0:
                 last[0] = now
-                self.post_message(JobProgress("time", int(frac * 1000), 1000))
+                eta = (now - t0) / frac * (1.0 - frac) if frac > 0 else None
+                self.post_message(JobProgress("time", frac * values["duration"], values["duration"], eta,
+                                              what="s simulated"))
 
         try:
             ts = run_time_domain(case, kind, values, damping, cable, progress=progress,
@@ -183,6 +222,9 @@ class TimeView(Vertical):
         if event.job == "time":
             event.stop()
             self.query_one(ProgressBar).update(total=event.total, progress=event.done)
+            eta = f", ETA {event.eta:.1f} s" if event.eta is not None else ""
+            self.query_one("#td-status", Static).update(
+                f"{event.done:.4g} of {event.total:.4g} {event.what}{eta}")
 
     @on(JobFinished)
     def _finished(self, event: JobFinished) -> None:
@@ -192,7 +234,9 @@ class TimeView(Vertical):
         self.query_one("#td-run", Button).disabled = False
         self.query_one("#td-cancel", Button).disabled = True
         summary = self.query_one("#td-summary", Static)
+        status = self.query_one("#td-status", Static)
         if event.cancelled:
+            status.update("cancelled")
             summary.update("Time-domain run cancelled.")
             self.app.notify("Time-domain run cancelled.", severity="warning")
             return
@@ -203,8 +247,10 @@ class TimeView(Vertical):
         self.series = event.result
         bar = self.query_one(ProgressBar)
         bar.update(total=bar.total or 100, progress=bar.total or 100)
+        elapsed = time.perf_counter() - self._t0
+        status.update(f"done: {fmt(self._duration, 5)} s simulated in {elapsed:.1f} s")
         self.redraw()
-        self.app.notify(f"Time-domain run finished ({time.perf_counter() - self._t0:.1f} s).")
+        self.app.notify(f"Time-domain run finished ({elapsed:.1f} s).")
 
     def _get(self, key: str) -> np.ndarray | None:
         ts = self.series
@@ -229,7 +275,7 @@ class TimeView(Vertical):
             return
         q = AMPLITUDE_QUANTITY[self.output]
         plot.draw(t, [q.from_si(y, s)], [self.output], title=f"{self.output} time series",
-                  xlabel="t [s]", ylabel=f"{self.output} [{q.unit(s)}]")
+                  xlabel="t [s]", ylabel=f"{self.output} [{q.unit(s)}]", xq=TIME, system=s)
         lines = []
         slack = self._get("slack")
         count = self._get("slack_count")
