@@ -18,6 +18,7 @@ pytest.importorskip("textual_plotext")
 from moored_body.tui.app import MooredBodyApp  # noqa: E402
 from moored_body.tui.archive_tab import ArchiveView  # noqa: E402
 from moored_body.tui.case_panel import CasePanel  # noqa: E402
+from moored_body.tui.export import read_csv  # noqa: E402
 from moored_body.tui.file_picker import FilePicker  # noqa: E402
 from moored_body.tui.help_screen import HelpScreen  # noqa: E402
 from moored_body.tui.jobs import WAVELENGTH_RANGE  # noqa: E402
@@ -72,16 +73,19 @@ def test_opens_on_nominal_case_with_results_shown():
         assert case.body.static_tension == pytest.approx(60 * LBF) and case.heading == pytest.approx(math.pi)
         # the curves are the library's RAOs: the form's case differs from scheme_a() only by the
         # printed digits of z_G (-0.1917 ft vs 0.6833 - 0.875 ft, 1e-16 relative), hence rtol 1e-12
-        lam = np.linspace(*WAVELENGTH_RANGE, res.rao_lambda.wavelength.shape[1])
+        lam = res.rao_lambda.wavelength[0]
+        # the grid starts at the report's 50 ft and reaches past the pitch resonance (not a fixed 1500 ft)
+        assert lam[0] == pytest.approx(WAVELENGTH_RANGE[0]) and lam[-1] > res.pitch_wavelength[0]
         direct = rao([scheme_a()] * 3, wavelength=lam, cda=np.array([0.2, 1.0, 2.0]) * FT)
         np.testing.assert_allclose(np.abs(res.rao_lambda.pitch), np.abs(direct.pitch), rtol=1e-12)
-        # natural frequencies tab: Table 2 row (60 lbf, 20 ft): pitch 0.325, surge 0.188, sway-yaw 0.132
+        # natural frequencies tab, one column per case: Table 2 (60 lbf, 20 ft): pitch 0.325,
+        # surge 0.188, sway-yaw 0.132
         t = app.query_one("#natural-table", DataTable)
-        row = t.get_row_at(0)
+        col = [str(t.get_row_at(i)[1]) for i in range(3)]
         nf = natural_frequencies(scheme_a())
-        assert row[1] == f"{nf.pitch[0]:.3f}" and row[2] == f"{nf.surge[0]:.3f}"
-        assert abs(float(row[1]) - 0.325) < 0.01 and abs(float(row[2]) - 0.188) < 0.005
-        assert abs(float(row[3]) - 0.132) < 0.005
+        assert col[0] == f"{nf.pitch[0]:.3f}" and col[1] == f"{nf.surge[0]:.3f}"
+        assert abs(float(col[0]) - 0.325) < 0.01 and abs(float(col[1]) - 0.188) < 0.005
+        assert abs(float(col[2]) - 0.132) < 0.005
         assert "case" in str(app.sub_title)
     drive(body)
 
@@ -186,7 +190,8 @@ def test_current_tab_shows_the_librarys_stability_summary():
         assert shown == f"{crit / KNOT:.3g} knot"
         # the report's conclusion 1: stable at zero pitch below about 2.4 knots
         assert float(shown.split()[0]) == pytest.approx(2.4, abs=0.1)
-        assert "Table 5 m_w" in rows
+        coef = str(app.query_one("#cur-coefficients", Static).render())
+        assert "Table 5:" in coef and "m_w=" in coef
         await pilot.press("f2")
         await settle(pilot)
         t = app.query_one("#cur-table", DataTable)
@@ -223,8 +228,8 @@ def test_cancel_a_running_study():
         await pilot.pause()
         assert "10,000 cases" in str(app.query_one("#st-count").render())
         await pilot.press("f6")
-        await wait_until(pilot, lambda: "cases" in str(app.query_one("#st-status").render())
-                         and "/" in str(app.query_one("#st-status").render()))
+        # progress in the units it counts: 10^4 cases x 3 analyses (natural, RAO, seaway) = 30,000 case-analyses
+        await wait_until(pilot, lambda: "/30,000 case-analyses" in str(app.query_one("#st-status").render()))
         await pilot.press("escape")
         await wait_until(pilot, lambda: str(app.query_one("#st-status").render()) == "cancelled")
         assert view.result is None
@@ -289,7 +294,9 @@ def test_save_reopen_compare_export(tmp_path):
         av.compare_marked()
         await settle(pilot)
         text = str(app.query_one("#ar-status", Static).render())
-        assert "a vs b" in text and "differences" in text and "cable_length" in text  # 50 ft vs 40 ft
+        # compared at matching coordinates: 10 and 20 ft are in both, 50 ft only in a, 40 ft only in b
+        assert "a vs b" in text and "variables differ at matching coordinates" in text
+        assert "rao: only in a: cable_length = 15.24" in text and "only in b: cable_length = 12.192" in text
         # export the loaded study: HDF5 (a valid archive) and CSV
         assert av.export(str(tmp_path / "export.h5"))
         await settle(pilot)
@@ -297,8 +304,10 @@ def test_save_reopen_compare_export(tmp_path):
         assert archive.compare(tmp_path / "export.h5", path, study="a") == []
         assert av.export(str(tmp_path / "export.csv"))
         await settle(pilot)
-        head = (tmp_path / "export.csv").read_text().splitlines()[0]
-        assert head == "analysis,variable,units,dims,index,value"
+        blocks = read_csv(tmp_path / "export.csv")
+        assert blocks[0]["header"] == ("# study a; analysis natural_frequencies; dims (cable_length static_tension); "
+                                       "rows: names, units, values")
+        assert blocks[0]["columns"][:3] == ["cable_length", "static_tension", "pitch"]
     drive(body)
 
 
@@ -459,7 +468,7 @@ def test_browse_a_library_written_seaway_study(tmp_path):
         t = app.query_one("#ar-table", DataTable)
         assert t.row_count == 2
         labels = [str(c.label) for c in t.columns.values()]
-        assert labels == ["heading [deg]", "max A_1/3 pitch [deg]"]
+        assert labels == ["beta [deg]", "max A_1/3 pitch [deg]"]
         for i in range(2):
             assert float(t.get_row_at(i)[1]) == pytest.approx(math.degrees(np.nanmax(stored[i])), rel=1e-3)
         assert float(t.get_row_at(0)[0]) == pytest.approx(180.0)
@@ -497,7 +506,7 @@ def test_time_domain_study_matches_the_library():
         pitch = ref.data_vars["pitch"].data  # (cable_length, time), rad
         t = app.query_one("#st-table", DataTable)
         labels = [str(c.label) for c in t.columns.values()]
-        assert labels == ["cable_length [ft]", "max |pitch(t)| [deg]", "slack events"]
+        assert labels == ["h_B [ft]", "max |pitch(t)| [deg]", "slack events"]
         assert t.row_count == 2
         for i in range(2):
             assert t.get_row_at(i)[1] == f"{np.degrees(np.abs(pitch[i]).max()):.4g}"
@@ -556,7 +565,7 @@ def test_current_study_matches_the_library():
         ref = executors.run(study).analyses["current"]
         t = app.query_one("#st-table", DataTable)
         labels = [str(c.label) for c in t.columns.values()]
-        assert labels == ["cable_length [ft]", "v crit pitch [knot]", "v crit heading [knot]",
+        assert labels == ["h_B [ft]", "v crit pitch [knot]", "v crit heading [knot]",
                           "stable heading [deg]", "max pitch eq. [deg]"]
         for i in range(2):
             row = t.get_row_at(i)
@@ -611,8 +620,6 @@ def _two_archives(tmp_path):
 
 def test_compare_a_study_with_one_of_another_archive(tmp_path):
     pa, pb = _two_archives(tmp_path)
-    expected = archive.compare(pa, pb, study="s")  # the library's own comparison
-    assert expected
 
     async def body(app, pilot):
         av = app.query_one(ArchiveView)
@@ -629,15 +636,19 @@ def test_compare_a_study_with_one_of_another_archive(tmp_path):
         await settle(pilot)
         assert not isinstance(app.screen, FilePicker)
         text = str(app.query_one("#ar-status", Static).render())
-        assert f"first.h5:s vs second.h5:s: {len(expected)} differences" in text
-        for d in expected[:12]:
-            assert f"{d.analysis}/{d.variable}: {d.reason}" in text
-        assert "cable_length" in text  # 20 ft against 30 ft
+        # matched by coordinates: the 10 ft cases agree bit for bit; 20 ft and 30 ft are each in one file only
+        assert "first.h5:s vs second.h5:s: 0 of " in text and "variables differ at matching coordinates" in text
+        assert "only in first.h5:s: cable_length = 6.096" in text
+        assert "only in second.h5:s: cable_length = 9.144" in text
+        drawn = app.query_one("#ar-plot").drawn
+        assert drawn["labels"] == ["first.h5:s: cable_length=10", "second.h5:s: cable_length=10"]
+        np.testing.assert_array_equal(drawn["ys"][0], drawn["ys"][1])  # the same case in both files
         # the same study under another name in the second file: identical bit for bit
         app.query_one("#ar-other-study", Input).value = "t"
         assert av.compare_with_file(pb)
         await settle(pilot)
-        assert "first.h5:s and second.h5:t: identical results" in str(app.query_one("#ar-status", Static).render())
+        assert "first.h5:s and second.h5:t: identical at every coordinate" in str(
+            app.query_one("#ar-status", Static).render())
         # a study name the second file does not have is an error naming the allowed ones
         assert av.compare_with_file(pb, "nope")
         await settle(pilot)
@@ -667,7 +678,7 @@ def test_browse_a_library_written_zip_current_study(tmp_path):
         await settle(pilot)
         t = app.query_one("#ar-table", DataTable)
         labels = [str(c.label) for c in t.columns.values()]
-        assert labels[:3] == ["cable_length [ft]", "static_tension [lbf]", "v crit pitch [knot]"]
+        assert labels[:3] == ["h_B [ft]", "T_s [lbf]", "v crit pitch [knot]"]
         assert [t.get_row_at(i)[:2] for i in range(2)] == [["20", "20"], ["50", "120"]]
         for i in range(2):
             assert t.get_row_at(i)[3] == f"{ds.data_vars['critical_speed_horizontal'].data[i] / KNOT:.4g}"

@@ -155,9 +155,35 @@ def test_run_study_is_the_librarys_runner_bit_for_bit():
                analyses=(NaturalFrequencyAnalysis(), TimeDomainAnalysis(duration=30.0, dt=0.1, record_every=3),
                          CurrentAnalysis(speeds=(0.0, 0.5, 1.0))))
     seen = []
-    res = run_study(st, progress=lambda done, total: seen.append((done, total)))
+    res = run_study(st, progress=seen.append)
     assert archive.compare(res, executors.run(st)) == []
-    assert seen[-1] == (6, 6)
-    fractional = [d for d, _ in seen if d != int(d)]
+    assert (seen[-1].done, seen[-1].total, seen[-1].eta) == (6, 6, 0.0)
+    fractional = [p.done for p in seen if p.done != int(p.done)]
     assert fractional and all(0 < d < 6 for d in fractional)  # progress inside the time-domain runs
-    assert [d for d, _ in seen] == sorted(d for d, _ in seen)
+    assert [p.done for p in seen] == sorted(p.done for p in seen)
+    # the first unit of every kind runs first: after three units (2 + 1 + 1 case-analyses)
+    # every kind has a measured rate, and the ETA is known from then on
+    after = [p for p in seen if p.done >= 4]
+    assert all(k[3] is not None for k in after[0].kinds), after[0]
+    assert all(p.eta is not None for p in after)
+    assert "case-analyses" not in seen[-1].detail() and "time domain 2/2" in seen[-1].detail()
+
+
+def test_eta_uses_the_rate_of_each_kind():
+    """Mixed fast and slow kinds: the ETA is the sum over kinds of cases left x that kind's
+    measured seconds per case (a single average rate would be far off)."""
+    from moored_body.tui.study_jobs import WorkRates
+
+    from moored_body.executors import Unit
+
+    units = [Unit("rao", 0, 500), Unit("rao", 500, 1000)] + [Unit("time_domain", i, i + 1) for i in range(10)]
+    r = WorkRates(units)
+    assert r.progress().eta is None  # nothing measured
+    r.add("rao", 500, 0.5)  # 1 ms per case
+    assert r.progress().eta is None  # the time-domain rate is not known yet
+    r.add("time_domain", 1, 2.0)  # 2 s per case
+    p = r.progress()
+    assert p.done == 501 and p.total == 1010
+    assert p.eta == pytest.approx(500 * 1e-3 + 9 * 2.0)  # not (1010 - 501) x 2.5 s / 501
+    half = r.progress(("time_domain", 0.5, 1.0))  # half-way through the next time-domain case
+    assert half.done == 501.5 and half.eta == pytest.approx(500 * 1e-3 + 8.5 * 2.0)

@@ -19,7 +19,7 @@ from .export import export_study
 from .file_picker import FilePicker
 from .messages import JobFinished
 from .plots import AMPLITUDE_QUANTITY, RAO_QUANTITY, PlotPanel, StudyPlot, unit_label
-from .study_results import show_result
+from .study_results import case_label, show_result
 
 #: x quantity of the overlaid curves by grid dimension
 GRID_QUANTITY = {"wavelength": LENGTH, "omega": FREQUENCY, "hs": LENGTH, "time": TIME, "speed": SPEED}
@@ -269,7 +269,7 @@ class ArchiveView(VerticalScroll):
         xq = GRID_QUANTITY[ov.grid]
         ylab = unit_label(q, s, mode) if ov.analysis == "rao" else q.unit(s)
         plot.draw([xq.from_si(x, s) for _, _, x, _ in ov.curves], [q.from_si(y, s) for *_, y in ov.curves],
-                  [f"{who}: {label}" for who, label, _, _ in ov.curves],
+                  [f"{who}: {case_label(case, s)}" for who, case, _, _ in ov.curves],
                   title=f"{ov.analysis}/{ov.variable}: {cmp.a} vs {cmp.b} at {ov.matched} matching cases",
                   xlabel=f"{ov.grid} [{xq.unit(s)}]", ylabel=f"|{ov.variable}| [{ylab}]", xq=xq, system=s)
 

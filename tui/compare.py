@@ -241,18 +241,20 @@ MAX_OVERLAID = 4
 
 @dataclass(frozen=True)
 class Overlay:
-    """Curves of both studies at matching cases (SI): ``curves`` are (study, case label, x, y)."""
+    """Curves of both studies at matching cases (SI): ``curves`` are (study, case, x, y), the
+    case as ((dimension, value), ...) - the swept parameters' SI values, or the zip case's
+    parameter values under the dimension "case"."""
 
     analysis: str
     variable: str
     grid: str
     units: str
-    curves: tuple[tuple[str, str, np.ndarray, np.ndarray], ...]
+    curves: tuple[tuple[str, tuple, np.ndarray, np.ndarray], ...]
     matched: int
 
 
-def _curves(ds, var: str, grid: str) -> dict[tuple, tuple[np.ndarray, np.ndarray, str]]:
-    """Case key -> (x, |y| reduced over the non-grid, non-case dims, label) of one study."""
+def _curves(ds, var: str, grid: str) -> dict[tuple, tuple[np.ndarray, np.ndarray, tuple]]:
+    """Case key -> (x, |y| over the grid at the first damping factor / net buoyancy, case) of one study."""
     v = ds.data_vars[var]
     data = np.abs(np.asarray(v.data, dtype=complex if np.iscomplexobj(v.data) else float))
     dims = list(v.dims)
@@ -275,12 +277,13 @@ def _curves(ds, var: str, grid: str) -> dict[tuple, tuple[np.ndarray, np.ndarray
             if d == "case":
                 k = _case_keys(ds, data.shape[dims.index("case")])[i]
                 key.append(k)
-                parts.append("case " + ", ".join(f"{x:.4g}" for x in k))
+                aux = [a for a in ds.aux_coords if a in ds.data_vars]
+                parts += list(zip(aux, k)) if aux else [("case", k[0])]
             else:
                 c = float(_coord(ds, d, shape[dims.index(d)])[i])
-                key.append(round(c, 9))
-                parts.append(f"{d}={c:.4g}")
-        out[tuple(key)] = (x, data[idx], ", ".join(parts) or "base case")
+                key.append(float(f"{c:.12g}"))  # equal to 12 digits: the same coordinate
+                parts.append((d, c))
+        out[tuple(key)] = (x, data[idx], tuple(parts))
     return out
 
 

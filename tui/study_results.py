@@ -23,6 +23,15 @@ def column_name(param: str) -> str:
     return f.symbol if f is not None and f.symbol else param
 
 
+def case_label(case: tuple, system: str) -> str:
+    """``((parameter, SI value), ...)`` as ``"cable_length=20, static_tension=60"`` in ``system``."""
+    parts = []
+    for name, v in case:
+        q = CASE_PARAMETERS.get(name)
+        parts.append(f"{name}={fmt(q.from_si(float(v), system) if q else float(v), 4)}")
+    return ", ".join(parts) or "base case"
+
+
 def study_parameters() -> dict:
     """The study layer's case parameters and their quantities (``moored_body.study.CASE_PARAMETERS``)."""
     return dict(CASE_PARAMETERS)
