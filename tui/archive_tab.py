@@ -19,8 +19,10 @@ from .export import export_study
 from .file_picker import FilePicker
 from .messages import JobFinished
 from .plots import AMPLITUDE_QUANTITY, RAO_QUANTITY, PlotPanel, StudyPlot, unit_label
-from .study_results import case_label, show_result
+from .study_results import case_label, column_name, show_result
 
+#: short names of the analyses in the list of studies
+ANALYSIS_SHORT = {"natural_frequencies": "natural", "time_domain": "time"}
 #: x quantity of the overlaid curves by grid dimension
 GRID_QUANTITY = {"wavelength": LENGTH, "omega": FREQUENCY, "hs": LENGTH, "time": TIME, "speed": SPEED}
 
@@ -66,8 +68,7 @@ class ArchiveView(VerticalScroll):
         yield PlotPanel(StudyPlot(id="ar-plot"))
 
     def on_mount(self) -> None:
-        self.query_one("#ar-studies", DataTable).add_columns("study", "title", "cases", "dims", "analyses",
-                                                             "elapsed [s]")
+        self.query_one("#ar-studies", DataTable).add_columns("study", "cases", "dims", "analyses")
         self.watch(self.app, "units", self._units_changed, init=False)
 
     def _units_changed(self, system: str) -> None:
@@ -227,8 +228,8 @@ class ArchiveView(VerticalScroll):
             t = self.query_one("#ar-studies", DataTable)
             t.clear()
             for s in self.studies:
-                t.add_row(Text(s.name), Text(s.title[:40]), f"{s.n_cases:,}", " x ".join(s.dims), ", ".join(s.analyses),
-                          f"{s.elapsed:.2f}" if np.isfinite(s.elapsed) else "-")
+                t.add_row(Text(s.name), f"{s.n_cases:,}", Text(" x ".join(column_name(d) for d in s.dims)),
+                          Text(", ".join(ANALYSIS_SHORT.get(a, a) for a in s.analyses)))
             self.marked = []
             for b in ("#ar-load", "#ar-mark", "#ar-compare-file"):
                 self.query_one(b, Button).disabled = not self.studies
@@ -239,7 +240,10 @@ class ArchiveView(VerticalScroll):
             self.compared = None
             self.query_one("#ar-export", Button).disabled = False
             self._show_loaded()
-            status.update(f"loaded {self.loaded.name!r}: " + ", ".join(self.loaded.analyses))
+            r = self.loaded
+            el = float(r.attrs.get("elapsed", np.nan))
+            status.update(f"loaded {r.name!r}" + (f" ({r.attrs['title']})" if r.attrs.get("title") else "")
+                          + ": " + ", ".join(r.analyses) + (f"; computed in {el:.2f} s" if np.isfinite(el) else ""))
         elif event.job == "archive-export":
             name, target, fmt = event.result
             status.update(f"exported {name!r} to {target} ({fmt})")
