@@ -1,12 +1,18 @@
-"""Snapshot tests of the TUI's main screens (pytest-textual-snapshot).
+"""Snapshot tests of the TUI's screens at the README's 120x40 and at 100x30 (pytest-textual-snapshot).
 
 Deterministic by construction: fixed terminal size, fixed theme, no clock in the header,
-and only screens without timing text (elapsed times and ETAs are not snapshotted).
-Update with ``pytest tests/test_tui_snapshots.py --snapshot-update`` after checking the
-new SVGs by eye.
+and only screens without timing text (elapsed times and ETAs are not snapshotted).  The
+snapshots were taken with the textual, textual-plotext and plotext versions pinned in
+pyproject.toml's ``tui`` extra; a different version draws differently, so the tests skip
+rather than fail under another one.  Update with
+``pytest tests/test_tui_snapshots.py --snapshot-update`` after checking the new SVGs by eye.
 """
 
 from __future__ import annotations
+
+import re
+from importlib.metadata import version
+from pathlib import Path
 
 import pytest
 
@@ -17,7 +23,17 @@ from moored_body.tui.app import MooredBodyApp  # noqa: E402
 from textual.widgets import Input  # noqa: E402
 from tui_helpers import settle  # noqa: E402
 
-SIZE = (150, 45)
+SIZES = {"120x40": (120, 40), "100x30": (100, 30)}
+
+
+def _pinned() -> dict[str, str]:
+    text = (Path(__file__).resolve().parents[1] / "pyproject.toml").read_text()
+    line = next(ln for ln in text.splitlines() if ln.startswith("tui = "))
+    return dict(re.findall(r'"([A-Za-z0-9_.-]+)==([^"]+)"', line))
+
+
+_wrong = {p: (v, version(p)) for p, v in _pinned().items() if version(p) != v}
+pytestmark = pytest.mark.skipif(bool(_wrong), reason=f"snapshots taken with other versions: {_wrong}")
 
 
 def _app() -> MooredBodyApp:
@@ -26,28 +42,28 @@ def _app() -> MooredBodyApp:
     return app
 
 
-def test_snapshot_main_screen_rao(snap_compare):
+def _tab(tab: str):
+    async def before(pilot):
+        await settle(pilot)
+        pilot.app.action_show_tab(tab)
+        await settle(pilot)
+    return before
+
+
+@pytest.mark.parametrize("size", SIZES)
+def test_snapshot_main_screen_rao(snap_compare, size):
     """Opens on the nominal case: RAO tab, pitch against wavelength, three damping factors."""
-    assert snap_compare(_app(), terminal_size=SIZE, run_before=settle)
+    assert snap_compare(_app(), terminal_size=SIZES[size], run_before=settle)
 
 
-def test_snapshot_natural_frequencies(snap_compare):
-    async def before(pilot):
-        await settle(pilot)
-        pilot.app.action_show_tab("tab-natural")
-        await pilot.pause()
-    assert snap_compare(_app(), terminal_size=SIZE, run_before=before)
+@pytest.mark.parametrize("size", SIZES)
+@pytest.mark.parametrize("tab", ["natural", "seaway", "current", "time", "study", "archive"])
+def test_snapshot_tab(snap_compare, size, tab):
+    assert snap_compare(_app(), terminal_size=SIZES[size], run_before=_tab(f"tab-{tab}"))
 
 
-def test_snapshot_seaway(snap_compare):
-    async def before(pilot):
-        await settle(pilot)
-        pilot.app.action_show_tab("tab-seaway")
-        await pilot.pause()
-    assert snap_compare(_app(), terminal_size=SIZE, run_before=before)
-
-
-def test_snapshot_invalid_case_us_units(snap_compare):
+@pytest.mark.parametrize("size", SIZES)
+def test_snapshot_invalid_case_us_units(snap_compare, size):
     async def before(pilot):
         await settle(pilot)
         inp = pilot.app.query_one("#f-static_tension", Input)
@@ -55,46 +71,30 @@ def test_snapshot_invalid_case_us_units(snap_compare):
         inp.value = "-5"
         await pilot.press("enter")
         await settle(pilot)
-    assert snap_compare(_app(), terminal_size=SIZE, run_before=before)
+    assert snap_compare(_app(), terminal_size=SIZES[size], run_before=before)
 
 
-def test_snapshot_si_units_depth_family(snap_compare):
+@pytest.mark.parametrize("size", SIZES)
+def test_snapshot_si_units_depth_family_edited(snap_compare, size):
+    """SI units, the water-depth family, then an edit: the preset line says "edited"."""
     async def before(pilot):
         await settle(pilot)
         await pilot.press("f2")
         await settle(pilot)
         pilot.app.query_one("#preset").value = "depth"
         await settle(pilot)
-    assert snap_compare(_app(), terminal_size=SIZE, run_before=before)
-
-
-def test_snapshot_study_tab(snap_compare):
-    async def before(pilot):
+        inp = pilot.app.query_one("#f-static_tension", Input)
+        inp.focus()
+        inp.value = "400"
+        await pilot.press("enter")
         await settle(pilot)
-        pilot.app.action_show_tab("tab-study")
-        await pilot.pause()
-    assert snap_compare(_app(), terminal_size=SIZE, run_before=before)
+    assert snap_compare(_app(), terminal_size=SIZES[size], run_before=before)
 
 
-def test_snapshot_current(snap_compare):
-    async def before(pilot):
-        await settle(pilot)
-        pilot.app.action_show_tab("tab-current")
-        await settle(pilot)
-    assert snap_compare(_app(), terminal_size=SIZE, run_before=before)
-
-
-def test_snapshot_time_tab_before_run(snap_compare):
-    async def before(pilot):
-        await settle(pilot)
-        pilot.app.action_show_tab("tab-time")
-        await pilot.pause()
-    assert snap_compare(_app(), terminal_size=SIZE, run_before=before)
-
-
-def test_snapshot_help(snap_compare):
+@pytest.mark.parametrize("size", SIZES)
+def test_snapshot_help(snap_compare, size):
     async def before(pilot):
         await settle(pilot)
         await pilot.press("f1")
-        await pilot.pause()
-    assert snap_compare(_app(), terminal_size=SIZE, run_before=before)
+        await settle(pilot)
+    assert snap_compare(_app(), terminal_size=SIZES[size], run_before=before)
