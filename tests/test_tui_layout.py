@@ -14,6 +14,7 @@ import pytest
 pytest.importorskip("textual")
 
 from moored_body.tui.app import TABS, MooredBodyApp  # noqa: E402
+from moored_body.tui.plots import LinePlot  # noqa: E402
 from textual.containers import ScrollableContainer  # noqa: E402
 from textual.geometry import Region  # noqa: E402
 from textual.widgets import (  # noqa: E402
@@ -27,8 +28,6 @@ from textual.widgets import (  # noqa: E402
 )
 from textual.widgets._toggle_button import ToggleButton  # noqa: E402
 from tui_helpers import settle  # noqa: E402
-
-from moored_body.tui.plots import LinePlot  # noqa: E402
 
 #: the kinds of widget that must be visible: controls, values, progress, plots
 KINDS = (Input, Button, Select, ToggleButton, ProgressBar, DataTable, LinePlot, Static)

@@ -224,6 +224,21 @@ class MooredBodyApp(App[None]):
         self.action_show_tab("tab-archive")
         self.query_one(ArchiveView).pick()
 
+    def action_archive_path(self) -> None:
+        self.action_show_tab("tab-archive")
+        self.call_after_refresh(self.query_one(ArchiveView).prompt, "#ar-path",
+                                "Type an archive path and press Enter to list it.")
+
+    def action_export_study(self) -> None:
+        """Export the loaded study to the path in the export field, or focus the field to type one."""
+        self.action_show_tab("tab-archive")
+        view = self.query_one(ArchiveView)
+        if view.loaded is not None and view.query_one("#ar-export-path").value.strip():
+            view.export()
+        else:
+            self.call_after_refresh(view.prompt, "#ar-export-path",
+                                    "Type the export file (.csv, .nc or .h5) and press Enter.")
+
     def action_next_theme(self) -> None:
         names = sorted(self.available_themes)
         i = names.index(self.theme) if self.theme in names else -1

@@ -77,6 +77,11 @@ class ArchiveView(VerticalScroll):
         elif self.loaded is not None:
             self._show_loaded()
 
+    def prompt(self, field: str, text: str) -> None:
+        """Focus ``field`` and say in the status line what to type there."""
+        self.query_one(field, Input).focus()
+        self.query_one("#ar-status", Static).update(text)
+
     def mode(self) -> str:
         return str(self.query_one("#ar-mode", Select).value)
 
@@ -234,7 +239,11 @@ class ArchiveView(VerticalScroll):
             for b in ("#ar-load", "#ar-mark", "#ar-compare-file"):
                 self.query_one(b, Button).disabled = not self.studies
             self.query_one("#ar-compare", Button).disabled = True
-            status.update(f"{self.path.name}: {len(self.studies)} studies. Enter or Load opens the selected one.")
+            n = len(self.studies)
+            status.update(f"{self.path.name}: {n} {'study' if n == 1 else 'studies'}. "
+                          + ("Loading it." if n == 1 else "Enter or Load opens the selected one."))
+            if n == 1:
+                self.load_selected()
         elif event.job == "archive-load":
             self.loaded = event.result
             self.compared = None
@@ -312,4 +321,8 @@ class ArchiveView(VerticalScroll):
 
     @on(Button.Pressed, "#ar-export")
     def _export_pressed(self) -> None:
+        self.export()
+
+    @on(Input.Submitted, "#ar-export-path")
+    def _export_entered(self) -> None:
         self.export()

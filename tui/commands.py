@@ -16,6 +16,8 @@ ACTIONS: tuple[tuple[str, str, str], ...] = (
     ("Cancel job", "Cancel the running study or time-domain job", "cancel_job"),
     ("Save study to archive", "Save the last study's results to the archive file", "save_study"),
     ("Open archive", "Pick an archive file and list its studies", "open_archive"),
+    ("Type an archive path", "Focus the Archive tab's path field (Enter lists the archive)", "archive_path"),
+    ("Export loaded study", "Export the study loaded in the Archive tab (.csv, .nc or .h5)", "export_study"),
     ("Next theme", "Cycle through the available themes", "next_theme"),
     ("Show RAO tab", "Regular-wave responses (Alt+1)", "show_tab('tab-rao')"),
     ("Show natural frequencies tab", "Table 2 resonances (Alt+2)", "show_tab('tab-natural')"),
