@@ -42,7 +42,7 @@ TABS = ("tab-rao", "tab-natural", "tab-seaway", "tab-current", "tab-time", "tab-
 #: Textual reads ESC + digit (what a terminal sends for Alt+digit) as the macOS Option
 #: characters; those keys are bound as well so that Alt+digit works in every terminal
 ALT_DIGIT_KEYS = ("inverted_exclamation_mark", "trade_mark_sign", "pound_sign", "cent_sign", "infinity",
-                  "section_sign", "pilcrow_sign")
+                  "section_sign", "pilcrow_sign")  # the text fields leave them to the app (units_input.APP_KEYS)
 TAB_TITLES = (("tab-rao", "RAO"), ("tab-natural", "Natural"), ("tab-seaway", "Seaway"), ("tab-current", "Current"),
               ("tab-time", "Time"), ("tab-study", "Study"), ("tab-archive", "Archive"))
 

@@ -20,6 +20,7 @@ from .file_picker import FilePicker
 from .messages import JobFinished
 from .plots import AMPLITUDE_QUANTITY, RAO_QUANTITY, PlotPanel, StudyPlot, unit_label
 from .study_results import case_label, column_name, show_result
+from .units_input import TextInput
 
 #: short names of the analyses in the list of studies
 ANALYSIS_SHORT = {"natural_frequencies": "natural", "time_domain": "time"}
@@ -46,18 +47,19 @@ class ArchiveView(VerticalScroll):
     def compose(self) -> ComposeResult:
         with Horizontal(classes="toolbar"):
             yield Button("Open (Ctrl+O)", id="ar-open", compact=True)
-            yield Input("", placeholder="archive path (Enter lists it)", id="ar-path", classes="st-path",
+            yield TextInput("", placeholder="archive path (Enter lists it)", id="ar-path", classes="st-path",
                         compact=True)
             yield Button("Load", id="ar-load", disabled=True, compact=True)
         with Horizontal(classes="toolbar"):
             yield Button("Mark", id="ar-mark", disabled=True, compact=True, tooltip="mark for compare")
             yield Button("Compare marked", id="ar-compare", disabled=True, compact=True)
             yield Label("or with", markup=False)
-            yield Input("", placeholder="(same name)", id="ar-other-study", classes="st-short", compact=True)
+            yield TextInput("", placeholder="(same name)", id="ar-other-study", classes="st-short", compact=True)
             yield Button("of file...", id="ar-compare-file", disabled=True, compact=True)
         with Horizontal(classes="toolbar"):
             yield Label("export", markup=False)
-            yield Input("", placeholder="file .csv, .nc or .h5", id="ar-export-path", classes="st-path", compact=True)
+            yield TextInput("", placeholder="file .csv, .nc or .h5", id="ar-export-path", classes="st-path",
+                            compact=True)
             yield Button("Export", id="ar-export", disabled=True, compact=True)
         with Horizontal(classes="toolbar"):
             yield Label("show mode", markup=False)

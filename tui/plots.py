@@ -35,6 +35,7 @@ from .core import (
     TIME,
     Quantity,
 )
+from .units_input import TextInput
 
 #: |RAO| per unit wave amplitude, by mode
 RAO_QUANTITY: dict[str, Quantity] = {
@@ -110,6 +111,7 @@ class LinePlot(PlotextPlot):
         self._labels = ("", "", "")
         self._marker = "braille"
         self._built_for: tuple | None = None
+        self._cache = None
         #: what was put into plotext at the last render (after windowing and the envelope)
         self.rendered: list[tuple[np.ndarray, np.ndarray]] = []
 
@@ -261,11 +263,14 @@ class LinePlot(PlotextPlot):
         plt.ylabel(ylabel)
 
     def render(self):
-        key = (self.size.width, self.size.height, self.xlim)
-        if self._built_for != key:
+        """The plot, rebuilt only when its data, window, size or theme changed (a plotext build
+        of a few thousand points takes tens of milliseconds: a screen refresh must not redo it)."""
+        key = (self.size.width, self.size.height, self.xlim, self.app.theme)
+        if self._built_for != key or self._cache is None:
             self._build()
             self._built_for = key
-        return super().render()
+            self._cache = super().render()
+        return self._cache
 
     def on_resize(self) -> None:
         self._built_for = None
@@ -321,7 +326,7 @@ class PlotRange(Horizontal):
 
     def compose(self) -> ComposeResult:
         yield Label("x range", classes="pr-label", markup=False)
-        yield Input("auto", id=f"{self.plot_id}-range", classes="pr-input", compact=True,
+        yield TextInput("auto", id=f"{self.plot_id}-range", classes="pr-input", compact=True,
                     tooltip="x window of the plot in the axis unit: lo:hi, or auto (follow the data)")
         yield Label("", id=f"{self.plot_id}-range-unit", classes="pr-unit", markup=False)
         yield Button("-", id=f"{self.plot_id}-zoom-out", classes="pr-button", compact=True, tooltip="zoom out (-)")

@@ -31,7 +31,7 @@ from .study_jobs import (
 )
 from .study_results import show_result, study_parameters
 from .toggles import Check
-from .units_input import Codec, QuantityInput
+from .units_input import Codec, QuantityInput, TextInput
 
 N_AXES = 3
 DEFAULT_AXES = (("cable_length", "10, 20, 50"), ("static_tension", "20, 60, 120"), ("", ""))
@@ -83,10 +83,10 @@ class StudyView(VerticalScroll):
         with Horizontal(classes="toolbar"):
             yield Check("time domain", False, id="st-an-time", compact=True)
             yield Label("for", markup=False)
-            yield Input(fmt(TIME_DURATION, 5), id="st-td-duration", classes="st-num", tooltip="duration (s)",
+            yield TextInput(fmt(TIME_DURATION, 5), id="st-td-duration", classes="st-num", tooltip="duration (s)",
                         compact=True)
             yield Label("s, dt", markup=False)
-            yield Input(fmt(TIME_DT, 5), id="st-td-dt", classes="st-num", tooltip="time step (s)", compact=True)
+            yield TextInput(fmt(TIME_DT, 5), id="st-td-dt", classes="st-num", tooltip="time step (s)", compact=True)
             yield Label("s", markup=False)
         with Horizontal(classes="toolbar"):
             yield Label("current speeds", markup=False)
@@ -96,7 +96,7 @@ class StudyView(VerticalScroll):
             yield Label(SPEED.unit(system), id="st-cur-unit", classes="st-unit", markup=False)
         with Horizontal(classes="toolbar"):
             yield Label("name", markup=False)
-            yield Input("study", id="st-name", classes="st-short", compact=True)
+            yield TextInput("study", id="st-name", classes="st-short", compact=True)
             yield Label("", id="st-count", markup=False)
         with Horizontal(classes="toolbar"):
             yield Button("Run (F6)", id="st-run", variant="primary", compact=True)
@@ -105,7 +105,7 @@ class StudyView(VerticalScroll):
         yield Static("idle", id="st-status", markup=False)
         with Horizontal(classes="toolbar"):
             yield Label("archive", markup=False)
-            yield Input("moored-body-tui.h5", id="st-archive", classes="st-path", compact=True)
+            yield TextInput("moored-body-tui.h5", id="st-archive", classes="st-path", compact=True)
             yield Button("Save", id="st-save", disabled=True, compact=True)
         with Horizontal(classes="toolbar"):
             yield Label("show mode", markup=False)

@@ -17,7 +17,7 @@ from .core import FREQUENCY, LENGTH, TIME, Case, MooredBodyError, TimeDomainSett
 from .messages import JobFinished, JobProgress
 from .model import FormError, fmt
 from .plots import AMPLITUDE_QUANTITY, PlotPanel, TimePlot
-from .units_input import Codec, QuantityInput
+from .units_input import Codec, QuantityInput, TextInput
 
 OUTPUTS = ("pitch", "surge", "sway", "heave", "yaw", "tension", "tension_oscillatory", "cable_angle",
            "wave_elevation")
@@ -108,7 +108,7 @@ class TimeView(VerticalScroll):
                     label, q, default = TIME_FIELDS[name]
                     yield Label(f"{label} [{q.unit(system)}]" if q else label, id=f"td-l-{name}", markup=False)
                     if q is None:
-                        yield Input(fmt(default), id=f"td-{name}", classes="td-input", compact=True)
+                        yield TextInput(fmt(default), id=f"td-{name}", classes="td-input", compact=True)
                     else:
                         inp = QuantityInput(_codec(name, label, q), "", system, id=f"td-{name}", classes="td-input",
                                             compact=True)

@@ -107,7 +107,20 @@ class UnitText:
         return self.shown
 
 
-class QuantityInput(Input):
+#: keys a text field leaves to the app: what a terminal's Alt+digit arrives as (the tab keys)
+APP_KEYS = frozenset({"inverted_exclamation_mark", "trade_mark_sign", "pound_sign", "cent_sign", "infinity",
+                      "section_sign", "pilcrow_sign"})
+
+
+class TextInput(Input):
+    """An ``Input`` that leaves the app's tab keys (Alt+1 .. Alt+7) to the app instead of
+    typing the characters Textual reads them as."""
+
+    def check_consume_key(self, key: str, character: str | None) -> bool:
+        return key not in APP_KEYS and super().check_consume_key(key, character)
+
+
+class QuantityInput(TextInput):
     """An ``Input`` whose value is a physical quantity (or a list of them) kept as typed.
 
     Its owner calls :meth:`show_units` on a unit switch and :meth:`si` to read the value.
@@ -143,4 +156,4 @@ class QuantityInput(Input):
         self._put(self.unit_text.set_codec(codec, self.value))
 
 
-__all__ = ["Codec", "UnitText", "QuantityInput"]
+__all__ = ["Codec", "UnitText", "TextInput", "QuantityInput", "APP_KEYS"]
