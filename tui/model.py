@@ -1,8 +1,8 @@
 """The case form's model: fields, units, presets, and turning text into a :class:`Case`.
 
 No physics here: every number that reaches the core is converted with
-:mod:`moored_body.model.units` and validated by the core itself (``Body``/``Mooring``/``Case``
-raise :class:`~moored_body.model.errors.ParameterError`); this module only restates those
+:mod:`moored_body.units` and validated by the core itself (``Body``/``Mooring``/``Case``
+raise :class:`~moored_body.errors.ParameterError`); this module only restates those
 messages in the user's units and against the form field that caused them.
 """
 
@@ -13,11 +13,19 @@ import re
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-from moored_body.frequency.rao import CDA_A
-from moored_body.model.body import Case, scheme_a
-from moored_body.model.errors import MooredBodyError, ParameterError
-from moored_body.model.parameters import CASE_PARAMETERS
-from moored_body.model.units import FT, LBF, LENGTH, Quantity
+from .core import (
+    CDA_A,
+    FT,
+    LBF,
+    LENGTH,
+    PARAMETERS,
+    Case,
+    MooredBodyError,
+    ParameterError,
+    Quantity,
+    scheme_a,
+)
+from .units_input import Codec
 
 #: axial drag X_uu: kg/m in SI, slug/ft in US units
 
@@ -36,18 +44,20 @@ class Field:
     optional: bool = False
     allow_inf: bool = False
     help: str = ""
+    #: short symbol for the "edited" notes (T_s=120 lbf)
+    symbol: str = ""
 
 
 #: the case form's fields: the library's one parameter table (moored_body.model.parameters), in its order
 FIELDS: tuple[Field, ...] = tuple(Field(p.name, p.label, p.quantity, optional=p.optional, allow_inf=p.allow_inf,
-                                        help=p.hint) for p in CASE_PARAMETERS)
+                                        help=p.hint, symbol=p.symbol) for p in PARAMETERS)
 FIELD_BY_NAME: dict[str, Field] = {f.name: f for f in FIELDS}
 
 #: The report's damping-factor envelope, 0.2 <= C_D A <= 2.0 ft, and its nominal 1.0 ft.
 CDA_REPORT = (0.2 * FT, CDA_A, 2.0 * FT)
 
 
-class FormError(MooredBodyError):
+class FormError(MooredBodyError, ValueError):
     """A form value is not acceptable; ``field`` names the form field."""
 
     def __init__(self, field: str, message: str) -> None:
@@ -150,16 +160,25 @@ def case_from_texts(texts: Mapping[str, str], system: str) -> Case:
         naming the field, the allowed range and the unit (parse errors, or the core's
         ParameterError restated).
     """
-    vals = {f.name: parse_field(f, texts.get(f.name, ""), system) for f in FIELDS}
+    vals = {f.name: (parse_field(f, texts.get(f.name, ""), system), texts.get(f.name, ""), system) for f in FIELDS}
+    return case_from_values(vals, system)
+
+
+def case_from_values(values: Mapping[str, tuple[float | None, str, str]], system: str = "us") -> Case:
+    """Build a :class:`Case` from parsed fields: name -> (SI value or None, text, unit system of
+    the text).  Messages name the text in its unit; the core's range in ``system``."""
+    vals = {k: v[0] for k, v in values.items()}
+
+    def text(name: str) -> str:
+        return f"{values[name][1].strip()} {LENGTH.unit(values[name][2])}"
+
     changes = {k: v for k, v in vals.items() if v is not None or k == "inertia_cg"}
     depth, hb = changes["depth"], changes["cable_length"]
     if math.isinf(hb) and not math.isinf(depth):
-        raise FormError("depth", f"Water depth h: allowed inf when the cable length is inf. "
-                                 f"Got: {texts['depth'].strip()} {LENGTH.unit(system)}")
+        raise FormError("depth", f"Water depth h: allowed inf when the cable length is inf. Got: {text('depth')}")
     if vals["submergence"] is not None and not math.isinf(depth):
         raise FormError("submergence", "Submergence: allowed only with infinite depth (blank otherwise: it is "
-                                       f"depth - cable length). Got: {texts['submergence'].strip()} "
-                                       f"{LENGTH.unit(system)}")
+                                       f"depth - cable length). Got: {text('submergence')}")
     try:
         return scheme_a(**changes)
     except ParameterError as exc:
@@ -240,6 +259,32 @@ def cda_text(cda: tuple[float, ...], system: str) -> str:
     return ", ".join(fmt(LENGTH.from_si(v, system), 4) for v in cda)
 
 
+# -- codecs of the unit-keeping inputs (units_input.QuantityInput) ------------------------------
+def field_codec(field: Field) -> Codec:
+    """Text <-> SI value of one case field (blank optional fields are None)."""
+    return Codec(parse=lambda text, system: parse_field(field, text, system),
+                 format=lambda v, system: fmt(None if v is None else field.quantity.from_si(v, system)))
+
+
+#: the damping factors C_D A list (m)
+CDA_CODEC = Codec(parse=cda_from_text, format=cda_text)
+
+
+def edits(case: Case, reference: Case, system: str, skip: frozenset[str] | set[str] = frozenset()) -> list[str]:
+    """The fields in which ``case`` differs from ``reference``, as ``"T_s=120 lbf"`` in ``system``
+    (``skip``: fields a preset family varies itself)."""
+    a, b = case_values(case), case_values(reference)
+    out = []
+    for f in FIELDS:
+        if f.name in skip or a[f.name] == b[f.name]:
+            continue
+        v = a[f.name]
+        text = "default" if v is None else fmt(f.quantity.from_si(v, system), 4)
+        unit = f.quantity.unit(system)
+        out.append(f"{f.symbol}={text}" + (f" {unit}" if unit != "1" and v is not None else ""))
+    return out
+
+
 __all__ = ["FIELDS", "FIELD_BY_NAME", "Field", "FormError", "PRESETS", "PRESET_BY_KEY", "Preset", "CDA_REPORT",
-           "case_from_texts", "case_values", "form_texts", "parse_field", "restate", "family", "cda_from_text",
-           "cda_text", "fmt"]
+           "case_from_texts", "case_from_values", "case_values", "form_texts", "parse_field", "restate", "family",
+           "cda_from_text", "cda_text", "fmt", "field_codec", "CDA_CODEC", "edits"]

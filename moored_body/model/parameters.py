@@ -35,6 +35,8 @@ class Parameter:
         What it is (with its report equation where there is one).
     hint : str
         A short hint for forms (the TUI's tooltip).
+    symbol : str
+        The report's symbol, for compact notes (``T_s=120 lbf``).
     lo, hi : float, SI
         Allowed range (``lo_open``/``hi_open``: the ends excluded); ``allow_inf``: ``inf`` is allowed too.
     optional : bool
@@ -50,6 +52,7 @@ class Parameter:
     label: str
     description: str
     hint: str = ""
+    symbol: str = ""
     lo: float = -math.inf
     hi: float = math.inf
     lo_open: bool = False
@@ -74,46 +77,46 @@ class Parameter:
 
 
 CASE_PARAMETERS: tuple[Parameter, ...] = (
-    Parameter(name="depth", hint="inf for deep water",
+    Parameter(name="depth", symbol="h", hint="inf for deep water",
               quantity=LENGTH, label="Water depth h", lo=0.0, lo_open=True, allow_inf=True,
               description="water depth h; INF for deep water (then case.submergence is used)",
               cli="--depth", fmu="case.depth"),
-    Parameter(name="cable_length", hint="bottom to baseline; inf with depth inf",
+    Parameter(name="cable_length", symbol="h_B", hint="bottom to baseline; inf with depth inf",
               quantity=LENGTH, label="Cable length h_B", lo=0.0, lo_open=True, allow_inf=True,
               description="cable length h_B, bottom to baseline; INF with depth INF",
               cli="--cable-length", fmu="case.cable_length"),
-    Parameter(name="submergence", hint="baseline depth; only with infinite depth (blank: depth - cable)",
+    Parameter(name="submergence", symbol="sub", hint="baseline depth; only with infinite depth (blank: depth - cable)",
               quantity=LENGTH, label="Submergence", lo=0.0, lo_open=True, optional=True,
               description="baseline depth below the calm surface (used only with depth INF)",
               cli="--submergence", fmu="case.submergence"),
-    Parameter(name="static_tension", hint="net buoyancy B - W (Eq. 1)",
+    Parameter(name="static_tension", symbol="T_s", hint="net buoyancy B - W (Eq. 1)",
               quantity=FORCE, label="Static tension T_s", lo=0.0, lo_open=True, hi_open=True,
               description="static cable tension T_s = B - W (Eq. 1)", cli="--tension", fmu="case.static_tension"),
-    Parameter(name="snap_tension", hint="cable breaking tension (Eq. 9)",
+    Parameter(name="snap_tension", symbol="T_snap", hint="cable breaking tension (Eq. 9)",
               quantity=FORCE, label="Snap tension", lo=0.0, lo_open=True, allow_inf=True,
               description="cable breaking tension (Eq. 9); INF if not a limit",
               cli="--snap-tension", fmu="case.snap_tension"),
-    Parameter(name="heading", hint="180 deg = head seas",
+    Parameter(name="heading", symbol="beta", hint="180 deg = head seas",
               quantity=ANGLE, label="Wave heading beta", lo=-2 * math.pi, hi=2 * math.pi,
               description="wave heading beta relative to body x; pi = head seas", cli="--heading",
               fmu="case.heading"),
-    Parameter(name="zg", hint="relative to the axis (Table 1: -0.1917 ft)",
+    Parameter(name="zg", symbol="z_G", hint="relative to the axis (Table 1: -0.1917 ft)",
               quantity=LENGTH, label="Vertical CG z_G", lo_open=True, hi_open=True,
               description="vertical CG relative to the axis (Table 1: -0.1917 ft)",
               cli="--zg", fmu="case.zg"),
-    Parameter(name="attachment_offset", hint="report: 2 ft",
-              quantity=LENGTH, label="Attachment ahead of CG",
+    Parameter(name="attachment_offset", symbol="x_att", hint="report: 2 ft",
+              quantity=LENGTH, label="Attachment fwd of CG",
               description="cable attachment ahead of the CG (report: 2 ft)",
               cli="--attachment-offset", fmu="case.attachment_offset"),
-    Parameter(name="inertia_cg", hint="blank: Table 1 interpolation",
+    Parameter(name="inertia_cg", symbol="I_G", hint="blank: Table 1 interpolation",
               quantity=INERTIA, label="Inertia about CG I_G", lo=0.0, lo_open=True,
               optional=True, description="pitch/yaw moment of inertia about the CG; 0 = interpolate Table 1 in T_s",
               fmu="case.inertia_cg"),
-    Parameter(name="drag_coefficient", hint="report: 0.4 to 1.2",
+    Parameter(name="drag_coefficient", symbol="C_D", hint="report: 0.4 to 1.2",
               quantity=DIMENSIONLESS, label="Cross-flow C_D", lo=0.0, hi=10.0,
               description="cross-flow drag coefficient C_D", cli="--cd",
               fmu="case.drag_coefficient"),
-    Parameter(name="surge_drag", hint="report: 0",
+    Parameter(name="surge_drag", symbol="X_uu", hint="report: 0",
               quantity=DRAG_PER_LENGTH, label="Axial drag X_uu", lo=0.0,
               description="axial quadratic drag X_uu (report: 0)", fmu="case.surge_drag"),
 )

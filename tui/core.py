@@ -1,0 +1,74 @@
+"""The one place where the TUI imports the physics core (``moored_body``).
+
+Every other module of ``tui/`` takes core names from here, so that moving the core's modules
+changes this file only.  Names that ``moored_body`` exports itself are taken from it; the few it
+does not export (the unit quantities, the one case-parameter table, the study layer's analysis
+classes, a handful of constants) come from their layer's module.
+"""
+
+from __future__ import annotations
+
+from moored_body import (
+    RAO,
+    TABLE_4,
+    TABLE_5,
+    ArchiveError,
+    Case,
+    MooredBodyError,
+    NaturalFrequencies,
+    ParameterError,
+    Study,
+    SweepAxis,
+    TimeDomainSettings,
+    WaveField,
+    archive,
+    executors,
+    natural_frequencies,
+    rao,
+    scheme_a,
+    significant,
+    simulate,
+    steady_attitude,
+    wavelength_from_omega,
+)
+from moored_body.current import stability as _stability
+from moored_body.current import statics as _current_statics
+from moored_body.frequency import rao as _freq
+from moored_body.frequency import seaway as _seaway
+from moored_body.model import parameters as _parameters
+from moored_body.model import units
+from moored_body.studies import definition as study_layer
+from moored_body.studies.analyses import time_domain as time_domain_analysis
+
+#: physical quantities (SI <-> US customary), :mod:`moored_body.units`
+Quantity = units.Quantity
+FT, LBF, SLUG, KNOT = units.FT, units.LBF, units.SLUG, units.KNOT
+LENGTH, FORCE, FORCE_PER_LENGTH, INERTIA, SPEED = units.LENGTH, units.FORCE, units.FORCE_PER_LENGTH, \
+    units.INERTIA, units.SPEED
+ANGLE, ANGLE_PER_LENGTH, FREQUENCY, TIME, DIMENSIONLESS = units.ANGLE, units.ANGLE_PER_LENGTH, \
+    units.FREQUENCY, units.TIME, units.DIMENSIONLESS
+
+#: response modes of the frequency-domain solver, the report's nominal C_D A (m), 30 deg (rad)
+MODES: tuple[str, ...] = _freq.MODES
+CDA_A: float = _freq.CDA_A
+ANGLE_LIMIT: float = _freq.ANGLE_LIMIT
+#: the seaway envelope's damping factors (m)
+CDA_ENVELOPE = _seaway.CDA_ENVELOPE
+#: the study layer's case parameters and their quantities
+CASE_PARAMETERS = study_layer.CASE_PARAMETERS
+#: the library's one table of case parameters (labels, descriptions, ranges, units)
+PARAMETERS = _parameters.CASE_PARAMETERS
+DRAG_PER_LENGTH = _parameters.DRAG_PER_LENGTH
+stability_summary = _stability.summary
+bifurcation_speed = _current_statics.bifurcation_speed
+
+__all__ = [
+    "RAO", "ArchiveError", "Case", "MooredBodyError", "NaturalFrequencies", "ParameterError", "Study", "SweepAxis",
+    "TimeDomainSettings", "WaveField", "archive", "executors", "natural_frequencies", "rao", "scheme_a",
+    "significant", "simulate", "steady_attitude", "wavelength_from_omega", "units", "study_layer", "Quantity",
+    "FT", "LBF", "SLUG", "KNOT", "LENGTH", "FORCE", "FORCE_PER_LENGTH", "INERTIA", "SPEED", "ANGLE",
+    "ANGLE_PER_LENGTH", "FREQUENCY", "TIME", "DIMENSIONLESS", "MODES", "CDA_A", "ANGLE_LIMIT", "CDA_ENVELOPE",
+    "CASE_PARAMETERS", "PARAMETERS", "DRAG_PER_LENGTH", "time_domain_analysis", "stability_summary", "TABLE_4",
+    "TABLE_5",
+    "bifurcation_speed",
+]
