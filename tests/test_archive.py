@@ -77,7 +77,7 @@ def test_xarray_opens_every_group_with_named_coordinates(every):
     xr = pytest.importorskip("xarray")
     path, res = every
     for kind, ds in res.analyses.items():
-        x = xr.open_dataset(path, group=f"every/{kind}", engine="h5netcdf")
+        x = xr.open_dataset(arc.study_file(path, "every"), group=f"every/{kind}", engine="h5netcdf")
         for c in ds.coords:
             assert c in x.coords and x[c].attrs["units"] == ds.coords[c].units
             np.testing.assert_array_equal(x[c].values, ds.coords[c].data)
@@ -89,7 +89,7 @@ def test_xarray_opens_every_group_with_named_coordinates(every):
         if kind != "spectrum":  # zip mode: the swept parameters are non-index coordinates
             assert "cable_length" in x.coords and x["cable_length"].dims == ("case",)
         x.close()
-    x = xr.open_dataset(path, group="every/rao", engine="h5netcdf")
+    x = xr.open_dataset(arc.study_file(path, "every"), group="every/rao", engine="h5netcdf")
     assert dict(x.sizes) == {"case": 2, "cda": 2, "omega": 25}
     x.close()
 
@@ -100,7 +100,7 @@ def test_grid_study_gives_one_dimension_per_axis_in_xarray(tmp_path):
                                 S.SweepAxis(name="heading", values=(90 * DEG, 180 * DEG))),
                 analyses=(S.RAOAnalysis(values=(0.3, 0.5), cda=(FT,)),))
     ex.run_to_archive([s], tmp_path / "g.h5")
-    x = xr.open_dataset(tmp_path / "g.h5", group="g/rao", engine="h5netcdf")
+    x = xr.open_dataset(arc.study_file(tmp_path / "g.h5", "g"), group="g/rao", engine="h5netcdf")
     assert x["pitch"].dims == ("static_tension", "heading", "cda", "omega") and x["pitch"].dtype == complex
     np.testing.assert_allclose(x["static_tension"].values, [20 * LBF, 60 * LBF, 120 * LBF], rtol=1e-15)
     x.close()
@@ -285,10 +285,10 @@ def test_bad_files_raise_archive_error(tmp_path, every):
     newer = tmp_path / "newer.h5"
     newer.write_bytes(Path(path).read_bytes())
     with h5py.File(newer, "a") as f:
-        f.attrs["format_version"] = "2.0"
+        f.attrs["format_version"] = "3.0"
     with pytest.raises(ArchiveError, match="upgrade moored-body"):
         arc.list_studies(newer)
-    with pytest.raises(ArchiveError, match="study allowed one of: every"):
+    with pytest.raises(ArchiveError, match="study: allowed one of: every"):
         arc.load(path, "nope")
 
 

@@ -6,13 +6,19 @@ import csv
 import json
 import math
 import os
+import re
 import sys
 import time
 
 import numpy as np
 
+from ..model.errors import refusal
 from ..studies import archive as arc
+from ..studies import storage
 from .common import CliError, jsonable
+
+#: --scheduler: "local" or a dask address (tcp://host:port, tls://..., inproc://...)
+_SCHEDULER_RE = re.compile(r"^(local|(tcp|tls|ucx|inproc|ws|wss)://[^\s/:]+(:\d{1,5})?)$")
 
 #: serial estimate (s) above which ``study run`` without --workers uses one worker process per core
 AUTO_PROCESSES_ABOVE = 3.0
@@ -65,7 +71,7 @@ def _workers(args) -> int:
     if w is None:
         return 1
     if w < 1 or w > 1024:
-        raise CliError(f"--workers: allowed an integer in [1, 1024]. Got: {w}")
+        raise CliError(refusal("--workers", w, "an integer in [1, 1024]"))
     return w
 
 
@@ -92,9 +98,13 @@ def _study_run(args) -> int:
     from ..studies.definition import load_many
     from ..studies.runner import estimate, run_to_archive
 
+    if args.scheduler is not None and not _SCHEDULER_RE.match(args.scheduler):
+        raise CliError(refusal("--scheduler", args.scheduler, "local or a dask address such as tcp://host:8786"))
     if args.scheduler is not None and args.workers is not None and args.scheduler != "local":
         raise CliError(f"--workers: allowed only without --scheduler ADDRESS (or with --scheduler local). "
                        f"Got: --workers {args.workers} --scheduler {args.scheduler}")
+    if not args.dry_run:
+        storage.check_writable(args.output)  # an unusable -o fails before any computation
     studies, text = load_many(args.spec)
     n = sum(s.n_cases for s in studies)
     serial = sum(estimate(s) for s in studies)
@@ -117,7 +127,8 @@ def _study_run(args) -> int:
     title = args.title or ("" if os.path.exists(args.output) else studies[0].title)  # "": keep the archive's
     results = run_to_archive(studies, args.output, title=title, definition=text,
                              workers=workers, scheduler=args.scheduler, progress=bar, resume=not args.no_resume,
-                             compression=args.compression)
+                             compression=args.compression,
+                             on_wait=lambda msg: print(f"moored-body study: {msg}", file=sys.stderr))
     for r in results:
         a = r.attrs
         print(f"{r.name}: {a['n_cases']} cases, {a['computed']} units computed, {a['resumed']} resumed, "
@@ -227,7 +238,13 @@ def _archive_export(args) -> int:
     for k in kinds:
         if k not in r.analyses:
             raise CliError(f"--analysis: allowed one of {', '.join(r.analyses)}. Got: {k!r}")
-    out = open(args.output, "w", newline="", encoding="utf-8") if args.output else sys.stdout
+    out = sys.stdout
+    if args.output is not None:
+        target = storage.real_target(args.output, "--output")
+        try:
+            out = open(target, "w", newline="", encoding="utf-8")
+        except OSError as exc:
+            raise storage.unwritable(args.output, exc, "--output") from None
     try:
         if args.format == "json":
             payload = {"study": r.name, "definition": r.definition, "attrs": r.attrs, "analyses": {}}
@@ -285,6 +302,29 @@ def _archive_compare(args) -> int:
                   + (f" (max abs {d.max_abs:.3g}, max rel {d.max_rel:.3g})" if d.reason == "values" else ""))
         print("equal" if not diffs else f"{len(diffs)} differences")
     return 0 if not diffs else 1
+
+
+def _archive_validate(args) -> int:
+    studies = arc.validate(args.archive)
+    root = arc.info(args.archive)
+    checked = "no checksums (format 1.x: run 'moored-body archive upgrade')" \
+        if str(root.get("format_version", "")).startswith("1.") else "every SHA-256 checksum matches"
+    print(f"{args.archive}: {len(studies)} studies, {sum(s.n_cases for s in studies)} cases, {checked}")
+    return 0
+
+
+def _archive_pack(args) -> int:
+    arc.pack(args.archive, args.output)
+    print(f"wrote {args.output} (one self-contained file, {len(arc.studies_in(args.output))} studies)",
+          file=sys.stderr)
+    return 0
+
+
+def _archive_upgrade(args) -> int:
+    old = arc.upgrade(args.archive)
+    print(f"{args.archive}: format {old} -> {arc.FORMAT_VERSION} (index and study files in "
+          f"{os.path.basename(os.path.realpath(args.archive))}{arc.STORE_SUFFIX})", file=sys.stderr)
+    return 0
 
 
 # -- reproduce --------------------------------------------------------------------------------
@@ -347,6 +387,16 @@ def register(subparsers) -> None:
     a.add_argument("--atol", type=float, default=0.0)
     a.add_argument("--json", action="store_true")
     a.set_defaults(func=_archive_compare)
+    a = sp.add_parser("validate", help="read every study and check its SHA-256 checksums (exit 2 on damage)")
+    a.add_argument("archive")
+    a.set_defaults(func=_archive_validate)
+    a = sp.add_parser("pack", help="write the archive as one self-contained file (to share)")
+    a.add_argument("archive")
+    a.add_argument("-o", "--output", required=True, help="the packed file to write")
+    a.set_defaults(func=_archive_pack)
+    a = sp.add_parser("upgrade", help="convert a format 1.x (or packed) archive to the index layout, in place")
+    a.add_argument("archive")
+    a.set_defaults(func=_archive_upgrade)
 
     p = subparsers.add_parser("reproduce", help="run the report's whole case set into one archive, with a "
                                                 "summary of the report's numbers beside ours")

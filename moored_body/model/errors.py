@@ -1,9 +1,51 @@
-"""The library's small exception hierarchy.
+"""The library's small exception hierarchy and the one format of every refusal.
 
-Every error names what was received and what is allowed ("Got: ...").
+Every refusal, wherever it is raised (CLI options, study-file keys, the TUI's forms, archives, the FMU's
+parameters), is one line made by :func:`refusal`::
+
+    <name>: allowed <allowed>[ <unit>]. Got: <value>[ <unit>][ (<detail>)]
+
+``name`` is the user's own name for the thing (``--depth``, ``base.depth``, ``archive``), ``allowed`` the
+allowed range or set, ``unit`` the unit the user works in.  :data:`REFUSAL_RE` matches such a line (the
+fuzz tests check every refusal against it).
 """
 
 from __future__ import annotations
+
+import math
+import re
+
+
+def format_value(value) -> str:
+    """A value as it appears after ``Got:`` (numbers with ``g``-format, ``inf``/``nan`` spelled so)."""
+    if isinstance(value, bool):
+        return repr(value)
+    if isinstance(value, float):
+        if math.isnan(value):
+            return "nan"
+        if math.isinf(value):
+            return "inf" if value > 0 else "-inf"
+        return f"{value:.6g}"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, str):
+        return repr(value)
+    return repr(value)
+
+
+def refusal(name: str, value, allowed: str, unit: str = "", *, detail: str = "", raw: bool = False) -> str:
+    """The one refusal message: ``name: allowed ALLOWED UNIT. Got: VALUE UNIT (detail)``.
+
+    ``raw``: ``value`` is already text (a path, an expression) and is printed as is.
+    """
+    u = f" {unit}" if unit and unit != "1" else ""
+    v = str(value) if raw else format_value(value)
+    d = f" ({detail})" if detail else ""
+    return f"{name}: allowed {allowed}{u}. Got: {v}{u}{d}"
+
+
+#: one refusal line (as made by :func:`refusal`)
+REFUSAL_RE = re.compile(r"^(?P<name>[^\s:][^:]*?): allowed (?P<allowed>.+?)\. Got: (?P<value>.*)$", re.S)
 
 
 class MooredBodyError(Exception):
@@ -15,8 +57,7 @@ class ParameterError(MooredBodyError, ValueError):
 
     def __init__(self, name: str, value, allowed: str, unit: str = "") -> None:
         self.name, self.value, self.allowed, self.unit = name, value, allowed, unit
-        u = f" {unit}" if unit and unit != "1" else ""
-        super().__init__(f"{name}: allowed {allowed}{u}. Got: {value!r}{u}")
+        super().__init__(refusal(name, value, allowed, unit))
 
 
 class ConvergenceError(MooredBodyError, RuntimeError):
@@ -24,7 +65,11 @@ class ConvergenceError(MooredBodyError, RuntimeError):
 
 
 class ArchiveError(MooredBodyError, OSError):
-    """A file is not a readable moored-body archive."""
+    """A file is not a readable moored-body archive, or an archive cannot be written."""
+
+
+class NonFiniteResultError(MooredBodyError, ArithmeticError):
+    """A computed result holds NaN (or an undocumented infinity): refused before it is printed or stored."""
 
 
 def check_finite(name: str, value: float, unit: str = "") -> float:

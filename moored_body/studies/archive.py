@@ -8,41 +8,49 @@ engine="h5netcdf")`` gives named coordinates), every dataset has a ``units`` att
 (UDUNITS), complex amplitudes are HDF5 compounds ``{r, i}`` (read as complex by h5py,
 h5netcdf and xarray), and boolean flags are ``uint8`` datasets with ``flag_values``/``flag_meanings``.
 
-Writes are atomic: the whole file is written to a temporary file in the target's folder,
-flushed and fsynced, then moved over the target with :func:`os.replace` and the folder is
-fsynced.  A reader therefore sees the previous archive or the new one, never a mixture;
-leftover temporary files of dead writers are removed by the next writer.
+Layout (format 2.0): the archive file is a small *index* whose root holds the archive's attributes and
+one HDF5 external link per study to its own file in the folder ``<archive>.d``; h5py follows the links,
+so a study still opens as ``<study>/<analysis>``; h5netcdf and xarray do not resolve dimension scales
+across a link, so they open :func:`study_file` (same group path) or a packed archive.  An append writes the new study's
+file and a new index (swapped by rename), never the earlier studies, and every study carries SHA-256
+checksums of every dataset and attribute, checked by every read.  :func:`pack` writes one self-contained
+file (studies inline); format 1.x archives (inline, no checksums) still open, and :func:`upgrade` (or the
+next append) moves their studies into their own files.  Writers are serialised by a lock file, and the
+file-system mechanics (atomic rename, modes, free space, digests) are in :mod:`.storage`.
 """
 
 from __future__ import annotations
 
 import datetime as _dt
+import hashlib
+import json
 import logging
 import math
 import os
-import re
-import tempfile
+import secrets
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from ..model.errors import ArchiveError
+from ..model.errors import ArchiveError, refusal
 from ..version import __version__
+from . import storage
+from .storage import atomic_write
 
 log = logging.getLogger(__name__)
 
 FORMAT_NAME = "moored-body-archive"
 #: major.minor: readers accept any minor of their major, refuse a newer major.
-FORMAT_VERSION = "1.0"
+FORMAT_VERSION = "2.0"
+#: ``format`` attribute of a study file (one study, beside an index)
+STUDY_FORMAT_NAME = "moored-body-study"
 #: datasets with at least this many elements are chunked (and compressed, see ``write``)
 COMPRESS_MIN_SIZE = 1 << 16
 COMPRESSION_LEVEL = 1
 #: ``compression`` choices of :func:`write`
 COMPRESSIONS = ("auto", "gzip", "lzf", "none")
-
-_TMP_RE = re.compile(r"^\.(?P<base>.+)\.(?P<pid>\d+)\.[A-Za-z0-9_]+\.tmp$")
 
 
 # -- in-memory model ------------------------------------------------------------------------
@@ -119,76 +127,10 @@ class StudySummary:
 
 
 # -- writing -----------------------------------------------------------------------------
-def _clean_leftovers(folder: str, base: str) -> None:
-    """Remove temporary files of dead writers of ``base`` in ``folder``."""
-    try:
-        names = os.listdir(folder)
-    except OSError:
-        return
-    for n in names:
-        m = _TMP_RE.match(n)
-        if not m or m.group("base") != base:
-            continue
-        pid = int(m.group("pid"))
-        if pid != os.getpid() and _alive(pid):
-            continue
-        try:
-            os.unlink(os.path.join(folder, n))
-            log.info("removed leftover %s", n)
-        except OSError:
-            pass
-
-
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-    return True
-
-
-def fsync_dir(folder: str) -> None:
-    try:
-        fd = os.open(folder, os.O_RDONLY)
-    except OSError:  # pragma: no cover - platforms without directory fds
-        return
-    try:
-        os.fsync(fd)
-    finally:
-        os.close(fd)
-
-
-def atomic_write(path, write: Callable[[str], None]) -> None:
-    """Call ``write(tmp_path)`` then atomically move the file to ``path``.
-
-    The temporary file lives in the target's folder (same file system), is fsynced before
-    :func:`os.replace`, and the folder is fsynced after.  On any error or interruption the
-    temporary file is removed and ``path`` is untouched.
-    """
-    path = os.path.abspath(os.fspath(path))
-    folder, base = os.path.split(path)
-    if not os.path.isdir(folder):
-        raise ArchiveError(f"archive: allowed a path in an existing folder. Got: {path}")
-    _clean_leftovers(folder, base)
-    fd, tmp = tempfile.mkstemp(prefix=f".{base}.{os.getpid()}.", suffix=".tmp", dir=folder)
-    os.close(fd)
-    try:
-        write(tmp)
-        fd = os.open(tmp, os.O_RDONLY)
-        try:
-            os.fsync(fd)
-        finally:
-            os.close(fd)
-        os.replace(tmp, path)
-        fsync_dir(folder)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
+#: suffix of the folder beside an index archive that holds its study files (``out.h5`` -> ``out.h5.d``)
+STORE_SUFFIX = ".d"
+#: root ``layout`` attribute: "index" (studies in their own files, external links), "packed" (inline)
+LAYOUTS = ("index", "packed")
 
 
 def _filters(data: np.ndarray, compression: str) -> dict[str, Any]:
@@ -206,7 +148,6 @@ def _filters(data: np.ndarray, compression: str) -> dict[str, Any]:
     if method == "gzip":
         kw["compression_opts"] = COMPRESSION_LEVEL
     return kw
-
 
 def _write_var(g, name: str, var: Variable, scales: Mapping[str, Any], compression: str):
     data = var.data
@@ -259,9 +200,95 @@ def _now() -> str:
     return _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
 
 
+def _write_study_group(parent, r: StudyResult, compression: str):
+    """One study as a group ``parent/<name>``: its attributes, one group per analysis, then sealed
+    (:func:`storage.seal`: SHA-256 of every dataset and attribute)."""
+    g = parent.create_group(r.name, track_order=True)
+    g.attrs["definition"] = r.definition
+    for k, v in r.attrs.items():
+        g.attrs[k] = v
+    for kind, dset in r.analyses.items():
+        _write_dataset(g.create_group(kind, track_order=True), dset, compression)
+    storage.seal(g)
+    return g
+
+
+def _result_nbytes(r: StudyResult) -> int:
+    """Estimated bytes of a study on disk (its arrays uncompressed, plus HDF5 overhead)."""
+    n = len(r.definition.encode()) + 65536
+    for dset in r.analyses.values():
+        for v in (*dset.coords.values(), *dset.data_vars.values()):
+            n += v.data.nbytes + 2048
+    return n
+
+
+def _write_study_file(tmp: str, r: StudyResult, compression: str) -> None:
+    import h5py
+
+    with h5py.File(tmp, "w", track_order=True) as f:
+        f.attrs["format"] = STUDY_FORMAT_NAME
+        f.attrs["format_version"] = FORMAT_VERSION
+        _write_study_group(f, r, compression)
+        f.flush()
+
+
+def _index_digest(f) -> str:
+    """SHA-256 of an index's root attributes and its list of studies (name and link target, in order)."""
+    import h5py
+
+    entries = []
+    for name in f.keys():
+        link = f.get(name, getlink=True)
+        entries.append([name, link.filename, link.path] if isinstance(link, h5py.ExternalLink) else [name, "inline"])
+    h = hashlib.sha256(storage.attrs_digest(f).encode())
+    h.update(json.dumps(entries).encode())
+    return h.hexdigest()
+
+
+def _root_attrs(f, old_attrs: Mapping[str, Any], *, title: str, definition: str, hist: str, now: str,
+                layout: str) -> None:
+    f.attrs["format"] = FORMAT_NAME
+    f.attrs["format_version"] = FORMAT_VERSION
+    f.attrs["layout"] = layout
+    f.attrs["title"] = title or str(old_attrs.get("title", ""))
+    f.attrs["history"] = hist
+    f.attrs["software_version"] = __version__
+    f.attrs["created"] = str(old_attrs.get("created", now))
+    f.attrs["modified"] = now
+    f.attrs["definition"] = definition or str(old_attrs.get("definition", ""))
+    f.attrs["Conventions"] = "moored-body-archive-2"
+
+
+def _history(old_attrs: Mapping[str, Any], line: str, now: str) -> str:
+    hist = str(old_attrs.get("history", ""))
+    line = f"{now} moored-body {__version__}: {line}"
+    return f"{hist}\n{line}" if hist else line
+
+
+def _index_entries(real: str) -> tuple[dict[str, Any], dict[str, str | None]]:
+    """Root attributes and studies of an existing archive: name -> study file (relative) or None (inline)."""
+    import h5py
+
+    with _open(real) as f:
+        attrs = {k: _attr(v) for k, v in f.attrs.items() if k != "checksum_sha256"}
+        links: dict[str, str | None] = {}
+        for name in f.keys():
+            link = f.get(name, getlink=True)
+            links[name] = link.filename if isinstance(link, h5py.ExternalLink) else None
+    return attrs, links
+
+
 def write(path, results: Iterable[StudyResult], *, title: str = "", definition: str = "",
-          append: bool = True, compression: str = "auto", history: str = "") -> None:
-    """Write studies to an archive, atomically.
+          append: bool = True, compression: str = "auto", history: str = "",
+          lock_timeout: float | None = None, on_wait: Callable[[str], None] | None = None) -> None:
+    """Write studies to an archive: each study into its own file, then the index swapped atomically.
+
+    The archive at ``path`` (symlinks followed) is a small index of HDF5 external links to one file per
+    study in the folder ``<path>.d`` (``docs/archive.md``).  An append writes the new studies' files and
+    a new index, nothing else, so its cost does not grow with the archive.  Writers are serialised by a
+    lock on ``<path>.lock`` (:class:`storage.WriterLock`; ``lock_timeout`` s, ``on_wait`` gets the
+    waiting message), and the index is read under the lock, so concurrent appends never lose a study.
+    A kill at any moment leaves the previous index and every study it references intact.
 
     Parameters
     ----------
@@ -273,7 +300,8 @@ def write(path, results: Iterable[StudyResult], *, title: str = "", definition: 
         The study definition verbatim (TOML text as the user wrote it).
     append : bool
         Keep the other studies of an existing archive at ``path`` (a study of the same name
-        is replaced).  The existing file must be a valid archive.
+        is replaced).  The existing file must be a valid archive; the studies of an archive written
+        inline (format 1.x, or by :func:`pack`) move into their own files once.
     compression : "auto" | "gzip" | "lzf" | "none"
         Datasets of at least :data:`COMPRESS_MIN_SIZE` elements are chunked; "auto" gzips
         (level 1, shuffle) the integer and flag datasets and leaves float and complex ones
@@ -285,49 +313,129 @@ def write(path, results: Iterable[StudyResult], *, title: str = "", definition: 
     """
     import h5py
 
-
-
     if compression not in COMPRESSIONS:
-        raise ArchiveError(f"compression: allowed {', '.join(COMPRESSIONS)}. Got: {compression!r}")
+        raise ArchiveError(refusal("compression", compression, ", ".join(COMPRESSIONS)))
     results = list(results)
-    old: list[StudyResult] = []
-    old_attrs: dict[str, Any] = {}
-    if append and os.path.exists(path):
-        with _open(path) as f:
-            old_attrs = dict(f.attrs)
-        new_names = {r.name for r in results}
-        old = [load(path, s.name) for s in list_studies(path) if s.name not in new_names]
+    real = storage.real_target(path)
+    folder, base = os.path.split(real)
+    store = base + STORE_SUFFIX
+    store_dir = os.path.join(folder, store)
+    with storage.WriterLock(real, timeout=lock_timeout, on_wait=on_wait):
+        storage.clean_leftovers(folder, base)
+        old_attrs: dict[str, Any] = {}
+        links: dict[str, str | None] = {}
+        if append and os.path.exists(real):
+            old_attrs, links = _index_entries(real)
+        new_names = [r.name for r in results]
+        kept = [n for n in links if n not in new_names]
+        inline = [load(real, n) for n in kept if links[n] is None]  # verified; moved into their own files
+        todo = inline + results
+        mode = storage.existing_mode(real)
+        storage.check_free_space(folder, sum(_result_nbytes(r) for r in todo) + 65536)
+        try:
+            os.makedirs(store_dir, exist_ok=True)
+        except OSError as exc:
+            raise storage.unwritable(store_dir, exc) from None
+        made: list[str] = []
+        try:
+            for r in todo:
+                fname = f"{r.name}.{secrets.token_hex(6)}.h5"
+                tmp = storage.new_temporary(folder, base, mode)
+                try:
+                    _write_study_file(tmp, r, compression)
+                    storage.fsync_file(tmp)
+                    os.replace(tmp, os.path.join(store_dir, fname))
+                except BaseException:
+                    _unlink(tmp)
+                    raise
+                made.append(fname)
+                links[r.name] = f"{store}/{fname}"
+            storage.fsync_dir(store_dir)
+            order = kept + [n for n in new_names if n not in kept]
+            now = _now()
+            hist = _history(old_attrs, history or "wrote " + ", ".join(new_names), now)
+
+            def _w(tmp: str) -> None:
+                with h5py.File(tmp, "w", track_order=True) as f:
+                    _root_attrs(f, old_attrs, title=title, definition=definition, hist=hist, now=now,
+                                layout="index")
+                    for n in order:
+                        f[n] = h5py.ExternalLink(links[n], "/" + n)
+                    f.attrs["checksum_sha256"] = _index_digest(f)
+                    f.flush()
+
+            storage.atomic_write(real, _w)
+        except BaseException as exc:
+            for fname in made:
+                _unlink(os.path.join(store_dir, fname))
+            if isinstance(exc, OSError) and not isinstance(exc, ArchiveError) and exc.errno is not None:
+                raise storage.unwritable(os.fspath(path), exc) from None
+            raise
+        # the swap is done: files of replaced studies and of dead writers are no longer referenced
+        referenced = {os.path.basename(links[n]) for n in order}
+        _collect_garbage(store_dir, referenced)
+
+
+def _unlink(p: str) -> None:
+    try:
+        os.unlink(p)
+    except OSError:
+        pass
+
+
+def _collect_garbage(store_dir: str, referenced: set[str]) -> None:
+    try:
+        names = os.listdir(store_dir)
+    except OSError:
+        return
+    for n in names:
+        if n.endswith(".h5") and n not in referenced:
+            _unlink(os.path.join(store_dir, n))
+            log.info("removed unreferenced study file %s", n)
+
+
+def pack(path, output) -> None:
+    """Write the archive at ``path`` as one self-contained file ``output`` (every study inline, checksums kept
+    verified): the file to share.  Appending to a packed archive moves its studies into their own files."""
+    import h5py
+
+    names = studies_in(path)
+    results = [load(path, n) for n in names]  # verified
+    attrs = info(path)
+    real = storage.real_target(output)
+    if os.path.exists(real) and os.path.samefile(real, storage.real_target(path)):
+        raise ArchiveError(refusal("archive pack -o", output, "a file other than the archive packed", raw=True))
     now = _now()
-    hist = str(old_attrs.get("history", ""))
-    line = f"{now} moored-body {__version__}: {history or 'wrote ' + ', '.join(r.name for r in results)}"
-    hist = f"{hist}\n{line}" if hist else line
+    hist = _history(attrs, f"packed {len(names)} studies", now)
 
     def _w(tmp: str) -> None:
         with h5py.File(tmp, "w", track_order=True) as f:
-            f.attrs["format"] = FORMAT_NAME
-            f.attrs["format_version"] = FORMAT_VERSION
-            f.attrs["title"] = title or str(old_attrs.get("title", ""))
-            f.attrs["history"] = hist
-            f.attrs["software_version"] = __version__
-            f.attrs["created"] = str(old_attrs.get("created", now))
-            f.attrs["modified"] = now
-            f.attrs["definition"] = definition or str(old_attrs.get("definition", ""))
-            f.attrs["Conventions"] = "moored-body-archive-1"
-            for r in old + results:
-                g = f.create_group(r.name, track_order=True)
-                g.attrs["definition"] = r.definition
-                for k, v in r.attrs.items():
-                    g.attrs[k] = v
-                for kind, dset in r.analyses.items():
-                    _write_dataset(g.create_group(kind, track_order=True), dset, compression)
+            _root_attrs(f, attrs, title="", definition="", hist=hist, now=now, layout="packed")
+            for r in results:
+                _write_study_group(f, r, "auto")
+            f.attrs["checksum_sha256"] = _index_digest(f)
             f.flush()
 
-    atomic_write(path, _w)
+    with storage.WriterLock(real):
+        storage.atomic_write(real, _w, estimate=sum(_result_nbytes(r) for r in results) + 65536)
+
+
+def upgrade(path) -> str:
+    """Convert an archive written inline (format 1.x or packed) into the index layout, in place (atomic).
+
+    Returns the format it had (e.g. ``"1.0"``); an index archive is left as is.
+    """
+    root = info(path)
+    old = f"{root.get('format_version')}" + ("" if root.get("layout") != "index" else " (index)")
+    if root.get("layout") == "index":
+        return old
+    write(path, [], history=f"upgraded from format {root.get('format_version')} to {FORMAT_VERSION}")
+    return old
 
 
 # -- reading ---------------------------------------------------------------------------------
 class _open:
-    """Open and check an archive's header; every failure is an :class:`ArchiveError`."""
+    """Open and check an archive's header (and its index checksum); every failure is an :class:`ArchiveError`."""
 
     def __init__(self, path) -> None:
         self.path = os.fspath(path)
@@ -336,24 +444,76 @@ class _open:
         import h5py
 
         p = self.path
+        if not str(p).strip():
+            raise ArchiveError(refusal("archive", "''", "an existing file", raw=True))
         if not os.path.exists(p):
             raise ArchiveError(f"archive: allowed an existing file. Got: {p} (no such file)")
         if os.path.isdir(p):
             raise ArchiveError(f"archive: allowed a file. Got: {p} (a folder)")
+        self.real = os.path.realpath(p)
         try:
-            self.f = h5py.File(p, "r")
+            self.f = h5py.File(self.real, "r")
         except OSError as exc:
             raise ArchiveError(f"archive: allowed an HDF5 moored-body archive. Got: {p} "
                                f"(not HDF5 or truncated: {_short(exc)})") from None
         try:
             check_header(self.f, p)
-        except BaseException:
+            want = self.f.attrs.get("checksum_sha256")
+            if want is not None and _attr(want) != _index_digest(self.f):
+                raise ArchiveError(refusal("archive", p, "an index matching its SHA-256", raw=True,
+                                           detail="the index's attributes or list of studies changed"))
+            if want is None and _version_tuple(_attr(self.f.attrs.get("format_version")))[0] >= 2:
+                raise ArchiveError(refusal("archive", p, "an index with a SHA-256", raw=True,
+                                           detail="checksum_sha256 missing"))
+        except ArchiveError:
             self.f.close()
             raise
+        except (OSError, KeyError, RuntimeError, ValueError, TypeError) as exc:
+            self.f.close()
+            raise ArchiveError(f"archive: damaged index in {p} ({_short(exc)})") from None
+        self.f.real_path = self.real  # type: ignore[attr-defined]
         return self.f
 
     def __exit__(self, *exc) -> None:
         self.f.close()
+
+
+class _study_group:
+    """The group of one study of an open archive: inline, or in its own file (opened here, relative to the
+    index's real folder; never through HDF5's external-link search path)."""
+
+    def __init__(self, f, name: str, path) -> None:
+        self.f, self.name, self.path = f, name, os.fspath(path)
+        self.sf = None
+
+    def __enter__(self):
+        import h5py
+
+        if self.name not in self.f:
+            names = ", ".join(self.f.keys()) or "none"
+            raise ArchiveError(refusal("study", self.name, f"one of: {names}"))
+        link = self.f.get(self.name, getlink=True)
+        if not isinstance(link, h5py.ExternalLink):
+            return self.f[self.name]
+        target = os.path.join(os.path.dirname(self.f.real_path), link.filename)
+        if not os.path.exists(target):
+            raise ArchiveError(refusal(f"study {self.name!r}", target, "an existing study file", raw=True,
+                                       detail=f"missing from {self.path}'s folder"))
+        try:
+            self.sf = h5py.File(target, "r")
+            return self.sf[link.path]
+        except (OSError, KeyError, RuntimeError, ValueError) as exc:
+            self.close()
+            raise ArchiveError(f"archive: damaged study {self.name!r} in {self.path}: study file {target} "
+                               f"({_short(exc)})") from None
+
+    def close(self) -> None:
+        if self.sf is not None:
+            self.sf.close()
+            self.sf = None
+
+    def __exit__(self, *exc) -> None:
+        self.close()
 
 
 def _short(exc: BaseException) -> str:
@@ -389,39 +549,98 @@ def check_header(f, path: str = "") -> None:
 
 
 def info(path) -> dict[str, Any]:
-    """Root attributes of an archive (format, version, title, history, definition...)."""
+    """Root attributes of an archive (format, version, layout, title, history, definition...)."""
     with _open(path) as f:
-        return {k: (v.decode() if isinstance(v, bytes) else v) for k, v in f.attrs.items()}
-
-
-def list_studies(path) -> list[StudySummary]:
-    """The studies of an archive, in the order they were written."""
-    out = []
-    with _open(path) as f:
-        try:
-            for name, g in f.items():
-                a = g.attrs
-                out.append(StudySummary(
-                    name=name, title=str(a.get("title", "")), n_cases=int(a.get("n_cases", 0)),
-                    dims=tuple(str(x) for x in np.atleast_1d(a.get("dims", []))),
-                    shape=tuple(int(x) for x in np.atleast_1d(a.get("shape", []))),
-                    analyses=tuple(g.keys()), created=str(a.get("created", "")),
-                    elapsed=float(a.get("elapsed", math.nan))))
-        except (OSError, KeyError, RuntimeError, ValueError) as exc:
-            raise ArchiveError(f"archive: damaged study index in {path} ({_short(exc)})") from None
+        out = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in f.attrs.items() if k != "checksum_sha256"}
+    out.setdefault("layout", "packed")  # format 1.x: every study inline
     return out
 
 
-def _read_dataset(g) -> Dataset:
+class _Checker:
+    """Compare what is read of a study with its stored checksums; the first mismatch is an ArchiveError
+    naming the study and the dataset."""
+
+    def __init__(self, g, study: str, path: str) -> None:
+        self.study, self.path = study, path
+        raw = g.attrs.get("checksums")
+        self.sums: dict[str, str] | None = None
+        if raw is not None:
+            try:
+                text = _attr(raw)
+                self.sums = json.loads(text)
+                want = _attr(g.attrs.get("checksum_sha256", ""))
+            except (ValueError, TypeError, OSError) as exc:
+                raise self.error("checksums", f"unreadable: {_short(exc)}") from None
+            if hashlib.sha256(str(text).encode()).hexdigest() != want:
+                raise self.error("checksums", "the list of checksums does not match its SHA-256")
+        self.seen: set[str] = set()
+
+    def error(self, obj: str, why: str) -> ArchiveError:
+        where = "the study's attributes" if obj == "." else f"attributes of {obj.rstrip('/')}" \
+            if obj.endswith("/") else f"dataset {obj}"
+        return ArchiveError(f"archive: damaged study {self.study!r}, {where} in {self.path} ({why})")
+
+    def check(self, obj: str, digest: str) -> None:
+        if self.sums is None:
+            return
+        self.seen.add(obj)
+        want = self.sums.get(obj)
+        if want is None:
+            raise self.error(obj, "not listed in the study's checksums")
+        if want != digest:
+            raise self.error(obj, "SHA-256 mismatch: its bytes changed since it was written")
+
+    def finish(self) -> None:
+        if self.sums is not None:
+            missing = sorted(set(self.sums) - self.seen)
+            if missing:
+                raise self.error(missing[0], "listed in the checksums but missing")
+
+
+def _summary_of(name: str, g) -> StudySummary:
+    a = g.attrs
+    return StudySummary(
+        name=name, title=str(_attr(a.get("title", ""))), n_cases=int(a.get("n_cases", 0)),
+        dims=tuple(str(x) for x in np.atleast_1d(_attr(a.get("dims", [])))),
+        shape=tuple(int(x) for x in np.atleast_1d(a.get("shape", []))),
+        analyses=tuple(g.keys()), created=str(_attr(a.get("created", ""))),
+        elapsed=float(a.get("elapsed", math.nan)))
+
+
+def list_studies(path) -> list[StudySummary]:
+    """The studies of an archive, in the order they were written (their attributes verified)."""
+    out = []
+    with _open(path) as f:
+        for name in list(f.keys()):
+            with _study_group(f, name, path) as g:
+                try:
+                    chk = _Checker(g, name, os.fspath(path))
+                    chk.check(".", storage.attrs_digest(g))
+                    out.append(_summary_of(name, g))
+                except ArchiveError:
+                    raise
+                except (OSError, KeyError, RuntimeError, ValueError, TypeError) as exc:
+                    raise ArchiveError(f"archive: damaged study {name!r} in {path} ({_short(exc)})") from None
+    return out
+
+
+def _read_dataset(g, kind: str, chk: _Checker) -> Dataset:
     coords: dict[str, Variable] = {}
     data_vars: dict[str, Variable] = {}
+    chk.check(kind + "/", storage.attrs_digest(g))
     for name, ds in g.items():
-        a = ds.attrs
-        dims = tuple(_dim_name(ds, i) for i in range(ds.ndim))
-        data = ds[()]
-        if a.get("moored_body_dtype") == "bool":
-            data = data.astype(bool)
-        v = Variable(data, dims, str(a.get("units", "1")), str(a.get("long_name", "")))
+        try:
+            a = ds.attrs
+            dims = tuple(_dim_name(ds, i) for i in range(ds.ndim))
+            data = ds[()]
+            chk.check(f"{kind}/{name}", storage.data_digest(ds, data))
+            if a.get("moored_body_dtype") == "bool":
+                data = data.astype(bool)
+            v = Variable(data, dims, str(_attr(a.get("units", "1"))), str(_attr(a.get("long_name", ""))))
+        except ArchiveError:
+            raise
+        except (OSError, KeyError, RuntimeError, ValueError, TypeError, AttributeError) as exc:
+            raise chk.error(f"{kind}/{name}", f"unreadable: {_short(exc)}") from None
         if dims == (name,) and a.get("CLASS") == b"DIMENSION_SCALE":
             coords[name] = v
         else:
@@ -453,23 +672,41 @@ def _dim_name(ds, i: int) -> str:
 
 
 def load(path, study: str) -> StudyResult:
-    """Load one study with all its analyses (arrays with dims and units)."""
-    with _open(path) as f:
-        if study not in f:
-            names = ", ".join(f.keys()) or "none"
-            raise ArchiveError(f"archive: study allowed one of: {names}. Got: {study!r}")
+    """Load one study with all its analyses (arrays with dims and units), every byte checked against the
+    study's SHA-256 checksums (format 2; a mismatch is an :class:`ArchiveError` naming the dataset)."""
+    with _open(path) as f, _study_group(f, study, path) as g:
         try:
-            g = f[study]
-            analyses = {kind: _read_dataset(sub) for kind, sub in g.items()}
-            attrs = {k: _attr(v) for k, v in g.attrs.items() if k != "definition"}
+            chk = _Checker(g, study, os.fspath(path))
+            chk.check(".", storage.attrs_digest(g))
+            analyses = {kind: _read_dataset(sub, kind, chk) for kind, sub in g.items()}
+            chk.finish()
+            attrs = {k: _attr(v) for k, v in g.attrs.items() if k not in ("definition", *storage.UNHASHED_ATTRS)}
             definition = _attr(g.attrs["definition"])
-        except (OSError, KeyError, RuntimeError, ValueError, TypeError) as exc:
+        except ArchiveError:
+            raise
+        except (OSError, KeyError, RuntimeError, ValueError, TypeError, AttributeError) as exc:
             raise ArchiveError(f"archive: damaged study {study!r} in {path} ({_short(exc)})") from None
     return StudyResult(name=study, definition=str(definition), analyses=analyses, attrs=attrs)
 
 
+def study_file(path, study: str) -> str:
+    """The HDF5 file that holds ``study`` (its own file beside an index, or the archive itself when it is
+    inline), for tools that do not follow external links, e.g.
+    ``xarray.open_dataset(study_file(p, s), group=f"{s}/rao", engine="h5netcdf")``."""
+    import h5py
+
+    with _open(path) as f:
+        if study not in f:
+            raise ArchiveError(refusal("study", study, f"one of: {', '.join(f.keys()) or 'none'}"))
+        link = f.get(study, getlink=True)
+        if isinstance(link, h5py.ExternalLink):
+            return os.path.join(os.path.dirname(f.real_path), link.filename)
+        return f.real_path
+
+
 def validate(path) -> list[StudySummary]:
-    """Read every dataset of every study; raise :class:`ArchiveError` on any damage."""
+    """Read every dataset of every study and check it against its SHA-256; raise :class:`ArchiveError`
+    on any damage (naming the study and the dataset)."""
     studies = list_studies(path)
     for s in studies:
         load(path, s.name)
@@ -562,4 +799,4 @@ def studies_in(path) -> list[str]:
 
 __all__ = ["Variable", "Dataset", "StudyResult", "StudySummary", "Difference", "FORMAT_NAME", "FORMAT_VERSION",
            "write", "load", "list_studies", "validate", "compare", "info", "atomic_write", "check_header",
-           "studies_in"]
+           "studies_in", "pack", "upgrade", "study_file", "STORE_SUFFIX"]

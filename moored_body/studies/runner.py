@@ -30,11 +30,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..model.errors import MooredBodyError
+from ..model.errors import ArchiveError, MooredBodyError
 from ..version import __version__
 from .analyses import REGISTRY, Layout
-from .archive import Dataset, StudyResult, Variable, atomic_write, list_studies, write
+from .archive import Dataset, StudyResult, Variable, list_studies, write
 from .definition import Study, dumps
+from .storage import TMP_RE, alive, atomic_write, check_writable, unwritable
 
 log = logging.getLogger(__name__)
 
@@ -206,9 +207,14 @@ class Checkpoint:
                 if n.startswith(prefix) and p != self.dir and len(n) == len(prefix) + len(self.digest):
                     log.info("removing checkpoints of an earlier definition: %s", p)
                     shutil.rmtree(p, ignore_errors=True)
-        os.makedirs(self.dir, exist_ok=True)
+        try:
+            os.makedirs(self.dir, exist_ok=True)
+        except OSError as exc:
+            raise unwritable(self.dir, exc, "checkpoint") from None
+        # temporary files of dead writers only: another run of this study may be saving a part right now
         for n in os.listdir(self.dir):
-            if n.endswith(".tmp"):
+            m = TMP_RE.match(n)
+            if m and int(m.group("pid")) != os.getpid() and not alive(int(m.group("pid"))):
                 try:
                     os.unlink(os.path.join(self.dir, n))
                 except OSError:
@@ -224,7 +230,14 @@ class Checkpoint:
             with open(tmp, "wb") as fh:  # a file object: np.savez would append ".npz" to a name
                 np.savez(fh, **arrays)
 
-        atomic_write(os.path.join(self.dir, unit.key + ".npz"), write)
+        for attempt in range(3):  # another run of the same study may remove the folder when it finishes
+            os.makedirs(self.dir, exist_ok=True)
+            try:
+                atomic_write(os.path.join(self.dir, unit.key + ".npz"), write, what="checkpoint")
+                return
+            except ArchiveError:
+                if attempt == 2 or os.path.isdir(self.dir):
+                    raise
 
     def load(self, unit: Unit) -> dict[str, np.ndarray] | None:
         p = os.path.join(self.dir, unit.key + ".npz")
@@ -389,14 +402,18 @@ __all__ = ["estimate", "run", "assemble", "layout", "units", "compute_unit", "ma
 
 def run_to_archive(studies, path, *, title: str = "", definition: str = "", workers: int = 1,
                    scheduler: str | None = None, progress: Progress | None = None, cancel=None,
-                   resume: bool = True, compression: str = "auto") -> list[StudyResult]:
+                   resume: bool = True, compression: str = "auto", lock_timeout: float | None = None,
+                   on_wait: Callable[[str], None] | None = None) -> list[StudyResult]:
     """Run studies and write them (with any other studies already there) to one archive, atomically.
 
     Finished work units are checkpointed beside the archive (:func:`checkpoint_folder`)
     and removed once the archive is written; a run that was killed or cancelled resumes
-    from them (``resume=False`` discards them).
+    from them (``resume=False`` discards them).  Concurrent runs onto one archive are serialised by
+    :func:`~moored_body.studies.archive.write`'s lock (``lock_timeout`` s; ``on_wait(message)`` is
+    told when this run waits).
     """
     studies = [studies] if isinstance(studies, Study) else list(studies)
+    check_writable(path)  # an unwritable target fails before computing
     if os.path.exists(path):
         list_studies(path)  # an existing file must be a readable archive: fail before computing
     folder = checkpoint_folder(path)
@@ -412,7 +429,7 @@ def run_to_archive(studies, path, *, title: str = "", definition: str = "", work
             ex.close()
     names = ", ".join(s.name for s in studies)
     write(path, results, title=title, definition=definition or dumps(studies), compression=compression,
-          history=f"ran {names}")
+          history=f"ran {names}", lock_timeout=lock_timeout, on_wait=on_wait)
     for st in studies:
         Checkpoint(folder, st).remove()
     return results
