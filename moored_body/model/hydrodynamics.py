@@ -23,6 +23,7 @@ from functools import lru_cache
 import numpy as np
 
 from .body import Case
+from .numerics import single_threaded_blas
 from .units import RHO_SEA, G
 from .waves import depth_factors, wavenumber
 
@@ -233,7 +234,8 @@ def excitation_from_coefficients(cases: Sequence[Case], coef: Coefficients, omeg
         qs = q[idx]
         uq, inv = np.unique(qs, return_inverse=True)
         ph = np.exp(-1j * np.multiply.outer(uq, s))
-        basis = ph @ np.stack([sa, sa * r**2, sa * s, sa * r**2 * s], axis=1)
+        with single_threaded_blas():  # a tiny product: idle BLAS threads would spin after it (issue 12)
+            basis = ph @ np.stack([sa, sa * r**2, sa * s, sa * r**2 * s], axis=1)
         inv = inv.reshape(qs.shape)
         ia[idx], ib[idx], ias[idx], ibs[idx] = (basis[:, j][inv] for j in range(4))
     xn = coef.x_nose[:, None]
