@@ -21,8 +21,8 @@ from typing import Any
 import numpy as np
 
 from ..model.body import Case, scheme_a
-from ..model.errors import MooredBodyError, ParameterError
-from ..model.parameters import CASE_PARAMETERS
+from ..model.errors import MooredBodyError, NonFiniteResultError, ParameterError, refusal
+from ..model.parameters import BY_OPTION, CASE_PARAMETERS
 from ..model.units import ANGLE, FORCE, LENGTH, MASS
 
 #: units of the echoed case fields (SI)
@@ -38,11 +38,59 @@ class CliError(MooredBodyError):
 
 
 def parse_float(text: str) -> float:
-    """Parse a number; 'inf' is accepted (the caller decides whether it is allowed)."""
+    """Parse a number; 'inf' and 'nan' parse (the range check of :func:`check_options` refuses them where
+    they are not allowed, naming the option, its range and unit)."""
     try:
         return float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+        raise argparse.ArgumentTypeError(f"allowed a number. Got: {text!r}") from None
+
+
+def parse_int(text: str) -> int:
+    """Parse an integer (the range check of :func:`check_options` bounds it)."""
+    try:
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"allowed an integer. Got: {text!r}") from None
+
+
+def add_checked(p: argparse.ArgumentParser, *options: str) -> None:
+    """Declare options of ``p`` whose values :func:`check_options` checks against the one parameter table
+    (:data:`~moored_body.model.parameters.BY_OPTION`: range, unit in ``--units``)."""
+    p.set_defaults(checked_options=tuple(p.get_default("checked_options") or ()) + options)
+
+
+def check_options(args: argparse.Namespace) -> None:
+    """Refuse, in the one format, every declared numeric option outside its range (NaN, inf where not
+    allowed, out of range), before the command runs."""
+    system = getattr(args, "units", "si")
+    for opt in getattr(args, "checked_options", ()) or ():
+        p = BY_OPTION[opt]
+        v = getattr(args, opt[2:].replace("-", "_"), None)
+        if v is None:
+            continue
+        for x in v if isinstance(v, (list, tuple)) else (v,):
+            try:
+                p.check(x, system, name=opt)
+            except ParameterError as exc:
+                raise CliError(str(exc)) from None
+
+
+def require_finite(what: str, values: dict[str, Any], *, allow_inf: tuple[str, ...] = ()) -> None:
+    """Refuse (:class:`NonFiniteResultError`, exit 2) results holding NaN, or an infinity outside the
+    documented ``allow_inf`` names, before they are printed or stored."""
+    for name, v in values.items():
+        a = np.asarray(v)
+        if a.dtype.kind not in "fc" or not a.size:
+            continue
+        bad = np.isnan(a) if name in allow_inf else ~np.isfinite(a)
+        if bad.any():
+            k = int(np.count_nonzero(bad))
+            first = a.ravel()[int(np.flatnonzero(bad.ravel())[0])]
+            raise NonFiniteResultError(refusal(
+                f"{what} {name}", complex(first) if np.iscomplexobj(a) else float(first), "finite numbers", raw=False,
+                detail=f"{k} of {a.size} values not finite: the inputs are beyond the range where the model "
+                       "stays finite"))
 
 
 def add_units_option(p: argparse.ArgumentParser) -> None:
@@ -68,6 +116,7 @@ def add_case_options(p: argparse.ArgumentParser) -> None:
                    help="cable attachment ahead of the CG [m | ft] (report: 2 ft)")
     g.add_argument("--cd", type=parse_float, help="cross-flow drag coefficient C_D (default 1.0)")
     add_units_option(p)
+    add_checked(p, *(q.cli for q in CASE_PARAMETERS if q.cli))
 
 
 #: option dest -> (case field, quantity, option name): the case parameters that have a CLI option with a unit
@@ -77,18 +126,29 @@ _FIELD_TO_OPT = {v[0]: (v[2], v[1]) for v in _CASE_OPTS.values()} | {"drag_coeff
 
 
 def positive_option(args: argparse.Namespace, name: str, value: float, quantity, *, allow_inf: bool = False) -> float:
-    """``--name`` in ``(0, inf)`` (``inf`` too if allowed) in the user's units; returns SI."""
+    """``--name`` in its range of the parameter table, or ``(0, inf)`` (``inf`` too if allowed) in the user's
+    units; returns SI."""
+    if f"--{name}" in BY_OPTION:
+        try:
+            return BY_OPTION[f"--{name}"].check(value, args.units, name=f"--{name}")
+        except ParameterError as exc:
+            raise CliError(str(exc)) from None
     if not (value > 0) or (math.isinf(value) and not allow_inf):
         u = quantity.unit(args.units)
-        raise CliError(f"--{name}: allowed (0, inf) {u}. Got: {value:g} {u}")
+        raise CliError(refusal(f"--{name}", value, "(0, inf)", u))
     return quantity.to_si(value, args.units)
 
 
 def nonnegative_option(args: argparse.Namespace, name: str, value: float, quantity) -> float:
-    """``--name`` in ``[0, inf)`` in the user's units; returns SI."""
+    """``--name`` in its range of the parameter table, or ``[0, inf)``, in the user's units; returns SI."""
+    if f"--{name}" in BY_OPTION:
+        try:
+            return BY_OPTION[f"--{name}"].check(value, args.units, name=f"--{name}")
+        except ParameterError as exc:
+            raise CliError(str(exc)) from None
     if not (value >= 0) or math.isinf(value):
         u = quantity.unit(args.units)
-        raise CliError(f"--{name}: allowed [0, inf) {u}. Got: {value:g} {u}")
+        raise CliError(refusal(f"--{name}", value, "[0, inf)", u))
     return quantity.to_si(value, args.units)
 
 
@@ -103,21 +163,19 @@ def reraise_for_cli(exc: ParameterError, system: str) -> CliError:
     """Restate a core ParameterError with the option name and the user's units."""
     opt, q = _FIELD_TO_OPT.get(exc.name, (exc.name, None))
     if q is not None and system == "us" and isinstance(exc.value, (int, float)):
-        return CliError(f"{opt}: allowed {exc.allowed} {exc.unit} (SI). Got: {q.from_si(exc.value, system):g} "
-                        f"{q.unit(system)} = {exc.value:g} {exc.unit}")
-    return CliError(f"{opt}: allowed {exc.allowed} {exc.unit}. Got: {exc.value!r} {exc.unit}".replace("  ", " "))
+        return CliError(refusal(opt, q.from_si(exc.value, system), f"{exc.allowed} {exc.unit} (SI)", q.unit(system),
+                                detail=f"= {exc.value:g} {exc.unit}"))
+    return CliError(refusal(opt, exc.value, exc.allowed, exc.unit))
 
 
 def case_from_args(args: argparse.Namespace) -> Case:
     """Build the :class:`Case` from the case options, converting from ``--units``."""
     system = args.units
     changes: dict[str, Any] = {}
-    for dest, (fld, q, opt) in _CASE_OPTS.items():
+    for dest, (fld, q, _opt) in _CASE_OPTS.items():
         v = getattr(args, dest, None)
         if v is None:
             continue
-        if math.isnan(v):
-            raise CliError(f"{opt}: allowed a number. Got: nan")
         changes[fld] = q.to_si(v, system)
     cd = getattr(args, "cd", None)
     if cd is not None:
@@ -125,15 +183,15 @@ def case_from_args(args: argparse.Namespace) -> Case:
     hb = changes.get("cable_length")
     if hb is not None and math.isinf(hb):
         if "depth" in changes and not math.isinf(changes["depth"]):
-            raise CliError(f"--depth: allowed inf with --cable-length inf. Got: {args.depth:g} {LENGTH.unit(system)}")
+            raise CliError(refusal("--depth", args.depth, "inf with --cable-length inf", LENGTH.unit(system)))
         changes["depth"] = math.inf
     d = changes.get("depth")
     if d is not None and math.isinf(d) and not math.isinf(changes.get("cable_length", 0.0)):
         got = f"{args.cable_length:g} {LENGTH.unit(system)}" if args.cable_length is not None else "the default 20 ft"
-        raise CliError(f"--cable-length: allowed inf with --depth inf (deep water has no bottom). Got: {got}")
+        raise CliError(refusal("--cable-length", got, "inf with --depth inf (deep water has no bottom)", raw=True))
     if "submergence" in changes and not math.isinf(changes.get("depth", 0.0)):
-        raise CliError("--submergence: allowed only with --depth inf (otherwise it is depth - cable length). "
-                       f"Got: {args.submergence:g} {LENGTH.unit(system)}")
+        raise CliError(refusal("--submergence", args.submergence, "only with --depth inf (otherwise it is depth - "
+                               "cable length)", LENGTH.unit(system)))
     try:
         return scheme_a(**changes)
     except ParameterError as exc:

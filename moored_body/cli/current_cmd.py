@@ -25,18 +25,25 @@ from ..current.regimes import (
 )
 from ..current.statics import bifurcation_speed
 from ..frequency.rao import CDA_A
+from ..model.errors import refusal
 from ..model.units import ANGLE, FORCE, LENGTH, SPEED
 from .common import (
     CliError,
     add_case_options,
+    add_checked,
     case_from_args,
     describe_case,
     emit_json,
     nonnegative_option,
     parse_float,
     positive_option,
+    require_finite,
     table,
 )
+
+#: slowest current speed of the stability command (m/s): below it the nondimensional statics divide by
+#: U^2 -> 0 and overflow (the zero-current body is the limit, stable by the restoring moment)
+MIN_STABILITY_SPEED = 1e-3
 
 _SOURCE_HELP = ("mass properties in the stability equations: 'table' (Table 5's m', I', x'_G, the report's set) or "
                 "'case' (the case's own)")
@@ -46,7 +53,7 @@ def _speed_si(args, value: float, option: str, allow_inf: bool) -> float:
     unit = SPEED.unit(args.units)
     if math.isnan(value) or value < 0 or (math.isinf(value) and not allow_inf) or (value == 0 and allow_inf):
         allowed = "(0, inf]" if allow_inf else "[0, inf)"
-        raise CliError(f"{option}: allowed {allowed} {unit}. Got: {value:g} {unit}")
+        raise CliError(refusal(option, value, allowed, unit))
     return SPEED.to_si(value, args.units)
 
 
@@ -84,8 +91,19 @@ def _plane_json(res: st.PlaneStability, derivative: str) -> dict:
 def _stability(args) -> int:
     case = case_from_args(args)
     speed = math.inf if args.speed is None else _speed_si(args, args.speed, "--speed", allow_inf=True)
+    if speed < MIN_STABILITY_SPEED:
+        lo = SPEED.from_si(MIN_STABILITY_SPEED, args.units)
+        hi = SPEED.from_si(50.0, args.units)
+        raise CliError(refusal("--speed", args.speed, f"[{lo:.3g}, {hi:.3g}] or inf", SPEED.unit(args.units)))
     v = st.vertical_stability(case, speed, source=args.mass_properties)
     h = st.horizontal_stability(case, speed, source=args.mass_properties)
+    # critical speeds: inf (stable at every speed) is documented; NaN never is
+    require_finite("stability", {"vertical critical_speed": v.critical_speed, "horizontal critical_speed":
+                                 h.critical_speed, "vertical critical_speed_simplified": v.critical_speed_simplified,
+                                 **{f"{n} equilibrium angle": [e.angle for e in r.equilibria]
+                                    for n, r in (("pitch", v), ("heading", h))}},
+                   allow_inf=("vertical critical_speed", "horizontal critical_speed",
+                              "vertical critical_speed_simplified"))
     if args.json:
         vert = _plane_json(v, "m_w")
         vert["critical_speed_simplified"] = v.critical_speed_simplified
@@ -123,20 +141,23 @@ def _velocity_amplitude(args, case) -> tuple[float, str, dict]:
     given = [o for o, v in (("--oscillation-velocity", args.oscillation_velocity),
                             ("--wave-amplitude", args.wave_amplitude), ("--hs", args.hs)) if v is not None]
     if len(given) > 1:
-        raise CliError(f"{given[0]}: allowed without {' or '.join(given[1:])}. Got: {' and '.join(given)}")
+        raise CliError(refusal(given[0], " and ".join(given), f"without {' or '.join(given[1:])}", raw=True))
     cda = None
     if args.cda is not None:
         cda = nonnegative_option(args, "cda", args.cda, LENGTH)
         if args.wave_amplitude is None and args.hs is None:
-            raise CliError("--cda: allowed only with --wave-amplitude or --hs. Got: --cda alone")
+            raise CliError(refusal("--cda", args.cda, "only with --wave-amplitude or --hs", LENGTH.unit(s)))
+    if args.omega is not None and args.wave_amplitude is None:
+        raise CliError(refusal("--omega", args.omega, "only with --wave-amplitude (the regular wave of the regime)",
+                               "rad/s"))
     if args.oscillation_velocity is not None:
         return _speed_si(args, args.oscillation_velocity, "--oscillation-velocity", allow_inf=False), "given", {}
     if args.hs is not None:
         h = args.hs
         hs = positive_option(args, "hs", h, LENGTH)
         if args.damping == "stochastic" and cda is not None:
-            raise CliError(f"--cda: allowed only with --damping equivalent (stochastic damping uses the body's "
-                           f"C_D). Got: {args.cda:g} {LENGTH.unit(s)} with --damping stochastic")
+            raise CliError(refusal("--cda", args.cda, "only with --damping equivalent (stochastic damping uses the "
+                                   "body's C_D)", LENGTH.unit(s)))
         vel = oscillation_velocity_irregular(case, [hs], cda=cda, damping=args.damping)
         cda_used = CDA_A if cda is None else cda
         how = (f"significant velocities 2 sqrt(m2), P-M sea h_1/3 {h:g} {LENGTH.unit(s)}, "
@@ -147,15 +168,15 @@ def _velocity_amplitude(args, case) -> tuple[float, str, dict]:
                  "converged": bool(vel["converged"][0])}
         return float(vel["max"][0]), how, extra
     if args.damping != "equivalent":
-        raise CliError(f"--damping: allowed {args.damping} only with --hs. Got: --damping {args.damping} without --hs")
+        raise CliError(refusal("--damping", args.damping, f"{args.damping} only with --hs"))
     if args.wave_amplitude is None:
         return 0.0, "no waves", {}
     a = args.wave_amplitude
     amplitude = nonnegative_option(args, "wave-amplitude", a, LENGTH)
     w = args.omega
     if w is None or math.isnan(w) or not (0 < w < math.inf):
-        got = "missing" if w is None else f"{w:g} rad/s"
-        raise CliError(f"--omega: allowed (0, inf) rad/s with --wave-amplitude. Got: {got}")
+        raise CliError(refusal("--omega", "missing" if w is None else w, "(0, 10] with --wave-amplitude", "rad/s",
+                               raw=w is None))
     vel = oscillation_velocity(case, omega=[w], amplitude=amplitude, cda=cda)
     return float(vel["max"][0]), f"zero-current RAOs at omega {w:g} rad/s, A {a:g} {LENGTH.unit(s)}", {}
 
@@ -166,8 +187,8 @@ def _tension_cases(args, base):
         return [base]
     s = args.units
     if args.tension is not None:
-        raise CliError(f"--tensions: allowed without --tension. Got: --tension {args.tension:g} {FORCE.unit(s)} "
-                       "and --tensions")
+        raise CliError(refusal("--tensions", f"--tension {args.tension:g} {FORCE.unit(s)} and --tensions",
+                               "without --tension", raw=True))
     cases = []
     for t in args.tensions:
         positive_option(args, "tensions", t, FORCE)
@@ -241,6 +262,11 @@ def _current(args) -> int:
     cases = _tension_cases(args, base)
     speeds = np.array([_speed_si(args, u, "--speed", allow_inf=False) for u in args.speed])
     results = [_one_tension(args, c, speeds) for c in cases]
+    for res in results:  # inf only where documented (no bifurcation: inf)
+        require_finite("current", {k: res[k] for k in ("equilibrium_pitch", "equilibrium_heading", "cable_deflection",
+                                                       "static_tension", "lateral_force", "bifurcation_speed")
+                                   if k in res}, allow_inf=("bifurcation_speed",))
+        require_finite("current regime", {"oscillation_velocity": res["regime"]["oscillation_velocity"]})
     if args.json:
         units = {"speed": "m/s", "equilibrium_pitch": "rad", "equilibrium_heading": "rad", "zero_heading_stable": "1",
                  "cable_deflection": "rad", "static_tension": "N", "lateral_force": "N", "bifurcation_speed": "m/s",
@@ -274,6 +300,7 @@ def register(subparsers) -> None:
                    help="current speed for the equilibria [m/s | knot] (default inf, the report's infinite speed)")
     p.add_argument("--mass-properties", choices=("table", "case"), default="table", help=_SOURCE_HELP)
     add_case_options(p)
+    add_checked(p, "--speed")
     p.set_defaults(func=_stability)
 
     p = subparsers.add_parser("current", help="stable attitude, cable deflection and tension against current speed",
@@ -298,4 +325,5 @@ def register(subparsers) -> None:
                         "--tension): JSON per-speed arrays become (n_tensions, n_speeds) with a 'tension' axis")
     p.add_argument("--mass-properties", choices=("table", "case"), default="table", help=_SOURCE_HELP)
     add_case_options(p)
+    add_checked(p, "--speed", "--wave-amplitude", "--omega", "--oscillation-velocity", "--hs", "--cda", "--tensions")
     p.set_defaults(func=_current)

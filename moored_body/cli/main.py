@@ -13,6 +13,7 @@ import logging
 import sys
 
 from ..model.errors import MooredBodyError
+from .common import check_options
 
 _MODULES = (
     "moored_body.cli.waves_cmd",  # natural-frequencies, rao, seaway, spectrum, coefficients
@@ -50,6 +51,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING, format="%(name)s: %(message)s")
     try:
+        check_options(args)
         return int(args.func(args) or 0)
     except MooredBodyError as exc:
         print(f"moored-body {args.command}: error: {exc}", file=sys.stderr)

@@ -7,22 +7,29 @@ import math
 
 import numpy as np
 
-from ..frequency.rao import CDA_A, MODES, natural_frequencies, rao
+from ..frequency.rao import CDA_A, COUPLED_MODES, MODES, natural_frequencies, rao
 from ..frequency.seaway import CDA_ENVELOPE, OMEGA_BAND, significant
+from ..model.errors import refusal as _refusal
 from ..model.hydrodynamics import DOF, coefficients, excitation
 from ..model.units import ANGLE, ANGLE_PER_LENGTH, FORCE, FORCE_PER_LENGTH, FREQUENCY, FT, LENGTH
 from ..model.waves import omega_from_wavelength, pm_characteristics
 from .common import (
     CliError,
     add_case_options,
+    add_checked,
     add_units_option,
     case_from_args,
     emit_json,
     nonnegative_option,
     parse_float,
+    parse_int,
     positive_option,
+    require_finite,
     table,
 )
+
+#: the RAO validity flags the rao command prints (``unstable`` is refused before printing)
+_RAO_FLAGS = ("tension_limit", "angle_limit", "excursion_limit")
 
 #: per-unit-amplitude quantities of each mode: (quantity for display, SI unit of |xi|/A)
 _RAO_Q = {"surge": (LENGTH, "m/m"), "sway": (LENGTH, "m/m"), "pitch": (ANGLE_PER_LENGTH, "rad/m"),
@@ -41,19 +48,51 @@ def _cda(args) -> float:
     return CDA_A if args.cda is None else nonnegative_option(args, "cda", args.cda, LENGTH)
 
 
+def _unstable_text(nf, i: int = 0) -> str:
+    """Which modes of case ``i`` are statically unstable, with their growth rates."""
+    g = nf.growth_rate[i]
+    return "; ".join(f"{COUPLED_MODES[k]} mode unstable, growth rate {g[k]:.4g} 1/s (e-folding time "
+                     f"{1 / g[k]:.3g} s)" for k in range(4) if g[k] > 0)
+
+
+def refuse_unstable(case, what: str) -> None:
+    """Refuse a response analysis of a statically unstable case (negative stiffness: no steady response)."""
+    nf = natural_frequencies(case)
+    if nf.unstable[0]:
+        raise CliError(_refusal("case", "a statically unstable body", "a statically stable case for " + what,
+                                raw=True, detail=_unstable_text(nf) + "; e.g. --zg above the axis gives a negative "
+                                "pitch stiffness; see natural-frequencies"))
+
+
 # -- natural-frequencies ----------------------------------------------------------------
 def _natural(args) -> int:
     case = case_from_args(args)
     nf = natural_frequencies(case)
+    unstable = bool(nf.unstable[0])
     payload = {"pitch": nf.pitch[0], "surge": nf.surge[0], "sway_yaw": nf.sway_yaw[0], "coupled": nf.coupled[0]}
+    units = {k: "rad/s" for k in payload}
+    if unstable:  # documented NaN: the frequencies of unstable modes do not exist (null in JSON)
+        payload["unstable"] = {"modes": [COUPLED_MODES[k] for k in range(4) if nf.growth_rate[0, k] > 0],
+                               "growth_rate": nf.growth_rate[0]}
+        units["unstable"] = {"modes": "1", "growth_rate": "1/s"}
+    else:
+        require_finite("natural frequency", {k: v for k, v in payload.items()})
     if args.json:
-        emit_json(payload, {k: "rad/s" for k in payload}, case)
+        emit_json(payload, units, case)
         return 0
     print("Natural frequencies (rad/s): the report's uncoupled formulas (Table 2) and the coupled eigenfrequencies")
+
+    def cell(v):
+        v = float(v)
+        return "unstable" if math.isnan(v) else v
+
     print(table(["mode", "report formula", "coupled"],
-                 [["pitch", float(nf.pitch[0]), float(nf.coupled[0, 1])],
-                  ["surge", float(nf.surge[0]), float(nf.coupled[0, 0])],
-                  ["sway-yaw", float(nf.sway_yaw[0]), float(nf.coupled[0, 3])]]))
+                 [["pitch", cell(nf.pitch[0]), cell(nf.coupled[0, 1])],
+                  ["surge", cell(nf.surge[0]), cell(nf.coupled[0, 0])],
+                  ["sway-yaw", cell(nf.sway_yaw[0]), cell(nf.coupled[0, 3])]]))
+    if unstable:
+        print(f"UNSTABLE: {_unstable_text(nf)}. A negative stiffness (e.g. the CG above the axis, negative pitch "
+              "restoring C55) has no oscillation; rao and seaway refuse this case.")
     return 0
 
 
@@ -61,6 +100,11 @@ def _natural(args) -> int:
 def _rao(args) -> int:
     case = case_from_args(args)
     cda = _cda(args)
+    given = [o for o, v in (("--wavelength-min", args.wavelength_min), ("--wavelength-max", args.wavelength_max),
+                            ("--points", args.points)) if v is not None]
+    if args.omega and given:
+        raise CliError(_refusal(given[0], "given with --omega", "only without --omega (a wavelength grid)", raw=True))
+    refuse_unstable(case, "RAOs")
     if args.omega:
         omega = np.array([_positive(args, "omega", w, FREQUENCY) for w in args.omega])
         r = rao(case, omega=omega, cda=cda)
@@ -70,23 +114,22 @@ def _rao(args) -> int:
         lo = _positive(args, "wavelength-min", lam_min, LENGTH)
         hi = _positive(args, "wavelength-max", lam_max, LENGTH)
         if hi <= lo:
-            raise CliError(f"--wavelength-max: allowed > --wavelength-min ({lam_min:g}). "
-                           f"Got: {lam_max:g} {LENGTH.unit(args.units)}")
-        if not (2 <= args.points <= 100_000):
-            raise CliError(f"--points: allowed [2, 100000]. Got: {args.points}")
-        r = rao(case, wavelength=np.linspace(lo, hi, args.points), cda=cda)
+            raise CliError(_refusal("--wavelength-max", lam_max, f"> --wavelength-min ({lam_min:g})",
+                                    LENGTH.unit(args.units)))
+        r = rao(case, wavelength=np.linspace(lo, hi, 91 if args.points is None else args.points), cda=cda)
     amps = r.amplitudes()
+    require_finite("rao", {m: amps[m] for m in MODES}, )
     if args.json:
         payload = {"wavelength": r.wavelength[0], "omega": r.omega[0]}
         payload |= {m: amps[m][0] for m in MODES}
         payload["phase"] = {m: np.angle(getattr(r, m)[0]) for m in MODES}
         payload["converged"] = r.converged[0]
-        payload["flags"] = {k: v[0] for k, v in r.flags.items()}
+        payload["flags"] = {k: r.flags[k][0] for k in _RAO_FLAGS}
         payload["cda"] = float(r.cda[0])
         payload["wave_amplitude"] = float(r.amplitude[0])
         payload["tension_limit_amplitude"] = r.tension_limit_amplitude[0]
         units = {"wavelength": "m", "omega": "rad/s", **{m: _RAO_Q[m][1] for m in MODES},
-                 "phase": {m: "rad" for m in MODES}, "converged": "1", "flags": {k: "1" for k in r.flags},
+                 "phase": {m: "rad" for m in MODES}, "converged": "1", "flags": {k: "1" for k in _RAO_FLAGS},
                  "cda": "m", "wave_amplitude": "m", "tension_limit_amplitude": "m"}
         emit_json(payload, units, case)
         return 0
@@ -110,11 +153,12 @@ def _rao(args) -> int:
 def _seaway(args) -> int:
     case = case_from_args(args)
     hs = np.array([_positive(args, "hs", h, LENGTH) for h in args.hs])
-    if not (args.duration > 0 and math.isfinite(args.duration)):
-        raise CliError(f"--duration: allowed (0, inf) h. Got: {args.duration:g} h")
-    if args.omega_max <= args.omega_min or args.omega_min <= 0:
-        raise CliError("--omega-min/--omega-max: allowed 0 < min < max rad/s. "
-                       f"Got: {args.omega_min:g}, {args.omega_max:g}")
+    if args.damping == "stochastic" and args.cda is not None:
+        raise CliError(_refusal("--cda", args.cda, "only with --damping equivalent (stochastic damping iterates "
+                                "the drag on the spectrum)", LENGTH.unit(args.units)))
+    if args.omega_max <= args.omega_min:
+        raise CliError(_refusal("--omega-max", args.omega_max, f"> --omega-min ({args.omega_min:g})", "rad/s"))
+    refuse_unstable(case, "seaway statistics")
     omega = np.linspace(args.omega_min, args.omega_max, args.points)
     kw = dict(omega=omega, duration=args.duration * 3600.0)
     if args.damping == "stochastic":
@@ -130,6 +174,11 @@ def _seaway(args) -> int:
     payload["flags"] = {k: v[0, 0] for k, v in sw.flags.items()}
     payload["converged"] = sw.converged[0, 0]
     payload["duration"] = sw.duration
+    # documented NaN: maxima and periods of a mode the sea does not excite (significant amplitude 0)
+    require_finite("seaway significant", {m: sw.significant[m] for m in MODES})
+    require_finite("seaway", {"slack_events_per_hour": sw.slack_rate, **{
+        f"{kind} {m}": np.where(sw.significant[m] > 0, getattr(sw, kind)[m], 0.0)
+        for kind in ("most_probable_max", "zero_crossing_period") for m in MODES}})
     if args.envelope:
         env = significant(case, hs, cda=np.array(CDA_ENVELOPE), **kw)
         payload["envelope"] = {"cda": np.array(CDA_ENVELOPE)} | {
@@ -176,6 +225,7 @@ def _spectrum(args) -> int:
     payload = {"hs": hs, "peak_period": float(c["peak_period"]), "average_period": float(c["average_period"]),
                "significant_period_range": c["significant_period_range"],
                "average_wavelength": float(c["average_wavelength"])}
+    require_finite("spectrum", payload)
     if args.json:
         emit_json(payload, {"hs": "m", "peak_period": "s", "average_period": "s",
                             "significant_period_range": "s", "average_wavelength": "m"})
@@ -217,6 +267,9 @@ def _coefficients(args) -> int:
         "drag_integrals": {"g22": float(c.g22[0]), "g62": float(c.g62[0]), "g26": float(c.g26[0]),
                            "g35": float(c.g35[0]), "g55": float(c.g55[0])},
     }
+    require_finite("coefficients", {"mass": payload["mass"], "added_mass": payload["added_mass"],
+                                    "restoring": payload["restoring"], "excitation": f,
+                                    **payload["drag_integrals"]})
     exc_units = ["N/m", "N/m", "N/m", "N m/m", "N m/m"]
     # restoring: translation-translation N/m, translation-rotation N/rad, rotation-rotation N m/rad
     restoring_units = [[{0: "N/m", 1: "N/rad", 2: "N m/rad"}[(i in (3, 4)) + (j in (3, 4))] for j in range(5)]
@@ -247,8 +300,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--cda", type=parse_float, help="damping factor C_D A [m | ft] (default 1 ft)")
     p.add_argument("--wavelength-min", type=parse_float, default=None, help="[m | ft] (default 200 ft)")
     p.add_argument("--wavelength-max", type=parse_float, default=None, help="[m | ft] (default 2000 ft)")
-    p.add_argument("--points", type=int, default=91, help="wavelength grid points (default 91)")
+    p.add_argument("--points", type=parse_int, default=None, help="wavelength grid points (default 91)")
     p.add_argument("--omega", type=parse_float, nargs="+", help="frequencies [rad/s] instead of wavelengths")
+    add_checked(p, "--cda", "--wavelength-min", "--wavelength-max", "--points", "--omega")
     p.set_defaults(func=_rao)
 
     p = sub.add_parser("seaway", help="significant amplitudes, maxima and slack events in P-M seas")
@@ -261,15 +315,18 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--duration", type=parse_float, default=3.0, help="exposure for maxima [h] (default 3)")
     p.add_argument("--omega-min", type=parse_float, default=OMEGA_BAND[0], help="[rad/s] (default 0.25)")
     p.add_argument("--omega-max", type=parse_float, default=OMEGA_BAND[1], help="[rad/s] (default 1.4)")
-    p.add_argument("--points", type=int, default=116, help="frequency grid points (default 116)")
+    p.add_argument("--points", type=parse_int, default=116, help="frequency grid points (default 116)")
+    add_checked(p, "--hs", "--cda", "--duration", "--omega-min", "--omega-max", "--points")
     p.set_defaults(func=_seaway)
 
     p = sub.add_parser("spectrum", help="Pierson-Moskowitz characteristics (Table 3)")
     p.add_argument("--hs", type=parse_float, required=True, help="significant wave height [m | ft]")
     add_units_option(p)
+    add_checked(p, "--hs")
     p.set_defaults(func=_spectrum)
 
     p = sub.add_parser("coefficients", help="added inertia, restoring terms and exciting forces")
     add_case_options(p)
     p.add_argument("--wavelength", type=parse_float, required=True, help="[m | ft]")
+    add_checked(p, "--wavelength")
     p.set_defaults(func=_coefficients)

@@ -201,7 +201,9 @@ class RAO:
         Wave amplitude ``A = C_D A / C_D`` the flags refer to.
     flags : dict of bool arrays
         ``tension_limit`` (Eq. 11), ``angle_limit`` (pitch, yaw or cable angle above 30
-        deg), ``excursion_limit`` (surge or sway above half the cable length), at ``A``.
+        deg), ``excursion_limit`` (surge or sway above half the cable length), at ``A``;
+        ``unstable``: the case is statically unstable (a negative eigenvalue of the undamped
+        stiffness problem, :func:`natural_frequencies`), so no steady response exists.
     """
 
     cases: tuple
@@ -396,6 +398,9 @@ def rao(cases, *, omega=None, wavelength=None, cda=CDA_A, method: str = "auto",
         parts.append((amp, *res, _validity(sub, coef, amp, *res[:5])))
     cat = [np.concatenate([p[j] for p in parts]) for j in range(8)]
     flags = {k: np.concatenate([p[8][k] for p in parts]) for k in parts[0][8]}
+    # a statically unstable case (negative stiffness) has no steady response: flagged at every frequency
+    unstable = growth_rates(coupled_eigenvalues(coef_all)).max(axis=-1) > 0
+    flags["unstable"] = np.broadcast_to(unstable[:, None], w_all.shape).copy()
     amp, x1, x2, x5, x6, t3, conv, its = cat
     n_bad = int(conv.size - np.count_nonzero(conv))
     if n_bad:
@@ -409,34 +414,67 @@ def rao(cases, *, omega=None, wavelength=None, cda=CDA_A, method: str = "auto",
 class NaturalFrequencies:
     """Natural frequencies (rad/s), arrays of shape ``(n_cases,)``.
 
-    ``pitch``, ``surge``, ``sway_yaw`` are the report's uncoupled formulas (Table 2);
+    ``pitch``, ``surge``, ``sway_yaw`` are the report's uncoupled formulas (Table 2; ``pitch`` is NaN where
+    the pitch stiffness C55 is negative: no pitch oscillation exists);
     ``coupled`` has shape ``(n_cases, 4)``: the undamped eigenfrequencies of the surge-pitch
-    pair (two) and of the sway-yaw pair (two; the yaw has no restoring, so one is 0).
+    pair (two) and of the sway-yaw pair (two; the yaw has no restoring, so one is 0), NaN for a mode
+    that is statically unstable (negative eigenvalue omega^2 of K v = omega^2 M v).
+    ``growth_rate`` (1/s, shape ``(n_cases, 4)``): ``sqrt(-omega^2)`` of those unstable modes, 0 for
+    the stable ones: an unstable mode grows like ``exp(growth_rate t)`` (undamped).
     """
 
     pitch: np.ndarray
     surge: np.ndarray
     sway_yaw: np.ndarray
     coupled: np.ndarray
+    growth_rate: np.ndarray | None = None
+
+    @property
+    def unstable(self) -> np.ndarray:
+        """True for the cases with a statically unstable mode (shape ``(n_cases,)``)."""
+        if self.growth_rate is None:
+            return np.zeros(np.shape(self.pitch), bool)
+        return np.asarray(self.growth_rate).max(axis=-1) > 0
+
+
+#: names of the four coupled modes, in the order of ``NaturalFrequencies.coupled``
+COUPLED_MODES = ("surge-pitch low", "surge-pitch high", "sway-yaw low", "sway-yaw high")
+#: an eigenvalue omega^2 below -UNSTABLE_RTOL x (largest |omega^2| of the block) is a negative stiffness,
+#: above it rounding (the yaw mode's 0)
+UNSTABLE_RTOL = 1e-9
+
+
+def coupled_eigenvalues(coef) -> np.ndarray:
+    """omega^2 (rad^2/s^2) of the undamped surge-pitch and sway-yaw blocks (Eqs. 5-8, K v = omega^2 M v),
+    each pair sorted, shape ``(n_cases, 4)``."""
+    inertia = coef.mass_matrix() + coef.added_mass_matrix()
+    stiff = coef.restoring_matrix()
+    blocks = [np.ix_(range(coef.n), dofs, dofs) for dofs in ((0, 3), (1, 4))]
+    return np.concatenate([np.sort(np.linalg.eigvals(np.linalg.solve(inertia[b], stiff[b])).real, axis=-1)
+                           for b in blocks], axis=-1)
+
+
+def growth_rates(lam: np.ndarray) -> np.ndarray:
+    """``sqrt(-omega^2)`` (1/s) of the statically unstable modes of :func:`coupled_eigenvalues`, 0 elsewhere."""
+    scale = np.max(np.abs(lam.reshape(lam.shape[0], 2, 2)), axis=-1).repeat(2, axis=-1)
+    neg = lam < -UNSTABLE_RTOL * scale
+    return np.where(neg, np.sqrt(np.where(neg, -lam, 0.0)), 0.0)
 
 
 def natural_frequencies(cases) -> NaturalFrequencies:
-    """The report's formulas (Table 2) and the coupled undamped eigenfrequencies."""
+    """The report's formulas (Table 2), the coupled undamped eigenfrequencies and the growth rates of
+    statically unstable modes (e.g. a CG above the axis: negative pitch stiffness)."""
     c = coefficients(as_cases(cases))
     surge = np.sqrt(c.c11 / (c.m + c.a11))
     sway = np.sqrt(c.c11 / (c.m + c.a22))
     with np.errstate(invalid="ignore"):
         pitch = np.sqrt(c.c55 / (c.i_y + c.a55))
-    # Eqs. (5)-(6) and (7)-(8) undamped: K v = omega^2 M v, on the surge-pitch and sway-yaw blocks
-    inertia = c.mass_matrix() + c.added_mass_matrix()
-    stiff = c.restoring_matrix()
-    blocks = [np.ix_(range(c.n), dofs, dofs) for dofs in ((0, 3), (1, 4))]
-    ev = []
-    for blk in blocks:
-        lam = np.linalg.eigvals(np.linalg.solve(inertia[blk], stiff[blk])).real
-        ev.append(np.sort(np.sqrt(np.clip(lam, 0.0, None)), axis=-1))
-    return NaturalFrequencies(pitch=pitch, surge=surge, sway_yaw=sway, coupled=np.concatenate(ev, axis=-1))
+    lam = coupled_eigenvalues(c)
+    growth = growth_rates(lam)
+    coupled = np.where(growth > 0, np.nan, np.sqrt(np.clip(lam, 0.0, None)))
+    return NaturalFrequencies(pitch=pitch, surge=surge, sway_yaw=sway, coupled=coupled, growth_rate=growth)
 
 
-__all__ = ["RAO", "NaturalFrequencies", "rao", "natural_frequencies", "solve", "CDA_A", "MODES",
+__all__ = ["RAO", "NaturalFrequencies", "rao", "natural_frequencies", "solve", "CDA_A", "MODES", "COUPLED_MODES",
+           "coupled_eigenvalues", "growth_rates",
            "ANGLE_LIMIT", "EXCURSION_LIMIT"]

@@ -12,10 +12,15 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .units import ANGLE, DIMENSIONLESS, FORCE, FT, INERTIA, LENGTH, SLUG, Quantity
+from .errors import ParameterError
+from .units import ANGLE, DIMENSIONLESS, FORCE, FREQUENCY, FT, INERTIA, LENGTH, SLUG, SPEED, Quantity
 
 #: axial quadratic drag X_uu (kg/m; the report's slug/ft)
 DRAG_PER_LENGTH = Quantity("kg/m", "slug/ft", SLUG / FT)
+#: hours, in both systems (the seaway's exposure time)
+HOURS = Quantity("h", "h", 1.0)
+#: a count (grid points)
+COUNT = Quantity("1", "1", 1.0)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -57,32 +62,65 @@ class Parameter:
     optional: bool = False
     cli: str | None = None
     fmu: str = ""
+    integer: bool = False
 
     @property
     def unit(self) -> str:
         """The SI unit."""
         return self.quantity.si
 
+    def check(self, value, system: str = "si", *, name: str | None = None) -> float:
+        """``value`` (in ``system`` units) checked against the range; returns it in SI.
+
+        Raises :class:`~moored_body.model.errors.ParameterError` named ``name`` (default the CLI option or
+        the parameter's name) with the range and the unit in ``system``: NaN, strings, booleans, and
+        infinities (unless ``allow_inf``) are refused.
+        """
+        label = name or self.cli or self.name
+        unit = self.quantity.unit(system)
+        allowed = self.allowed(system) + (" (an integer)" if self.integer else "")
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            try:
+                import numpy as np
+
+                ok = isinstance(value, np.number) and not isinstance(value, np.bool_)
+            except ImportError:  # pragma: no cover
+                ok = False
+            if not ok:
+                raise ParameterError(label, value, allowed, unit)
+        v = float(value)
+        if self.integer and (not math.isfinite(v) or v != int(v)):
+            raise ParameterError(label, value, allowed, unit)
+        si = self.quantity.to_si(v, system)
+        bad = math.isnan(si) or (math.isinf(si) and not (self.allow_inf and si > 0))
+        if not bad and not math.isinf(si):
+            bad = (si < self.lo or (self.lo_open and si == self.lo) or si > self.hi
+                   or (self.hi_open and si == self.hi))
+        if bad:
+            raise ParameterError(label, float(value) if not self.integer else value, allowed, unit)
+        return si
+
     def allowed(self, system: str = "si") -> str:
         """The allowed interval in ``system`` units, e.g. ``(0, inf]``."""
         def f(v: float) -> str:
             return "inf" if math.isinf(v) else "-inf" if v == -math.inf else f"{self.quantity.from_si(v, system):g}"
         left = "(" if self.lo_open or math.isinf(self.lo) else "["
-        right = "]" if self.allow_inf else (")" if self.hi_open or math.isinf(self.hi) else "]")
-        return f"{left}{f(self.lo)}, {f(self.hi)}{right}"
+        right = "]" if self.allow_inf and math.isinf(self.hi) else (")" if self.hi_open or math.isinf(self.hi) else "]")
+        out = f"{left}{f(self.lo)}, {f(self.hi)}{right}"
+        return out + (" or inf" if self.allow_inf and not math.isinf(self.hi) else "")
 
 
 CASE_PARAMETERS: tuple[Parameter, ...] = (
     Parameter(name="depth", hint="inf for deep water",
-              quantity=LENGTH, label="Water depth h", lo=0.0, lo_open=True, allow_inf=True,
+              quantity=LENGTH, label="Water depth h", lo=0.0, lo_open=True, hi=1.0e5, allow_inf=True,
               description="water depth h; inf for deep water (then the submergence is used)",
               cli="--depth", fmu="case.depth"),
     Parameter(name="cable_length", hint="bottom to baseline; inf with depth inf",
-              quantity=LENGTH, label="Cable length h_B", lo=0.0, lo_open=True, allow_inf=True,
+              quantity=LENGTH, label="Cable length h_B", lo=0.0, lo_open=True, hi=1.0e5, allow_inf=True,
               description="cable length h_B, bottom to baseline; inf with depth inf",
               cli="--cable-length", fmu="case.cable_length"),
     Parameter(name="submergence", hint="baseline depth; only with infinite depth (blank: depth - cable)",
-              quantity=LENGTH, label="Submergence", lo=0.0, lo_open=True, optional=True,
+              quantity=LENGTH, label="Submergence", lo=0.0, lo_open=True, hi=1.0e5, optional=True,
               description="baseline depth below the calm surface (used only with depth inf; else depth - h_B)",
               cli="--submergence", fmu="case.submergence"),
     Parameter(name="static_tension", hint="net buoyancy B - W (Eq. 1)",
@@ -119,4 +157,43 @@ CASE_PARAMETERS: tuple[Parameter, ...] = (
 #: name -> parameter
 BY_NAME: dict[str, Parameter] = {p.name: p for p in CASE_PARAMETERS}
 
-__all__ = ["Parameter", "CASE_PARAMETERS", "BY_NAME", "DRAG_PER_LENGTH"]
+#: The analysis settings the faces share (CLI options, study-file keys): the same fields, the ranges that
+#: keep the physics and the arithmetic valid (beyond them the linearised drag, the spectrum or the statics
+#: overflow into inf/NaN).  ``name`` is the study-file key where there is one.
+ANALYSIS_PARAMETERS: tuple[Parameter, ...] = (
+    Parameter(name="cda", quantity=LENGTH, label="Damping factor C_D A", lo=0.0, hi=100 * FT,
+              description="damping factor C_D A of the equivalent linearised drag (report: 0.2 to 2 ft)",
+              cli="--cda"),
+    Parameter(name="omega", quantity=FREQUENCY, label="Wave frequency", lo=0.0, lo_open=True, hi=10.0,
+              description="wave frequency omega (deep-water wavelength 0.6 m at 10 rad/s)", cli="--omega"),
+    Parameter(name="omega_min", quantity=FREQUENCY, label="Lowest frequency", lo=0.0, lo_open=True, hi=10.0,
+              description="lower end of the frequency grid", cli="--omega-min"),
+    Parameter(name="omega_max", quantity=FREQUENCY, label="Highest frequency", lo=0.0, lo_open=True, hi=10.0,
+              description="upper end of the frequency grid", cli="--omega-max"),
+    Parameter(name="wavelength", quantity=LENGTH, label="Wavelength", lo=0.0, lo_open=True, hi=1.0e5,
+              description="wavelength", cli="--wavelength"),
+    Parameter(name="wavelength_min", quantity=LENGTH, label="Shortest wavelength", lo=0.0, lo_open=True,
+              hi=1.0e5, description="lower end of the wavelength grid", cli="--wavelength-min"),
+    Parameter(name="wavelength_max", quantity=LENGTH, label="Longest wavelength", lo=0.0, lo_open=True,
+              hi=1.0e5, description="upper end of the wavelength grid", cli="--wavelength-max"),
+    Parameter(name="hs", quantity=LENGTH, label="Significant wave height h1/3", lo=0.0, lo_open=True, hi=50.0,
+              description="significant wave height of a Pierson-Moskowitz sea (Eq. 13)", cli="--hs"),
+    Parameter(name="duration", quantity=HOURS, label="Exposure", lo=0.0, lo_open=True, hi=1.0e5,
+              description="exposure time of the most probable maxima", cli="--duration"),
+    Parameter(name="points", quantity=COUNT, label="Grid points", lo=2, hi=100_000, integer=True,
+              description="points of the frequency or wavelength grid", cli="--points"),
+    Parameter(name="speed", quantity=SPEED, label="Current speed U", lo=0.0, hi=50.0, allow_inf=True,
+              description="current speed (stability: inf = the infinite-speed limit)", cli="--speed"),
+    Parameter(name="wave_amplitude", quantity=LENGTH, label="Wave amplitude", lo=0.0, hi=30.0,
+              description="regular-wave amplitude for the wave-current regime", cli="--wave-amplitude"),
+    Parameter(name="oscillation_velocity", quantity=SPEED, label="Oscillation velocity", lo=0.0, hi=30.0,
+              description="oscillation velocity of the body for the wave-current regime",
+              cli="--oscillation-velocity"),
+    Parameter(name="tensions", quantity=FORCE, label="Static tensions", lo=0.0, lo_open=True,
+              description="static cable tensions T_s (below the buoyancy)", cli="--tensions"),
+)
+#: CLI option -> parameter, the case parameters' and the analysis settings'
+BY_OPTION: dict[str, Parameter] = {p.cli: p for p in (*CASE_PARAMETERS, *ANALYSIS_PARAMETERS) if p.cli}
+
+__all__ = ["Parameter", "CASE_PARAMETERS", "ANALYSIS_PARAMETERS", "BY_NAME", "BY_OPTION", "DRAG_PER_LENGTH",
+           "HOURS", "COUNT"]
