@@ -96,7 +96,7 @@ def _fmt_s(s: float) -> str:
 # -- study run --------------------------------------------------------------------------------
 def _study_run(args) -> int:
     from ..studies.definition import load_many
-    from ..studies.runner import estimate, run_to_archive
+    from ..studies.runner import check_size, estimate, memory_estimate, memory_limit, run_to_archive
 
     if args.scheduler is not None and not _SCHEDULER_RE.match(args.scheduler):
         raise CliError(refusal("--scheduler", args.scheduler, "local or a dask address such as tcp://host:8786"))
@@ -121,13 +121,20 @@ def _study_run(args) -> int:
              f"{workers} worker processes" if workers > 1 else "this process")
     print(f"{n} cases in {len(studies)} studies; estimated {_fmt_s(serial / max(1, workers))} on {where}",
           file=sys.stderr)
+    for s in studies:
+        need, detail = memory_estimate(s)
+        over = need > memory_limit()
+        print(f"study {s.name}: memory estimate {detail}" + (" -- WARNING: above this machine's limit; "
+              "the run is refused without --allow-large" if over and not args.allow_large else ""), file=sys.stderr)
     if args.dry_run:
         return 0
+    for s in studies:
+        check_size(s, allow_large=args.allow_large)
     bar = ProgressBar(enabled=not args.quiet)
     title = args.title or ("" if os.path.exists(args.output) else studies[0].title)  # "": keep the archive's
     results = run_to_archive(studies, args.output, title=title, definition=text,
                              workers=workers, scheduler=args.scheduler, progress=bar, resume=not args.no_resume,
-                             compression=args.compression,
+                             compression=args.compression, allow_large=args.allow_large,
                              on_wait=lambda msg: print(f"moored-body study: {msg}", file=sys.stderr))
     for r in results:
         a = r.attrs
@@ -356,7 +363,9 @@ def register(subparsers) -> None:
     r.add_argument("--no-resume", action="store_true", help="discard finished work of an interrupted run")
     r.add_argument("--compression", choices=("auto", "gzip", "lzf", "none"), default="auto",
                    help="compression of large datasets (auto: gzip the flags and counters, store floats as is)")
-    r.add_argument("--dry-run", action="store_true", help="validate, print the case count and estimate, stop")
+    r.add_argument("--dry-run", action="store_true", help="validate, print the case count and estimates, stop")
+    r.add_argument("--allow-large", action="store_true",
+                   help="run a study whose memory estimate exceeds half this machine's memory (refused otherwise)")
     r.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     r.set_defaults(func=_study_run)
 

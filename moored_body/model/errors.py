@@ -19,13 +19,13 @@ import re
 def format_value(value) -> str:
     """A value as it appears after ``Got:`` (numbers with ``g``-format, ``inf``/``nan`` spelled so)."""
     if isinstance(value, bool):
-        return repr(value)
+        return "true" if value else "false"  # as TOML and JSON spell them
     if isinstance(value, float):
         if math.isnan(value):
             return "nan"
         if math.isinf(value):
             return "inf" if value > 0 else "-inf"
-        return f"{value:.6g}"
+        return repr(value)
     if isinstance(value, int):
         return str(value)
     if isinstance(value, str):

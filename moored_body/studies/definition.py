@@ -39,6 +39,7 @@ writes its whole case set that way); :func:`load_many` reads both forms.
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import logging
 import math
 import sys
@@ -50,7 +51,7 @@ import numpy as np
 
 from ..model import parameters
 from ..model.body import Case, scheme_a
-from ..model.errors import ParameterError
+from ..model.errors import ParameterError, refusal
 from ..model.units import (
     Quantity,
 )
@@ -212,14 +213,35 @@ class Study:
         return {a.name: g.ravel() for a, g in zip(self.axes, grids)}
 
     def _validate_cases(self) -> None:
-        """Build every case now (so a study that starts never fails on its input); the list is
-        kept for studies of up to :data:`CACHE_MAX_CASES` cases, larger ones are checked in
-        chunks and rebuilt per batch by the runner."""
+        """Build every case now (so a study that starts never fails on its input) for studies of up to
+        :data:`CACHE_MAX_CASES` cases (the list is kept).  A larger study is checked on a sample that
+        holds every value of every axis (against the first and against the last values of the others)
+        and the corners of the grid, without enumerating its cases (a dry run of 10^7 cases answers in
+        about a second, ``tests/benchmarks/bench_study_dry_run.py``); every other case is built, and so
+        checked, in its batch by the runner."""
         if self.n_cases <= CACHE_MAX_CASES:
             self.cases()
             return
-        for i in range(0, self.n_cases, CACHE_MAX_CASES):
-            self.cases(i, min(self.n_cases, i + CACHE_MAX_CASES))
+        for i in self.sample_indices():
+            self.cases(i, i + 1)
+
+    def sample_indices(self) -> list[int]:
+        """Flat case indices of the validation sample of a large study (see :meth:`_validate_cases`)."""
+        shape = self.shape
+        if self.mode == "zip" or len(shape) == 1:
+            n = shape[0]
+            return sorted(set(np.linspace(0, n - 1, min(n, 2049)).astype(int).tolist()))
+        idx: set[int] = set()
+        for j, nj in enumerate(shape):
+            for end in (0, -1):
+                point = [0 if end == 0 else s - 1 for s in shape]
+                for v in range(nj):
+                    point[j] = v
+                    idx.add(int(np.ravel_multi_index(point, shape)))
+        if len(shape) <= 12:
+            for corner in itertools.product(*[(0, s - 1) for s in shape]):
+                idx.add(int(np.ravel_multi_index(corner, shape)))
+        return sorted(idx)
 
     def __hash__(self) -> int:  # base (a dict) is not hashable; the canonical text is
         return hash(dumps(self))
@@ -301,71 +323,161 @@ def _build_case(changes: Mapping[str, float], start: Case) -> Case:
 
 
 # -- TOML ---------------------------------------------------------------------------------
-def _values(name: str, spec, q: Quantity, system: str) -> list[float]:
-    """A list, a number, or ``{start, stop, num[, spacing]}`` in the file's units -> SI list."""
+def _kind(v) -> str:
+    """The TOML type of a value, for messages."""
+    if isinstance(v, bool):
+        return "a boolean"
+    if isinstance(v, (int, float)):
+        return "a number"
+    if isinstance(v, str):
+        return "a string"
+    if isinstance(v, Mapping):
+        return "a table"
+    if isinstance(v, list):
+        return "an array"
+    return type(v).__name__
+
+
+def _refuse(name: str, v, allowed: str, unit: str = "") -> StudyError:
+    shown = v if isinstance(v, (bool, int, float, str)) else f"{v!r} ({_kind(v)})"
+    return StudyError(refusal(name, shown, allowed, unit, raw=not isinstance(v, (bool, int, float, str))))
+
+
+def _unit_system(name: str, q: Quantity, unit, system: str) -> str:
+    """The unit system of a ``unit = "..."`` key inside a sweep (the quantity's SI or US unit)."""
+    if unit is None:
+        return system
+    if not isinstance(unit, str) or unit not in (q.si, q.us):
+        allowed = " or ".join(repr(u) for u in dict.fromkeys((q.si, q.us)))
+        raise _refuse(f"{name}.unit", unit, allowed)
+    return "si" if unit == q.si else "us"
+
+
+def _number(name: str, v, q: Quantity, system: str) -> float:
+    """A TOML number (not a boolean, not a string) in the file's units."""
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise _refuse(name, v, "a number", q.unit(system))
+    return float(v)
+
+
+def _values(name: str, spec, q: Quantity, system: str, *, scalar: bool = False) -> list[float]:
+    """A list, a number, or ``{start, stop, num[, spacing][, unit]}`` in the file's units -> SI list.
+
+    ``scalar``: only one number is allowed (a ``[base]`` key, a single setting).  Booleans, strings, empty
+    lists and unknown keys are refused with the key, the value and what is allowed.
+    """
+    unit = q.unit(system)
+    if scalar:
+        if isinstance(spec, (list, Mapping)):
+            raise _refuse(name, spec, "one number (not an array or a sweep; sweep it in [[axes]])", unit)
+        return [float(q.to_si(_number(name, spec, q, system), system))]
     if isinstance(spec, Mapping):
-        unknown = set(spec) - {"start", "stop", "num", "spacing", "values"}
+        unknown = set(spec) - {"start", "stop", "num", "spacing", "values", "unit"}
         if unknown:
-            raise StudyError(f"{name}: allowed keys start, stop, num, spacing or values. Got: {sorted(unknown)}")
+            raise _refuse(f"{name}.{sorted(unknown)[0]}", spec[sorted(unknown)[0]],
+                          "keys start, stop, num, spacing, values, unit")
+        system = _unit_system(name, q, spec.get("unit"), system)
+        unit = q.unit(system)
         if "values" in spec:
+            if set(spec) - {"values", "unit"}:
+                raise _refuse(name, spec, "values or start/stop/num, not both")
             return _values(name, spec["values"], q, system)
-        try:
-            start, stop, num = float(spec["start"]), float(spec["stop"]), spec["num"]
-        except KeyError as exc:
-            raise StudyError(f"{name}: allowed a list or {{start, stop, num}}. Got: missing {exc.args[0]}") from None
-        if not (isinstance(num, int) and 1 <= num <= MAX_CASES):
-            raise StudyError(f"{name}.num: allowed an integer in [1, {MAX_CASES}]. Got: {num!r}")
+        for k in ("start", "stop", "num"):
+            if k not in spec:
+                raise _refuse(name, spec, f"an array or a table with start, stop and num (missing {k})", unit)
+        start, stop = _number(f"{name}.start", spec["start"], q, system), _number(f"{name}.stop", spec["stop"], q,
+                                                                                  system)
+        num = spec["num"]
+        if isinstance(num, bool) or not isinstance(num, int) or not 1 <= num <= MAX_CASES:
+            raise _refuse(f"{name}.num", num, f"an integer in [1, {MAX_CASES}]")
         spacing = spec.get("spacing", "linear")
         if spacing == "linear":
             arr = np.linspace(start, stop, num)
         elif spacing == "log":
             if not (start > 0 and stop > 0):
-                raise StudyError(f"{name}: allowed start, stop > 0 with spacing 'log'. Got: {start}, {stop}")
+                raise StudyError(refusal(f"{name}.start", min(start, stop), "(0, inf) with spacing 'log'", unit))
             arr = np.geomspace(start, stop, num)
         else:
-            raise StudyError(f"{name}.spacing: allowed 'linear' or 'log'. Got: {spacing!r}")
+            raise _refuse(f"{name}.spacing", spacing, "'linear' or 'log'")
     else:
         items = spec if isinstance(spec, list) else [spec]
-        try:
-            arr = np.array([float(v) for v in items])
-        except (TypeError, ValueError):
-            raise StudyError(f"{name}: allowed numbers. Got: {spec!r}") from None
+        if not items:
+            raise _refuse(name, spec, "a non-empty array of numbers", unit)
+        arr = np.array([_number(f"{name}[{i}]", v, q, system) for i, v in enumerate(items)])
     return [float(v) for v in q.to_si(arr, system)]
 
 
+def _table(name: str, v) -> dict:
+    if not isinstance(v, Mapping):
+        raise _refuse(name, v, "a table")
+    return dict(v)
+
+
+def _string(name: str, v, allowed: str = "a string") -> str:
+    if not isinstance(v, str):
+        raise _refuse(name, v, allowed)
+    return v
+
+
 def from_dict(data: Mapping[str, Any], *, units: str | None = None) -> Study:
-    """Build a :class:`Study` from parsed TOML (numbers in ``units``, default the file's ``units``)."""
-    d = dict(data)
+    """Build a :class:`Study` from parsed TOML (numbers in ``units``, default the file's ``units``).
+
+    Strict: unknown keys, wrong types (strings or booleans for numbers, arrays where one number belongs,
+    a value where a table belongs) and an empty study are refused, naming the key, the value and what is
+    allowed.
+    """
+    d = _table("study", data)
+    if not d:
+        raise StudyError(refusal("study file", "an empty study", "a study with at least an [analyses.<kind>] table",
+                                 raw=True))
     system = units or d.pop("units", "si")
     d.pop("units", None)
     if system not in ("si", "us"):
-        raise StudyError(f"units: allowed 'si' or 'us'. Got: {system!r}")
+        raise _refuse("units", system, "'si' or 'us'")
     known = {"name", "title", "base", "axes", "mode", "analyses", "batch_size"}
     unknown = set(d) - known
     if unknown:
-        raise StudyError(f"{sorted(unknown)[0]}: allowed top-level keys {', '.join(sorted(known | {'units'}))}. "
-                         f"Got: {sorted(unknown)[0]!r}")
+        k = sorted(unknown)[0]
+        raise _refuse(k, d[k], f"top-level keys {', '.join(sorted(known | {'units'}))}")
+    for k in ("name", "title", "mode"):
+        if k in d:
+            _string(k, d[k])
+    if "batch_size" in d and (isinstance(d["batch_size"], bool) or not isinstance(d["batch_size"], int)):
+        raise _refuse("batch_size", d["batch_size"], "an integer in [1, 1000000]")
     base = {}
-    for k, v in dict(d.get("base", {})).items():
+    for k, v in _table("base", d.get("base", {})).items():
         if k not in CASE_PARAMETERS:
-            raise StudyError(f"base.{k}: allowed keys {', '.join(CASE_PARAMETERS)}. Got: {k!r}")
-        base[k] = _values(f"base.{k}", v, CASE_PARAMETERS[k], system)[0]
+            raise _refuse(f"base.{k}", v, f"keys {', '.join(CASE_PARAMETERS)}")
+        base[k] = _values(f"base.{k}", v, CASE_PARAMETERS[k], system, scalar=True)[0]
     axes = []
-    for i, ax in enumerate(d.get("axes", [])):
+    raw_axes = d.get("axes", [])
+    if not isinstance(raw_axes, list):
+        raise _refuse("axes", raw_axes, "an array of tables ([[axes]])")
+    for i, ax in enumerate(raw_axes):
         if not isinstance(ax, Mapping) or "name" not in ax:
-            raise StudyError(f"axes[{i}]: allowed a table with 'name' and 'values' (or start/stop/num). Got: {ax!r}")
+            raise _refuse(f"axes[{i}]", ax, "a table with 'name' and 'values' (or start/stop/num)")
         nm = ax["name"]
-        if nm not in CASE_PARAMETERS:
-            raise StudyError(f"axes[{i}].name: allowed one of {', '.join(CASE_PARAMETERS)}. Got: {nm!r}")
-        spec = ax["values"] if "values" in ax else {k: v for k, v in ax.items() if k != "name"}
+        if not isinstance(nm, str) or nm not in CASE_PARAMETERS:
+            raise _refuse(f"axes[{i}].name", nm, f"one of {', '.join(CASE_PARAMETERS)}")
+        extra = set(ax) - {"name", "values", "start", "stop", "num", "spacing", "unit"}
+        if extra:
+            k = sorted(extra)[0]
+            raise _refuse(f"axes[{i}].{k}", ax[k], "keys name, values, start, stop, num, spacing, unit")
+        spec = {k: v for k, v in ax.items() if k != "name"}
+        if "values" in spec and "unit" not in spec and len(spec) == 1:
+            spec = spec["values"]
         axes.append(SweepAxis(name=nm, values=tuple(_values(f"axes.{nm}", spec, CASE_PARAMETERS[nm], system))))
     analyses = []
-    for kind, settings in dict(d.get("analyses", {"natural_frequencies": {}, "rao": {}})).items():
+    for kind, settings in _table("analyses", d.get("analyses", {"natural_frequencies": {}, "rao": {}})).items():
         if kind not in ANALYSES:
-            raise StudyError(f"analyses.{kind}: allowed {', '.join(ANALYSES)}. Got: {kind!r}")
-        analyses.append(_analysis_from_dict(kind, dict(settings or {}), system))
+            raise _refuse(f"analyses.{kind}", settings, f"only the analyses {', '.join(ANALYSES)}")
+        analyses.append(_analysis_from_dict(kind, _table(f"analyses.{kind}", settings or {}), system))
     kw = {k: d[k] for k in ("name", "title", "mode", "batch_size") if k in d}
     return Study(base=base, axes=tuple(axes), analyses=tuple(analyses), **kw)
+
+
+#: analysis settings that are lists (the others with a unit are one number)
+_LIST_SETTINGS = ("hs", "cda", "speeds", "omega", "wavelength", "net_buoyancy")
 
 
 def _analysis_from_dict(kind: str, s: dict, system: str):
@@ -375,30 +487,37 @@ def _analysis_from_dict(kind: str, s: dict, system: str):
         allowed = (allowed - {"grid", "values"}) | {"omega", "wavelength"}
     unknown = set(s) - allowed
     if unknown:
-        raise StudyError(f"analyses.{kind}.{sorted(unknown)[0]}: allowed keys {', '.join(sorted(allowed))}. "
-                         f"Got: {sorted(unknown)[0]!r}")
+        k = sorted(unknown)[0]
+        raise _refuse(f"analyses.{kind}.{k}", s[k], f"keys {', '.join(sorted(allowed))}")
     out: dict[str, Any] = {}
     for k, v in s.items():
         q = REGISTRY[kind].QUANTITIES.get(k)
+        key = f"analyses.{kind}.{k}"
         if k in ("waves", "settings"):
             qs = time_domain.WAVE_QUANTITIES if k == "waves" else time_domain.SETTINGS_QUANTITIES
-            out[k] = {kk: (qs[kk].to_si(float(vv), system) if kk in qs else vv) for kk, vv in dict(v).items()}
+            out[k] = {kk: (_values(f"{key}.{kk}", vv, qs[kk], system, scalar=True)[0] if kk in qs else vv)
+                      for kk, vv in _table(key, v).items()}
         elif q is None:
+            if isinstance(v, (list, Mapping)):
+                raise _refuse(key, v, "one value (not an array or a table)")
+            if k == "record_every" and (isinstance(v, bool) or not isinstance(v, int)):
+                raise _refuse(key, v, "an integer >= 1")
             out[k] = v
-        elif isinstance(v, (list, Mapping)) or k in ("hs", "cda", "speeds", "omega", "wavelength", "net_buoyancy"):
-            out[k] = tuple(_values(f"analyses.{kind}.{k}", v, q, system))
+        elif k in _LIST_SETTINGS:
+            out[k] = tuple(_values(key, v, q, system))
         else:
-            out[k] = _values(f"analyses.{kind}.{k}", v, q, system)[0]
+            out[k] = _values(key, v, q, system, scalar=True)[0]
     if kind == "rao":
         if "omega" in out and "wavelength" in out:
-            raise StudyError("analyses.rao: allowed one of omega or wavelength. Got: both")
+            raise StudyError(refusal("analyses.rao", "omega and wavelength", "one of omega or wavelength", raw=True))
         for g in ("omega", "wavelength"):
             if g in out:
                 out["grid"], out["values"] = g, out.pop(g)
     try:
         return cls(**out)
     except TypeError as exc:
-        raise StudyError(f"analyses.{kind}: {exc}") from None
+        raise StudyError(refusal(f"analyses.{kind}", "these settings", "valid settings", raw=True,
+                                 detail=str(exc))) from None
 
 
 def to_dict(study: Study) -> dict[str, Any]:
@@ -438,8 +557,11 @@ def loads_many(text: str) -> list[Study]:
         system = data.get("units")
         extra = set(data) - {"study", "units", "title"}
         if extra:
-            raise StudyError(f"{sorted(extra)[0]}: allowed 'study', 'units', 'title' beside [[study]]. "
-                             f"Got: {sorted(extra)[0]!r}")
+            k = sorted(extra)[0]
+            raise _refuse(k, data[k], "only 'study', 'units', 'title' beside [[study]]")
+        if not isinstance(data["study"], list) or not data["study"] or \
+                not all(isinstance(x, Mapping) for x in data["study"]):
+            raise _refuse("study", data["study"], "a non-empty array of tables ([[study]])")
         studies = [from_dict(s, units=s.get("units", system)) for s in data["study"]]
     else:
         studies = [from_dict(data)]

@@ -30,11 +30,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..model.errors import ArchiveError, MooredBodyError
+from ..model.errors import ArchiveError, MooredBodyError, refusal
 from ..version import __version__
 from .analyses import REGISTRY, Layout
 from .archive import Dataset, StudyResult, Variable, list_studies, write
 from .definition import Study, dumps
+from .spec import StudyError
 from .storage import TMP_RE, alive, atomic_write, check_writable, unwritable
 
 log = logging.getLogger(__name__)
@@ -289,9 +290,72 @@ def estimate(study: Study, *, sample: int = 32) -> float:
     return total
 
 
+# -- size guard --------------------------------------------------------------------------------
+#: time-domain outputs per step (the simulator's state, loads and recorded series), for the estimate
+_TD_SERIES = 24
+#: fraction of the machine's memory a study may use without ``allow_large``
+MEMORY_FRACTION = 0.5
+
+
+def memory_estimate(study: Study) -> tuple[int, str]:
+    """Bytes a run of ``study`` holds in memory (its assembled results, and the largest working set of one
+    time-domain run), with a one-line breakdown; computed from the settings alone (no case is built)."""
+    n = study.n_cases
+    parts: list[tuple[str, float]] = []
+    for a in study.analyses:
+        if a.kind == "natural_frequencies":
+            b = n * 8 * 8
+        elif a.kind == "rao":
+            b = n * len(a.cda) * len(a.values) * (5 * 16 + 4 * 1 + 2 + 8 * 2)
+        elif a.kind == "seaway":
+            b = n * len(a.cda or (0,)) * len(a.hs) * (5 * 3 * 8 + 8 + 4)
+        elif a.kind == "spectrum":
+            b = len(a.hs) * 5 * 8
+        elif a.kind == "current":
+            b = n * len(a.speeds) * (1 + 2 * max(1, len(a.net_buoyancy)) + 3 * 181) * 8
+        elif a.kind == "time_domain":
+            steps = a.duration / a.dt + 1 if a.dt > 0 else math.inf
+            kept = steps / max(1, a.record_every) * _TD_SERIES * 8 * n
+            b = kept + steps * _TD_SERIES * 8  # one run's full-resolution working arrays
+        else:  # pragma: no cover - every kind is listed
+            b = 0
+        parts.append((a.kind, float(b)))
+    total = sum(b for _, b in parts)
+    detail = ", ".join(f"{k} {_human(b)}" for k, b in parts)
+    return (int(min(total, 2**62)), f"{n} cases: {detail}")
+
+
+def _human(b: float) -> str:
+    for unit, f in (("TiB", 2**40), ("GiB", 2**30), ("MiB", 2**20), ("kiB", 2**10)):
+        if b >= f:
+            return f"{b / f:.3g} {unit}"
+    return f"{b:.0f} B"
+
+
+def memory_limit() -> int:
+    """:data:`MEMORY_FRACTION` of the machine's physical memory (bytes)."""
+    try:
+        return int(os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE") * MEMORY_FRACTION)
+    except (ValueError, OSError, AttributeError):  # pragma: no cover - no sysconf: 8 GiB
+        return 8 << 30
+
+
+def check_size(study: Study, *, allow_large: bool = False) -> int:
+    """Refuse (StudyError, before anything is allocated) a study whose :func:`memory_estimate` exceeds
+    :func:`memory_limit`, unless ``allow_large`` (``study run --allow-large``).  Returns the estimate."""
+    need, detail = memory_estimate(study)
+    limit = memory_limit()
+    if need > limit and not allow_large:
+        raise StudyError(refusal(f"study {study.name}", f"an estimated {_human(need)} in memory",
+                                 f"at most {_human(limit)} ({MEMORY_FRACTION:.0%} of this machine's memory; "
+                                 "--allow-large to run it anyway)", raw=True, detail=detail))
+    return need
+
+
 # -- the runner --------------------------------------------------------------------------------
 def run(study: Study, *, workers: int = 1, scheduler: str | None = None, executor=None,
-        progress: Progress | None = None, cancel=None, checkpoint: str | None = None) -> StudyResult:
+        progress: Progress | None = None, cancel=None, checkpoint: str | None = None,
+        allow_large: bool = False) -> StudyResult:
     """Run every analysis of a study and return its :class:`~moored_body.studies.archive.StudyResult`.
 
     Parameters
@@ -310,8 +374,13 @@ def run(study: Study, *, workers: int = 1, scheduler: str | None = None, executo
     checkpoint : str or None
         Folder for finished units (see :func:`checkpoint_folder`); a re-run skips them.
 
+    allow_large : bool
+        Run even when :func:`memory_estimate` exceeds :func:`memory_limit` (refused otherwise, before
+        anything is allocated).
+
     Run statistics are in ``result.attrs`` (``units``, ``computed``, ``resumed``, ``elapsed`` s).
     """
+    check_size(study, allow_large=allow_large)
     t0 = time.perf_counter()
     todo_all = units(study)
     total = sum(u.size for u in todo_all)
@@ -396,14 +465,15 @@ def assemble(study: Study, parts: dict[Unit, dict[str, np.ndarray]], *, elapsed:
     return StudyResult(name=study.name, definition=dumps(study), analyses=analyses, attrs=attrs)
 
 
-__all__ = ["estimate", "run", "assemble", "layout", "units", "compute_unit", "make_executor", "checkpoint_folder",
+__all__ = ["memory_estimate", "memory_limit", "check_size", "MEMORY_FRACTION",
+           "estimate", "run", "assemble", "layout", "units", "compute_unit", "make_executor", "checkpoint_folder",
            "Checkpoint", "Cancelled", "Unit", "run_to_archive"]
 
 
 def run_to_archive(studies, path, *, title: str = "", definition: str = "", workers: int = 1,
                    scheduler: str | None = None, progress: Progress | None = None, cancel=None,
                    resume: bool = True, compression: str = "auto", lock_timeout: float | None = None,
-                   on_wait: Callable[[str], None] | None = None) -> list[StudyResult]:
+                   on_wait: Callable[[str], None] | None = None, allow_large: bool = False) -> list[StudyResult]:
     """Run studies and write them (with any other studies already there) to one archive, atomically.
 
     Finished work units are checkpointed beside the archive (:func:`checkpoint_folder`)
@@ -414,6 +484,8 @@ def run_to_archive(studies, path, *, title: str = "", definition: str = "", work
     """
     studies = [studies] if isinstance(studies, Study) else list(studies)
     check_writable(path)  # an unwritable target fails before computing
+    for st in studies:
+        check_size(st, allow_large=allow_large)
     if os.path.exists(path):
         list_studies(path)  # an existing file must be a readable archive: fail before computing
     folder = checkpoint_folder(path)
@@ -423,7 +495,8 @@ def run_to_archive(studies, path, *, title: str = "", definition: str = "", work
     ex = make_executor(workers=workers, scheduler=scheduler) if (workers > 1 or scheduler) else None
     try:
         for st in studies:
-            results.append(run(st, executor=ex, progress=progress, cancel=cancel, checkpoint=folder))
+            results.append(run(st, executor=ex, progress=progress, cancel=cancel, checkpoint=folder,
+                               allow_large=allow_large))
     finally:
         if ex is not None:
             ex.close()

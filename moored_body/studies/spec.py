@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..model.errors import MooredBodyError, ParameterError, check_range
+from ..model.errors import MooredBodyError, ParameterError, check_range, format_value
 
 
 class StudyError(MooredBodyError, ValueError):
@@ -15,7 +15,7 @@ class StudyError(MooredBodyError, ValueError):
 def parameter_message(exc: ParameterError) -> str:
     """``allowed ... Got: ...`` of a :class:`ParameterError`, for a message that names a study key."""
     u = f" {exc.unit}" if exc.unit and exc.unit != "1" else ""
-    return f"allowed {exc.allowed}{u}. Got: {exc.value!r}{u}"
+    return f"allowed {exc.allowed}{u}. Got: {format_value(exc.value)}{u}"
 
 
 def check_value(name, value, lo, hi, unit, **kw) -> float:
