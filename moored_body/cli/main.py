@@ -10,9 +10,12 @@ from __future__ import annotations
 import argparse
 import importlib
 import logging
+import re
 import sys
 
-from ..model.errors import MooredBodyError
+import numpy as np
+
+from ..model.errors import MooredBodyError, refusal
 from .common import check_options
 
 _MODULES = (
@@ -24,9 +27,37 @@ _MODULES = (
 )
 
 
+#: argparse's usage messages restated in the one refusal format (name: allowed ... Got: ...)
+_USAGE = (
+    (re.compile(r"^argument (?P<opt>[^:]+): invalid choice: (?P<got>'[^']*') \(choose from (?P<choices>.*)\)$"),
+     "{opt}: allowed {choices}. Got: {got}"),
+    (re.compile(r"^argument (?P<opt>[^:]+): expected one argument$"), "{opt}: allowed one value. Got: none"),
+    (re.compile(r"^argument (?P<opt>[^:]+): expected at least one argument$"),
+     "{opt}: allowed one or more values. Got: none"),
+    (re.compile(r"^argument (?P<opt>[^:]+): ignored explicit argument (?P<got>.*)$"),
+     "{opt}: allowed no value. Got: {got}"),
+    (re.compile(r"^argument (?P<opt>[^:]+): (?P<rest>allowed .*)$"), "{opt}: {rest}"),
+    (re.compile(r"^the following arguments are required: (?P<opts>.*)$"),
+     "{opts}: allowed a value (required). Got: none"),
+    (re.compile(r"^unrecognized arguments: (?P<got>.*)$"),
+     "options: allowed the options of this command (see --help). Got: {got}"),
+    (re.compile(r"^argument (?P<opt>[^:]+): not allowed with argument (?P<other>.*)$"),
+     "{opt}: allowed without {other}. Got: both"),
+)
+
+
+def usage_message(message: str) -> str:
+    """An argparse usage error in the one refusal format (unchanged when it has no known form)."""
+    for rx, fmt in _USAGE:
+        m = rx.match(message)
+        if m:
+            return fmt.format(**m.groupdict())
+    return message
+
+
 class _Parser(argparse.ArgumentParser):
-    def error(self, message: str):  # usage errors: one line, exit 2
-        self.exit(2, f"moored-body: error: {message}\n")
+    def error(self, message: str):  # usage errors: one line, exit 2, in the one refusal format
+        self.exit(2, f"moored-body: error: {usage_message(message)}\n")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -55,6 +86,12 @@ def main(argv: list[str] | None = None) -> int:
         return int(args.func(args) or 0)
     except MooredBodyError as exc:
         print(f"moored-body {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except (ArithmeticError, np.linalg.LinAlgError) as exc:  # last resort: a numerical failure is a refusal too
+        print(f"moored-body {args.command}: error: "
+              + refusal("inputs", f"a numerical failure ({type(exc).__name__}: {str(exc)[:80]})",
+                        "values inside the ranges where the model stays finite (see --help)", raw=True),
+              file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print(f"moored-body {args.command}: interrupted", file=sys.stderr)

@@ -45,7 +45,7 @@ def refusal(name: str, value, allowed: str, unit: str = "", *, detail: str = "",
 
 
 #: one refusal line (as made by :func:`refusal`)
-REFUSAL_RE = re.compile(r"^(?P<name>[^\s:][^:]*?): allowed (?P<allowed>.+?)\. Got: (?P<value>.*)$", re.S)
+REFUSAL_RE = re.compile(r"^(?P<name>\S.*?): allowed (?P<allowed>.+?)\. Got: (?P<value>.*)$", re.S)
 
 
 class MooredBodyError(Exception):

@@ -212,6 +212,16 @@ class Study:
         grids = np.meshgrid(*[np.asarray(a.values) for a in self.axes], indexing="ij")
         return {a.name: g.ravel() for a, g in zip(self.axes, grids)}
 
+    def case_parameters_of(self, start: int, stop: int) -> dict[str, np.ndarray]:
+        """:meth:`case_parameters` of the cases ``start:stop`` only (no array over every case)."""
+        if not self.axes:
+            return {}
+        idx = np.arange(start, stop)
+        if self.mode == "zip":
+            return {a.name: np.asarray(a.values)[idx] for a in self.axes}
+        multi = np.unravel_index(idx, self.shape)
+        return {a.name: np.asarray(a.values)[m] for a, m in zip(self.axes, multi)}
+
     def _validate_cases(self) -> None:
         """Build every case now (so a study that starts never fails on its input) for studies of up to
         :data:`CACHE_MAX_CASES` cases (the list is kept).  A larger study is checked on a sample that
@@ -262,14 +272,14 @@ class Study:
         stop = self.n_cases if stop is None else stop
         if cached is not None:
             return cached[start:stop]
-        pars = self.case_parameters()
+        pars = self.case_parameters_of(start, stop)
         try:
             base = _build_case(self.base, scheme_a())
         except ParameterError as exc:
             raise StudyError(f"base.{exc.name}: {parameter_message(exc)}") from None
         out = []
         for i in range(start, stop):
-            point = {k: float(v[i]) for k, v in pars.items()}
+            point = {k: float(v[i - start]) for k, v in pars.items()}
             try:
                 out.append(_build_case({**self.base, **point}, scheme_a()) if point else base)
             except ParameterError as exc:
