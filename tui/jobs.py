@@ -39,6 +39,7 @@ FLAG_TEXT = {
     "tension_limit": "tension limit (Eq. 11): |T_03| >= min(T_s, T_snap - T_s)",
     "angle_limit": "large angles: pitch, yaw or cable angle above 30 deg",
     "excursion_limit": "large excursion: surge or sway above half the cable length",
+    "unstable": "statically unstable (negative stiffness, e.g. CG above the axis): no steady response exists",
 }
 
 
