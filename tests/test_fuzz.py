@@ -88,7 +88,7 @@ def invocation(draw, command: str):
 
 
 @pytest.mark.parametrize("command", sorted(COMMANDS))
-@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(data=st.data())
 def test_cli_options_are_answered_finite_or_refused_in_one_format(command, data):
     argv, json_mode = data.draw(invocation(command))
@@ -166,7 +166,7 @@ def _toml(doc) -> str | None:
         return None
 
 
-@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(doc=study_doc())
 def test_study_files_are_accepted_or_refused_in_one_format(doc):
     text = _toml(doc)

@@ -53,7 +53,7 @@ def _speed_si(args, value: float, option: str, allow_inf: bool) -> float:
     unit = SPEED.unit(args.units)
     if math.isnan(value) or value < 0 or (math.isinf(value) and not allow_inf) or (value == 0 and allow_inf):
         allowed = "(0, inf]" if allow_inf else "[0, inf)"
-        raise CliError(refusal(option, value, allowed, unit))
+        raise CliError(refusal(option, f"{value:g}", allowed, unit, raw=True))
     return SPEED.to_si(value, args.units)
 
 
@@ -91,7 +91,7 @@ def _plane_json(res: st.PlaneStability, derivative: str) -> dict:
 def _stability(args) -> int:
     case = case_from_args(args)
     speed = math.inf if args.speed is None else _speed_si(args, args.speed, "--speed", allow_inf=True)
-    if speed < MIN_STABILITY_SPEED:
+    if not math.isinf(speed) and not MIN_STABILITY_SPEED <= speed <= 50.0:
         lo = SPEED.from_si(MIN_STABILITY_SPEED, args.units)
         hi = SPEED.from_si(50.0, args.units)
         raise CliError(refusal("--speed", args.speed, f"[{lo:.3g}, {hi:.3g}] or inf", SPEED.unit(args.units)))
@@ -262,10 +262,11 @@ def _current(args) -> int:
     cases = _tension_cases(args, base)
     speeds = np.array([_speed_si(args, u, "--speed", allow_inf=False) for u in args.speed])
     results = [_one_tension(args, c, speeds) for c in cases]
-    for res in results:  # inf only where documented (no bifurcation: inf)
-        require_finite("current", {k: res[k] for k in ("equilibrium_pitch", "equilibrium_heading", "cable_deflection",
-                                                       "static_tension", "lateral_force", "bifurcation_speed")
-                                   if k in res}, allow_inf=("bifurcation_speed",))
+    for res in results:  # inf only where documented (no bifurcation: inf); no heading at rest (NaN, null)
+        checked = {k: res[k] for k in ("equilibrium_pitch", "cable_deflection", "static_tension", "lateral_force",
+                                       "bifurcation_speed") if k in res}
+        checked["equilibrium_heading"] = np.where(speeds > 0, res["equilibrium_heading"], 0.0)
+        require_finite("current", checked, allow_inf=("bifurcation_speed",))
         require_finite("current regime", {"oscillation_velocity": res["regime"]["oscillation_velocity"]})
     if args.json:
         units = {"speed": "m/s", "equilibrium_pitch": "rad", "equilibrium_heading": "rad", "zero_heading_stable": "1",
@@ -300,7 +301,6 @@ def register(subparsers) -> None:
                    help="current speed for the equilibria [m/s | knot] (default inf, the report's infinite speed)")
     p.add_argument("--mass-properties", choices=("table", "case"), default="table", help=_SOURCE_HELP)
     add_case_options(p)
-    add_checked(p, "--speed")
     p.set_defaults(func=_stability)
 
     p = subparsers.add_parser("current", help="stable attitude, cable deflection and tension against current speed",

@@ -55,9 +55,9 @@ class MooredBodyError(Exception):
 class ParameterError(MooredBodyError, ValueError):
     """A parameter is outside its physical or allowed domain."""
 
-    def __init__(self, name: str, value, allowed: str, unit: str = "") -> None:
+    def __init__(self, name: str, value, allowed: str, unit: str = "", *, shown: str | None = None) -> None:
         self.name, self.value, self.allowed, self.unit = name, value, allowed, unit
-        super().__init__(refusal(name, value, allowed, unit))
+        super().__init__(refusal(name, value if shown is None else shown, allowed, unit, raw=shown is not None))
 
 
 class ConvergenceError(MooredBodyError, RuntimeError):

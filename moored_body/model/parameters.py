@@ -96,8 +96,8 @@ class Parameter:
         if not bad and not math.isinf(si):
             bad = (si < self.lo or (self.lo_open and si == self.lo) or si > self.hi
                    or (self.hi_open and si == self.hi))
-        if bad:
-            raise ParameterError(label, float(value) if not self.integer else value, allowed, unit)
+        if bad:  # the value as the user typed it, compactly (1e+308, -1, nan)
+            raise ParameterError(label, value, allowed, unit, shown=f"{float(value):g}" if not self.integer else None)
         return si
 
     def allowed(self, system: str = "si") -> str:
@@ -183,8 +183,9 @@ ANALYSIS_PARAMETERS: tuple[Parameter, ...] = (
               description="exposure time of the most probable maxima", cli="--duration"),
     Parameter(name="points", quantity=COUNT, label="Grid points", lo=2, hi=100_000, integer=True,
               description="points of the frequency or wavelength grid", cli="--points"),
-    Parameter(name="speed", quantity=SPEED, label="Current speed U", lo=0.0, hi=50.0, allow_inf=True,
-              description="current speed (stability: inf = the infinite-speed limit)", cli="--speed"),
+    Parameter(name="speed", quantity=SPEED, label="Current speed U", lo=0.0, hi=50.0,
+              description="current speed (the stability command also takes inf, the infinite-speed limit, and "
+                          "checks its own range)", cli="--speed"),
     Parameter(name="wave_amplitude", quantity=LENGTH, label="Wave amplitude", lo=0.0, hi=30.0,
               description="regular-wave amplitude for the wave-current regime", cli="--wave-amplitude"),
     Parameter(name="oscillation_velocity", quantity=SPEED, label="Oscillation velocity", lo=0.0, hi=30.0,
