@@ -177,10 +177,11 @@ def test_a_flipped_byte_in_any_dataset_is_an_error_naming_study_and_dataset(tmp_
         sf = _study_file(d / "a.h5", "s")
         _flip(sf, off + int(rng.integers(size)), int(rng.integers(1, 256)))
         dataset = name.split("/", 1)[1]  # "s/rao/pitch" -> "rao/pitch"
-        with pytest.raises(ArchiveError, match=rf"damaged study 's', dataset {re.escape(dataset)} "):
+        with pytest.raises(ArchiveError, match=rf"damaged study 's', dataset {re.escape(dataset)}: allowed "):
             arc.validate(d / "a.h5")
-        with pytest.raises(ArchiveError, match=re.escape(dataset)):
+        with pytest.raises(ArchiveError, match=re.escape(dataset)) as e:
             arc.load(d / "a.h5", "s")
+        assert REFUSAL_RE.match(str(e.value)), str(e.value)
         if k < 3:  # the command line: exit 2, one line naming the dataset, no numbers printed
             for argv in (["archive", "show", str(d / "a.h5"), "s"], ["archive", "validate", str(d / "a.h5")],
                          ["archive", "export", str(d / "a.h5"), "s", "--format", "csv"]):

@@ -578,7 +578,8 @@ class _Checker:
     def error(self, obj: str, why: str) -> ArchiveError:
         where = "the study's attributes" if obj == "." else f"attributes of {obj.rstrip('/')}" \
             if obj.endswith("/") else f"dataset {obj}"
-        return ArchiveError(f"archive: damaged study {self.study!r}, {where} in {self.path} ({why})")
+        return ArchiveError(refusal(f"archive: damaged study {self.study!r}, {where}", self.path,
+                                    "data matching the SHA-256 checksums written with it", raw=True, detail=why))
 
     def check(self, obj: str, digest: str) -> None:
         if self.sums is None:
