@@ -470,7 +470,8 @@ class _open:
             raise
         except (OSError, KeyError, RuntimeError, ValueError, TypeError) as exc:
             self.f.close()
-            raise ArchiveError(f"archive: damaged index in {p} ({_short(exc)})") from None
+            raise ArchiveError(refusal("archive", p, "a readable archive index", raw=True,
+                                       detail=f"damaged index: {_short(exc)}")) from None
         self.f.real_path = self.real  # type: ignore[attr-defined]
         return self.f
 
@@ -504,8 +505,8 @@ class _study_group:
             return self.sf[link.path]
         except (OSError, KeyError, RuntimeError, ValueError) as exc:
             self.close()
-            raise ArchiveError(f"archive: damaged study {self.name!r} in {self.path}: study file {target} "
-                               f"({_short(exc)})") from None
+            raise ArchiveError(refusal(f"archive: damaged study {self.name!r}", target, "a readable study file",
+                                       raw=True, detail=f"of {self.path}: {_short(exc)}")) from None
 
     def close(self) -> None:
         if self.sf is not None:
@@ -535,7 +536,8 @@ def check_header(f, path: str = "") -> None:
         fmt = f.attrs.get("format")
         ver = f.attrs.get("format_version")
     except (OSError, KeyError, RuntimeError) as exc:
-        raise ArchiveError(f"archive: unreadable header in {path} ({_short(exc)})") from None
+        raise ArchiveError(refusal("archive", path, "a readable archive header", raw=True,
+                                   detail=_short(exc))) from None
     if isinstance(fmt, bytes):
         fmt = fmt.decode()
     if fmt != FORMAT_NAME:
@@ -621,7 +623,8 @@ def list_studies(path) -> list[StudySummary]:
                 except ArchiveError:
                     raise
                 except (OSError, KeyError, RuntimeError, ValueError, TypeError) as exc:
-                    raise ArchiveError(f"archive: damaged study {name!r} in {path} ({_short(exc)})") from None
+                    raise ArchiveError(refusal(f"archive: damaged study {name!r}", path, "readable study attributes",
+                                               raw=True, detail=_short(exc))) from None
     return out
 
 
@@ -686,7 +689,8 @@ def load(path, study: str) -> StudyResult:
         except ArchiveError:
             raise
         except (OSError, KeyError, RuntimeError, ValueError, TypeError, AttributeError) as exc:
-            raise ArchiveError(f"archive: damaged study {study!r} in {path} ({_short(exc)})") from None
+            raise ArchiveError(refusal(f"archive: damaged study {study!r}", path, "a readable study", raw=True,
+                                       detail=_short(exc))) from None
     return StudyResult(name=study, definition=str(definition), analyses=analyses, attrs=attrs)
 
 
