@@ -6,14 +6,20 @@ import csv
 import json
 import math
 import os
+import re
 import sys
 import time
 
 import numpy as np
 
+from ..model.errors import refusal
 from ..studies import archive as arc
+from ..studies import storage
 from .common import CliError, display, jsonable
 from .plots import check_png
+
+#: --scheduler: "local" or a dask address (tcp://host:port, tls://..., inproc://...)
+_SCHEDULER_RE = re.compile(r"^(local|(tcp|tls|ucx|inproc|ws|wss)://[^\s/:]+(:\d{1,5})?)$")
 
 #: serial estimate (s) above which ``study run`` without --workers uses one worker process per core
 AUTO_PROCESSES_ABOVE = 3.0
@@ -66,7 +72,7 @@ def _workers(args) -> int:
     if w is None:
         return 1
     if w < 1 or w > 1024:
-        raise CliError(f"--workers: allowed an integer in [1, 1024]. Got: {w}")
+        raise CliError(refusal("--workers", w, "an integer in [1, 1024]"))
     return w
 
 
@@ -91,11 +97,15 @@ def _fmt_s(s: float) -> str:
 # -- study run --------------------------------------------------------------------------------
 def _study_run(args) -> int:
     from ..studies.definition import load_many
-    from ..studies.runner import estimate, run_to_archive
+    from ..studies.runner import check_size, estimate, memory_estimate, memory_limit, run_to_archive
 
+    if args.scheduler is not None and not _SCHEDULER_RE.match(args.scheduler):
+        raise CliError(refusal("--scheduler", args.scheduler, "local or a dask address such as tcp://host:8786"))
     if args.scheduler is not None and args.workers is not None and args.scheduler != "local":
         raise CliError(f"--workers: allowed only without --scheduler ADDRESS (or with --scheduler local). "
                        f"Got: --workers {args.workers} --scheduler {args.scheduler}")
+    if not args.dry_run:
+        storage.check_writable(args.output)  # an unusable -o fails before any computation
     studies, text = load_many(args.spec)
     n = sum(s.n_cases for s in studies)
     serial = sum(estimate(s) for s in studies)
@@ -114,13 +124,23 @@ def _study_run(args) -> int:
     cases = f"{n} case{'s' if n != 1 else ''} in {len(studies)} stud{'ies' if len(studies) != 1 else 'y'}"
     if talk:
         print(f"{cases}; estimated {_fmt_s(serial / max(1, workers))} on {where}", file=sys.stderr)
+    for s in studies:
+        need, detail = memory_estimate(s)
+        over = need > memory_limit()
+        if talk or (over and not args.allow_large):
+            print(f"study {s.name}: memory estimate {detail}" + (" -- WARNING: above this machine's limit; "
+                  "the run is refused without --allow-large" if over and not args.allow_large else ""),
+                  file=sys.stderr)
     if args.dry_run:
         return 0
+    for s in studies:
+        check_size(s, allow_large=args.allow_large)
     bar = ProgressBar(enabled=not args.quiet)
     title = args.title or ("" if os.path.exists(args.output) else studies[0].title)  # "": keep the archive's
     results = run_to_archive(studies, args.output, title=title, definition=text,
                              workers=workers, scheduler=args.scheduler, progress=bar, resume=not args.no_resume,
-                             compression=args.compression)
+                             compression=args.compression, allow_large=args.allow_large,
+                             on_wait=lambda msg: print(f"moored-body study: {msg}", file=sys.stderr))
     if args.quiet:
         return 0
     for r in results:
@@ -261,7 +281,13 @@ def _archive_export(args) -> int:
     for k in kinds:
         if k not in r.analyses:
             raise CliError(f"--analysis: allowed one of {', '.join(r.analyses)}. Got: {k!r}")
-    out = open(args.output, "w", newline="", encoding="utf-8") if args.output else sys.stdout
+    out = sys.stdout
+    if args.output is not None:
+        target = storage.real_target(args.output, "--output")
+        try:
+            out = open(target, "w", newline="", encoding="utf-8")
+        except OSError as exc:
+            raise storage.unwritable(args.output, exc, "--output") from None
     try:
         if args.format == "json":
             payload = {"study": r.name, "definition": r.definition, "attrs": r.attrs, "analyses": {}}
@@ -326,6 +352,29 @@ def _archive_compare(args) -> int:
     return 0 if result.equal else 1
 
 
+def _archive_validate(args) -> int:
+    studies = arc.validate(args.archive)
+    root = arc.info(args.archive)
+    checked = "no checksums (format 1.x: run 'moored-body archive upgrade')" \
+        if str(root.get("format_version", "")).startswith("1.") else "every SHA-256 checksum matches"
+    print(f"{args.archive}: {len(studies)} studies, {sum(s.n_cases for s in studies)} cases, {checked}")
+    return 0
+
+
+def _archive_pack(args) -> int:
+    arc.pack(args.archive, args.output)
+    print(f"wrote {args.output} (one self-contained file, {len(arc.studies_in(args.output))} studies)",
+          file=sys.stderr)
+    return 0
+
+
+def _archive_upgrade(args) -> int:
+    old = arc.upgrade(args.archive)
+    print(f"{args.archive}: format {old} -> {arc.FORMAT_VERSION} (index and study files in "
+          f"{os.path.basename(os.path.realpath(args.archive))}{arc.STORE_SUFFIX})", file=sys.stderr)
+    return 0
+
+
 # -- reproduce --------------------------------------------------------------------------------
 def _reproduce(args) -> int:
     from ..report.reproduce import reproduce
@@ -356,7 +405,9 @@ def register(subparsers) -> None:
     r.add_argument("--no-resume", action="store_true", help="discard finished work of an interrupted run")
     r.add_argument("--compression", choices=("auto", "gzip", "lzf", "none"), default="auto",
                    help="compression of large datasets (auto: gzip the flags and counters, store floats as is)")
-    r.add_argument("--dry-run", action="store_true", help="validate, print the case count and estimate, stop")
+    r.add_argument("--dry-run", action="store_true", help="validate, print the case count and estimates, stop")
+    r.add_argument("--allow-large", action="store_true",
+                   help="run a study whose memory estimate exceeds half this machine's memory (refused otherwise)")
     r.add_argument("-q", "--quiet", action="store_true",
                    help="nothing on stderr on success: no progress bar, no summary lines, no dask logging")
     r.set_defaults(func=_study_run, interrupt_hint=_resume_hint)
@@ -405,6 +456,16 @@ def register(subparsers) -> None:
                    help="compare only the coordinate values found in both (no interpolation)")
     a.add_argument("--json", action="store_true", help="one JSON object (SI)")
     a.set_defaults(func=_archive_compare)
+    a = sp.add_parser("validate", help="read every study and check its SHA-256 checksums (exit 2 on damage)")
+    a.add_argument("archive")
+    a.set_defaults(func=_archive_validate)
+    a = sp.add_parser("pack", help="write the archive as one self-contained file (to share)")
+    a.add_argument("archive")
+    a.add_argument("-o", "--output", required=True, help="the packed file to write")
+    a.set_defaults(func=_archive_pack)
+    a = sp.add_parser("upgrade", help="convert a format 1.x (or packed) archive to the index layout, in place")
+    a.add_argument("archive")
+    a.set_defaults(func=_archive_upgrade)
 
     p = subparsers.add_parser("reproduce", help="run the report's whole case set into one archive, with a "
                                                 "summary of the report's numbers beside ours")

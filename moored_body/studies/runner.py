@@ -30,11 +30,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..model.errors import MooredBodyError
+from ..model.errors import ArchiveError, MooredBodyError, refusal
 from ..version import __version__
 from .analyses import REGISTRY, Layout
-from .archive import Dataset, StudyResult, Variable, atomic_write, list_studies, write
+from .archive import Dataset, StudyResult, Variable, list_studies, write
 from .definition import Study, dumps
+from .spec import StudyError
+from .storage import TMP_RE, alive, atomic_write, check_writable, unwritable
 
 log = logging.getLogger(__name__)
 
@@ -225,9 +227,14 @@ class Checkpoint:
                 if n.startswith(prefix) and p != self.dir and len(n) == len(prefix) + len(self.digest):
                     log.info("removing checkpoints of an earlier definition: %s", p)
                     shutil.rmtree(p, ignore_errors=True)
-        os.makedirs(self.dir, exist_ok=True)
+        try:
+            os.makedirs(self.dir, exist_ok=True)
+        except OSError as exc:
+            raise unwritable(self.dir, exc, "checkpoint") from None
+        # temporary files of dead writers only: another run of this study may be saving a part right now
         for n in os.listdir(self.dir):
-            if n.endswith(".tmp"):
+            m = TMP_RE.match(n)
+            if m and int(m.group("pid")) != os.getpid() and not alive(int(m.group("pid"))):
                 try:
                     os.unlink(os.path.join(self.dir, n))
                 except OSError:
@@ -243,7 +250,14 @@ class Checkpoint:
             with open(tmp, "wb") as fh:  # a file object: np.savez would append ".npz" to a name
                 np.savez(fh, **arrays)
 
-        atomic_write(os.path.join(self.dir, unit.key + ".npz"), write)
+        for attempt in range(3):  # another run of the same study may remove the folder when it finishes
+            os.makedirs(self.dir, exist_ok=True)
+            try:
+                atomic_write(os.path.join(self.dir, unit.key + ".npz"), write, what="checkpoint")
+                return
+            except ArchiveError:
+                if attempt == 2 or os.path.isdir(self.dir):
+                    raise
 
     def load(self, unit: Unit) -> dict[str, np.ndarray] | None:
         p = os.path.join(self.dir, unit.key + ".npz")
@@ -295,9 +309,72 @@ def estimate(study: Study, *, sample: int = 32) -> float:
     return total
 
 
+# -- size guard --------------------------------------------------------------------------------
+#: time-domain outputs per step (the simulator's state, loads and recorded series), for the estimate
+_TD_SERIES = 24
+#: fraction of the machine's memory a study may use without ``allow_large``
+MEMORY_FRACTION = 0.5
+
+
+def memory_estimate(study: Study) -> tuple[int, str]:
+    """Bytes a run of ``study`` holds in memory (its assembled results, and the largest working set of one
+    time-domain run), with a one-line breakdown; computed from the settings alone (no case is built)."""
+    n = study.n_cases
+    parts: list[tuple[str, float]] = []
+    for a in study.analyses:
+        if a.kind == "natural_frequencies":
+            b = n * 8 * 8
+        elif a.kind == "rao":
+            b = n * len(a.cda) * len(a.values) * (5 * 16 + 4 * 1 + 2 + 8 * 2)
+        elif a.kind == "seaway":
+            b = n * len(a.cda or (0,)) * len(a.hs) * (5 * 3 * 8 + 8 + 4)
+        elif a.kind == "spectrum":
+            b = len(a.hs) * 5 * 8
+        elif a.kind == "current":
+            b = n * len(a.speeds) * (1 + 2 * max(1, len(a.net_buoyancy)) + 3 * 181) * 8
+        elif a.kind == "time_domain":
+            steps = a.duration / a.dt + 1 if a.dt > 0 else math.inf
+            kept = steps / max(1, a.record_every) * _TD_SERIES * 8 * n
+            b = kept + steps * _TD_SERIES * 8  # one run's full-resolution working arrays
+        else:  # pragma: no cover - every kind is listed
+            b = 0
+        parts.append((a.kind, float(b)))
+    total = sum(b for _, b in parts)
+    detail = ", ".join(f"{k} {_human(b)}" for k, b in parts)
+    return (int(min(total, 2**62)), f"{n} cases: {detail}")
+
+
+def _human(b: float) -> str:
+    for unit, f in (("TiB", 2**40), ("GiB", 2**30), ("MiB", 2**20), ("kiB", 2**10)):
+        if b >= f:
+            return f"{b / f:.3g} {unit}"
+    return f"{b:.0f} B"
+
+
+def memory_limit() -> int:
+    """:data:`MEMORY_FRACTION` of the machine's physical memory (bytes)."""
+    try:
+        return int(os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE") * MEMORY_FRACTION)
+    except (ValueError, OSError, AttributeError):  # pragma: no cover - no sysconf: 8 GiB
+        return 8 << 30
+
+
+def check_size(study: Study, *, allow_large: bool = False) -> int:
+    """Refuse (StudyError, before anything is allocated) a study whose :func:`memory_estimate` exceeds
+    :func:`memory_limit`, unless ``allow_large`` (``study run --allow-large``).  Returns the estimate."""
+    need, detail = memory_estimate(study)
+    limit = memory_limit()
+    if need > limit and not allow_large:
+        raise StudyError(refusal(f"study {study.name}", f"an estimated {_human(need)} in memory",
+                                 f"at most {_human(limit)} ({MEMORY_FRACTION:.0%} of this machine's memory; "
+                                 "--allow-large to run it anyway)", raw=True, detail=detail))
+    return need
+
+
 # -- the runner --------------------------------------------------------------------------------
 def run(study: Study, *, workers: int = 1, scheduler: str | None = None, executor=None,
-        progress: Progress | None = None, cancel=None, checkpoint: str | None = None) -> StudyResult:
+        progress: Progress | None = None, cancel=None, checkpoint: str | None = None,
+        allow_large: bool = False) -> StudyResult:
     """Run every analysis of a study and return its :class:`~moored_body.studies.archive.StudyResult`.
 
     Parameters
@@ -316,8 +393,13 @@ def run(study: Study, *, workers: int = 1, scheduler: str | None = None, executo
     checkpoint : str or None
         Folder for finished units (see :func:`checkpoint_folder`); a re-run skips them.
 
+    allow_large : bool
+        Run even when :func:`memory_estimate` exceeds :func:`memory_limit` (refused otherwise, before
+        anything is allocated).
+
     Run statistics are in ``result.attrs`` (``units``, ``computed``, ``resumed``, ``elapsed`` s).
     """
+    check_size(study, allow_large=allow_large)
     t0 = time.perf_counter()
     todo_all = units(study)
     total = sum(u.size for u in todo_all)
@@ -402,20 +484,27 @@ def assemble(study: Study, parts: dict[Unit, dict[str, np.ndarray]], *, elapsed:
     return StudyResult(name=study.name, definition=dumps(study), analyses=analyses, attrs=attrs)
 
 
-__all__ = ["estimate", "run", "assemble", "layout", "units", "compute_unit", "make_executor", "checkpoint_folder",
+__all__ = ["memory_estimate", "memory_limit", "check_size", "MEMORY_FRACTION",
+           "estimate", "run", "assemble", "layout", "units", "compute_unit", "make_executor", "checkpoint_folder",
            "Checkpoint", "Cancelled", "Unit", "run_to_archive"]
 
 
 def run_to_archive(studies, path, *, title: str = "", definition: str = "", workers: int = 1,
                    scheduler: str | None = None, progress: Progress | None = None, cancel=None,
-                   resume: bool = True, compression: str = "auto") -> list[StudyResult]:
+                   resume: bool = True, compression: str = "auto", lock_timeout: float | None = None,
+                   on_wait: Callable[[str], None] | None = None, allow_large: bool = False) -> list[StudyResult]:
     """Run studies and write them (with any other studies already there) to one archive, atomically.
 
     Finished work units are checkpointed beside the archive (:func:`checkpoint_folder`)
     and removed once the archive is written; a run that was killed or cancelled resumes
-    from them (``resume=False`` discards them).
+    from them (``resume=False`` discards them).  Concurrent runs onto one archive are serialised by
+    :func:`~moored_body.studies.archive.write`'s lock (``lock_timeout`` s; ``on_wait(message)`` is
+    told when this run waits).
     """
     studies = [studies] if isinstance(studies, Study) else list(studies)
+    check_writable(path)  # an unwritable target fails before computing
+    for st in studies:
+        check_size(st, allow_large=allow_large)
     if os.path.exists(path):
         list_studies(path)  # an existing file must be a readable archive: fail before computing
     folder = checkpoint_folder(path)
@@ -425,13 +514,14 @@ def run_to_archive(studies, path, *, title: str = "", definition: str = "", work
     ex = make_executor(workers=workers, scheduler=scheduler) if (workers > 1 or scheduler) else None
     try:
         for st in studies:
-            results.append(run(st, executor=ex, progress=progress, cancel=cancel, checkpoint=folder))
+            results.append(run(st, executor=ex, progress=progress, cancel=cancel, checkpoint=folder,
+                               allow_large=allow_large))
     finally:
         if ex is not None:
             ex.close()
     names = ", ".join(s.name for s in studies)
     write(path, results, title=title, definition=definition or dumps(studies), compression=compression,
-          history=f"ran {names}")
+          history=f"ran {names}", lock_timeout=lock_timeout, on_wait=on_wait)
     for st in studies:
         Checkpoint(folder, st).remove()
     return results
