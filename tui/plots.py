@@ -252,8 +252,11 @@ class LinePlot(PlotextPlot):
                 win = (xv >= lo) & (xv <= hi)
                 if win.any():
                     ymin, ymax = min(ymin, float(yv[win].min())), max(ymax, float(yv[win].max()))
-            if self.xlim is not None:
+            # always explicit: plotext keeps axis limits across clear_figure() (and across plots)
+            if hi > lo:
                 plt.xlim(lo, hi)
+            else:
+                plt.xlim(lo - 0.5, hi + 0.5)
             if math.isfinite(ymin):
                 pad = 0.05 * (ymax - ymin) if ymax > ymin else max(abs(ymax) * 0.05, 1e-12)
                 # a curve that never goes below zero (an amplitude) keeps zero as its floor
