@@ -343,7 +343,7 @@ def test_simulate_fmu_raises_on_a_bad_parameter(fmu_dir, name, capsys):
     with pytest.raises(FMICallException) as exc:
         simulate_fmu(str(fmu_dir / name), stop_time=1.0, start_values={"case.cable_length": -1.0})
     assert exc.value.status == 3
-    assert "case.cable_length: allowed (0, inf) or inf m. Got: -1.0 m" in capsys.readouterr().out
+    assert "case.cable_length: allowed [0.01, 100000] or inf m. Got: -1.0 m" in capsys.readouterr().out
 
 
 # -- errors: steps, inputs, call order -------------------------------------------------------------------------
