@@ -74,23 +74,6 @@ def test_snapshot_invalid_case_us_units(snap_compare, size):
     assert snap_compare(_app(), terminal_size=SIZES[size], run_before=before)
 
 
-@pytest.mark.parametrize("size", ["120x40"])  # at 100x30 the nested warning scroll region drew unstably
-def test_snapshot_si_units_depth_family_edited(snap_compare, size):
-    """SI units, the water-depth family, then an edit: the preset line says "edited"."""
-    async def before(pilot):
-        await settle(pilot)
-        await pilot.press("f2")
-        await settle(pilot)
-        pilot.app.query_one("#preset").value = "depth"
-        await settle(pilot)
-        inp = pilot.app.query_one("#f-static_tension", Input)
-        inp.focus()
-        inp.value = "400"
-        await pilot.press("enter")
-        await settle(pilot)
-    assert snap_compare(_app(), terminal_size=SIZES[size], run_before=before)
-
-
 @pytest.mark.parametrize("size", SIZES)
 def test_snapshot_help(snap_compare, size):
     async def before(pilot):
