@@ -61,5 +61,6 @@ def test_tui_help_lists_only_options_that_work(ran, capsys):
         main(["tui", "--json"])
     assert ei.value.code == 2
     err = capsys.readouterr().err
-    assert "unrecognized arguments: --json" in err and err.count("\n") == 1, err
+    # the one refusal format (issue 12) names the option that does not exist here
+    assert "Got: --json" in err and "allowed the options of this command" in err and err.count("\n") == 1, err
     assert not ran
