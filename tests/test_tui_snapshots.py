@@ -67,6 +67,7 @@ def test_snapshot_invalid_case_us_units(snap_compare, size):
     async def before(pilot):
         await settle(pilot)
         inp = pilot.app.query_one("#f-static_tension", Input)
+        inp.cursor_blink = False  # a blinking cursor made the capture depend on the moment it was taken
         inp.focus()
         inp.value = "-5"
         await pilot.press("enter")
