@@ -72,7 +72,7 @@ CASE_PARAMETERS = {
     "case.drag_coefficient": ("drag_coefficient", "1", None, "cross-flow drag coefficient C_D"),
     "case.surge_drag": ("surge_drag", "kg/m", None, "axial quadratic drag X_uu (report: 0)"),
     "case.inertia_cg": ("inertia_cg", "kg.m2", "slug.ft2",
-                        "pitch/yaw moment of inertia about the CG; 0 = interpolate Table 1 in T_s"),
+                        "pitch/yaw moment of inertia about the CG; 0 = proportional to the mass (Table 1, uniform mass distribution)"),
 }
 
 #: wave parameters -> (WaveField field, FMI type, unit, display unit, description)
@@ -159,7 +159,7 @@ def _case_defaults() -> dict[str, float]:
     flat = {f: getattr(o, f) for o in (case, case.mooring, case.body) for f in o.__dataclass_fields__}
     p = {k: flat[f] for k, (f, *_r) in CASE_PARAMETERS.items()}  # Case.replace's flat field names
     if p["case.inertia_cg"] is None:
-        p["case.inertia_cg"] = 0.0  # Table 1 interpolation (body.py)
+        p["case.inertia_cg"] = 0.0  # I_G proportional to the mass (body.py)
     return p
 
 
@@ -169,7 +169,7 @@ def build_case(p: dict[str, Any]):
     if not math.isinf(changes["depth"]):
         changes["submergence"] = None  # derived as depth - cable_length
     if changes["inertia_cg"] == 0.0:
-        changes["inertia_cg"] = None  # Table 1 interpolation (body.py)
+        changes["inertia_cg"] = None  # I_G proportional to the mass (body.py)
     return _body.scheme_a(**changes)
 
 

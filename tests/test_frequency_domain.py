@@ -23,7 +23,7 @@ def _table2_case(row):
 
 
 def test_table2_all_rows_within_3_percent(table2):
-    """Table 2, 16 rows, report formulas.  Measured: worst 1.5 % (pitch, 120 lbf); surge ~1 % low
+    """Table 2, 16 rows, report formulas.  Measured: worst 1.0 % (surge); pitch within 0.54 %; surge ~1 % low
     (A11 from the corrected, positive (B1-a); the table's surge column matches m alone, i.e. it looks
     computed with A11 ~ 0)."""
     cases = [_table2_case(r) for r in table2]
@@ -36,6 +36,20 @@ def test_table2_all_rows_within_3_percent(table2):
                axes=axes, ours=ours, table2=ref)
     assert_all(ours[~finite] == 0.0, "zero natural frequency where Table 2 has none",
                row=np.nonzero(~finite)[0], column=np.nonzero(~finite)[1], ours=ours[~finite])  # infinite cable
+
+
+def test_table2_pitch_within_0p6_and_sway_yaw_within_1_percent(table2):
+    """Issue 11: with I_G proportional to the mass (Table 1's uniform mass distribution) the pitch rows
+    come within 0.6 % (measured: 0.29 % rms, max 0.54 %, no trend in T_s; with the former linear
+    interpolation of I_G in T_s 0.90 % rms, max 1.5 %) and the sway-yaw rows within 1 % (max 0.41 %)."""
+    cases = [_table2_case(r) for r in table2]
+    nf = natural_frequencies(cases)
+    for j, (mode, ours, bound) in enumerate((("pitch", nf.pitch, 0.006), ("sway_yaw", nf.sway_yaw, 0.01))):
+        ref = table2[:, 3 + 2 * j]
+        finite = ref > 0
+        err = ours[finite] / ref[finite] - 1
+        assert_all(np.abs(err) < bound, f"Table 2 {mode} within {bound:.1%}", row=np.nonzero(finite)[0],
+                   ours=ours[finite], table2=ref[finite], rel_err=err)
 
 
 def test_coupled_eigenfrequencies_near_uncoupled():
@@ -61,7 +75,7 @@ def _peak(cda_ft, lam_ft=LAM_PEAK_FT):
 def test_figure3_pitch_resonance_location():
     """Figure 3: resonance at "about 1100 feet, which according to Eq. (3) corresponds to 0.325 rad/s".
     Under Eq. (3) at 120 ft depth 0.325 rad/s is 1122 ft and 1100 ft is 0.331 rad/s, so "about"
-    carries 2 %.  Ours: 1131-1141 ft, 0.3228-0.3203 rad/s for C_D A = 0.2-2 ft (the damping moves the
+    carries 2 %.  Ours: 1118-1128 ft, 0.3260-0.3235 rad/s for C_D A = 0.2-2 ft (the damping moves the
     peak by 0.8 %).  Tolerance: 2 % on the frequency, 5 % on the wavelength ("about")."""
     for cda in (0.2, 1.0, 2.0):
         lam, w, _ = _peak(cda)
@@ -81,13 +95,13 @@ def test_figure4_peak_scales_roughly_as_inverse_sqrt_of_cda():
     cda = np.array([0.5, 1.0, 2.0])
     peaks = np.array([_peak(c)[2] for c in cda])
     slope = np.polyfit(np.log(cda), np.log(peaks), 1)[0]
-    # "roughly proportional to the inverse square root"; measured -0.44 (the non-resonant
+    # "roughly proportional to the inverse square root"; measured -0.50 (the non-resonant
     # background adds to the peak); tolerance: within 0.1 of -1/2
     assert slope == pytest.approx(-0.5, abs=0.1)
 
 
 def test_tension_about_17_lbf_per_ft_at_400ft_depth_600ft_wavelength():
-    """Report text on Figure 10: 'about 17 pounds/foot'. Ours 16.98 lbf/ft; tolerance 5 % (read off a plot)."""
+    """Report text on Figure 10: 'about 17 pounds/foot'. Ours 16.88 lbf/ft; tolerance 5 % (read off a plot)."""
     r = rao(scheme_a(depth=400 * FT, cable_length=300 * FT), wavelength=np.array([600.0]) * FT)
     assert abs(r.tension[0, 0]) / (LBF / FT) == pytest.approx(17.0, rel=0.05)
 
@@ -194,7 +208,7 @@ def test_validity_flags():
     r = rao(scheme_a(depth=400 * FT, cable_length=300 * FT), wavelength=np.array([600.0]) * FT, cda=5.0 * FT)
     # C_D = 1, A = 5 ft: |T_03| = 17 lbf/ft * 5 ft = 85 lbf > 60 lbf: Eq. (11) violated
     assert r.flags["tension_limit"][0, 0]
-    assert r.tension_limit_amplitude[0, 0] / FT == pytest.approx(60 / 16.98, rel=0.01)
+    assert r.tension_limit_amplitude[0, 0] / FT == pytest.approx(60 / 16.88, rel=0.01)
     r = rao(scheme_a(), wavelength=np.array([300.0]) * FT, cda=0.1 * FT)
     assert not any(v[0, 0] for v in r.flags.values())
 

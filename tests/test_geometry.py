@@ -54,6 +54,25 @@ def test_neutral_variant_reproduces_table1():
     assert b.mass / SLUG == pytest.approx(86.397, abs=0.003)
     assert (b.x_nose - b.x_g) / FT == pytest.approx(9.340, abs=1e-6)  # CG at the CB
     assert (b.i_cg + b.mass * b.x_g**2) / (SLUG * FT**2) == pytest.approx(2751.0, rel=1e-3)
+    assert b.i_cg / (SLUG * FT**2) == pytest.approx(2405.4, rel=1e-6)
+
+
+def test_60lbf_inertia_about_o_is_table1s_under_uniform_mass_distribution():
+    """Table 1's footnote ("assume uniform mass distribution"): I_G proportional to the mass gives the 60 lbf
+    body's I_G = 2405.4 x 84.531 / 86.397 = 2353.5 slug ft^2 and I_G + m x_G^2 = 2691.6 slug ft^2, Table 1's
+    "about y or z axis" value (its printed I_G of 2457.3 is the outlier, REPORT-NOTES)."""
+    b = Body()  # 60 lbf
+    assert b.mass / SLUG == pytest.approx(84.531, abs=0.003)
+    assert b.i_cg / (SLUG * FT**2) == pytest.approx(2353.5, abs=0.2)
+    assert (b.i_cg + b.mass * b.x_g**2) / (SLUG * FT**2) == pytest.approx(2691.6, abs=0.2)
+
+
+def test_explicit_inertia_and_gyration_radius_override_the_default():
+    assert Body(inertia_cg=1000.0).i_cg == 1000.0
+    b = Body(gyration_radius=1.5)
+    assert b.i_cg == pytest.approx(b.mass * 1.5**2, rel=1e-15)
+    with pytest.raises(ParameterError, match="gyration_radius"):
+        Body(gyration_radius=-1.0)
 
 
 @settings(max_examples=50, deadline=None)

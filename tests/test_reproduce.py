@@ -45,8 +45,9 @@ def test_archive_holds_the_whole_case_set(done):
 
 
 def test_table2_rows_come_from_the_archive_and_match_the_report(done):
-    """Ours equals a direct natural_frequencies() call; the report within 3 % (it prints 3 digits;
-    the lead's frequency-domain tests explain the 1.5 % pitch offset)."""
+    """Ours equals a direct natural_frequencies() call; the report within 3 % (it prints 3 digits),
+    the pitch rows within 0.6 % (I_G proportional to the mass, Table 1's uniform mass distribution:
+    max 0.54 %) and the sway-yaw rows within 1 %."""
     _, summary = done
     t2 = [r for r in summary.rows if r.source == "Table 2"]
     assert len(t2) == 48
@@ -63,6 +64,10 @@ def test_table2_rows_come_from_the_archive_and_match_the_report(done):
             assert r.ours == 0
         else:
             assert r.ratio == pytest.approx(1.0, abs=0.03), r.quantity
+            if r.key.startswith("table2.pitch"):
+                assert r.ratio == pytest.approx(1.0, abs=0.006), f"{r.key}: ratio {r.ratio}"
+            if r.key.startswith("table2.sway_yaw"):
+                assert r.ratio == pytest.approx(1.0, abs=0.01), f"{r.key}: ratio {r.ratio}"
 
 
 def test_regular_wave_numbers(done):
@@ -86,7 +91,7 @@ def test_seaway_numbers(done):
     # Figure 26 text, "h_1/3 > 10 feet for the 400 foot" case: 10 %
     assert _row(s, "fig26.hs_where_tension_reaches_static_400ft").ratio == pytest.approx(1.0, abs=0.10)
     # Conclusion 6 bounds: pitch < 10 deg and yaw < 1 deg hold; surge and sway exceed 2 ft by
-    # 10-15 % in our model and pitch at 20 ft is 29 deg, not "in excess of 30": reported, not hidden
+    # 10-15 % in our model (reported, not hidden); pitch at 20 ft is 30.1 deg (I_G proportional to the mass)
     for q in ("conclusion6.max_significant_pitch_below_13ft", "conclusion6.max_significant_yaw_below_13ft"):
         assert _row(s, q).holds is True
     for r in s.rows:

@@ -25,7 +25,7 @@ def _env(case, hs_ft, mode):
 
 def test_conclusion6_sea_state_5_small_motions():
     """Conclusions 6, 'Sea State <= 5 (h_1/3 < 13 feet)': pitch <= 10 deg, yaw <= 1 deg (worst cases,
-    upper edge of the C_D A envelope).  Ours at 13 ft: pitch 8.7 deg (400 ft depth), yaw 0.75 deg
+    upper edge of the C_D A envelope).  Ours at 13 ft: pitch 9.0 deg (400 ft depth), yaw 0.77 deg
     (120 ft depth, beam seas)."""
     pitch = _env(scheme_a(**VERTICAL_WORST), 13.0, "pitch")[0]
     yaw = _env(scheme_a(**HORIZONTAL_WORST, heading=math.pi / 2), 13.0, "yaw")[0]
@@ -54,7 +54,7 @@ def test_conclusion6_surge_sway_two_feet_differs_and_is_pinned():
 def test_conclusion6_tension_exceeds_static_in_sea_state_5_and_170_lbf_at_25ft():
     """'the significant amplitude of T_3 is about 170 pounds at h_1/3 = 25 feet' (400 ft depth) and
     'can exceed the nominal 60 pound static cable tension at even moderate sea states (h_1/3 > 10 feet
-    for the 400 foot [depth])'.  Ours: 175-178 lbf (envelope) at 25 ft; 60 lbf reached at 10.0 ft.
+    for the 400 foot [depth])'.  Ours: 174-177 lbf (envelope) at 25 ft; 60 lbf reached at 10.1 ft.
     Tolerances: 5 % on the 170 lbf; the 10 ft threshold within 10 %."""
     case = scheme_a(**VERTICAL_WORST)
     lo, hi = significant(case, np.array([25.0]) * FT, cda=ENV).envelope("tension")
@@ -68,8 +68,8 @@ def test_conclusion6_tension_exceeds_static_in_sea_state_5_and_170_lbf_at_25ft()
 
 def test_conclusion6_pitch_near_30_degrees_at_20ft():
     """'the pitch motion may be in excess of 30 degrees at h_1/3 = 20 feet', and Conclusion 4: in excess
-    of 30 deg in sea states 6 and 7.  Ours (400 ft depth, C_D A = 0.2 ft edge): 28.7 deg at 20 ft,
-    30 deg at 20.4 ft, 58 deg at 25 ft.  Tolerance: the 30-degree crossing within 10 % of 20 ft."""
+    of 30 deg in sea states 6 and 7.  Ours (400 ft depth, C_D A = 0.2 ft edge; I_G proportional to the mass): 30.1 deg at
+    20 ft, 30 deg at 20.0 ft, 69 deg at 26 ft.  Tolerance: the 30-degree crossing within 10 % of 20 ft."""
     hs = np.linspace(16.0, 26.0, 101)
     p = significant(scheme_a(**VERTICAL_WORST), hs * FT, cda=ENV).envelope("pitch")[1][0]
     assert np.interp(30 * DEG, p, hs) == pytest.approx(20.0, rel=0.10)

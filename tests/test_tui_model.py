@@ -33,7 +33,7 @@ def test_nominal_round_trip(system):
     assert c1.mooring.cable_length == pytest.approx(c0.mooring.cable_length, rel=1e-6)
     assert c1.body.static_tension == pytest.approx(c0.body.static_tension, rel=1e-6)
     assert c1.heading == pytest.approx(c0.heading, rel=1e-6)
-    assert c1.body.i_cg == pytest.approx(c0.body.i_cg, rel=1e-9)  # blank inertia: Table 1 interpolation
+    assert c1.body.i_cg == pytest.approx(c0.body.i_cg, rel=1e-9)  # blank inertia: I_G proportional to the mass
 
 
 def test_us_texts_are_the_reports_numbers():

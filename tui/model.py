@@ -26,8 +26,8 @@ from moored_body.model.units import FT, LBF, LENGTH, Quantity
 class Field:
     """One form field: a case parameter with its physical quantity.
 
-    ``optional`` fields may be left blank (the core's default applies: the Table 1
-    interpolation for ``inertia_cg``, ``depth - cable_length`` for ``submergence``).
+    ``optional`` fields may be left blank (the core's default applies: I_G
+    proportional to the mass for ``inertia_cg``, ``depth - cable_length`` for ``submergence``).
     """
 
     name: str

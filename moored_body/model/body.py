@@ -4,8 +4,10 @@ Origin O on the body axis directly above the cable attachment, x forward, y to p
 cable is attached to the keel, ``R0`` below the axis, ``attachment_offset`` ahead of the centre of
 gravity, so ``x_G = -attachment_offset``.  Static balance ``T_s = B - W`` (Eq. 1) and zero trim
 ``B x_B = W x_G`` (Eq. 2): other static tensions keep the hull (so ``B``) and change ``W``.  The
-moment of inertia about the CG is interpolated linearly in ``T_s`` between Table 1's two variants
-unless given; ``I_y``, ``I_z`` about O follow by the parallel-axis theorem.
+moment of inertia about the CG is proportional to the mass (Table 1's footnote, "assume uniform mass
+distribution": a fixed radius of gyration, Scheme A's ``k_G^2 = 2405.4 / 86.397 ft^2``) unless an
+``inertia_cg`` or a ``gyration_radius`` is given; ``I_y``, ``I_z`` about O follow by the parallel-axis
+theorem.
 
 Conventions, other tensions and the moment of inertia: docs/theory.md#conventions, docs/theory.md#body.
 """
@@ -16,7 +18,7 @@ import math
 from dataclasses import dataclass, field, replace
 
 from .errors import ParameterError, check_range
-from .geometry import HullProfile, scheme_a_hull
+from .geometry import MASS_NEUTRAL_A, HullProfile, scheme_a_hull
 from .units import FT, LBF, RHO_SEA, SLUG, G
 
 #: Table 1: CG 0.6833 ft above the baseline, axis 0.875 ft above it.
@@ -25,8 +27,12 @@ ZG_A = (0.6833 - 0.875) * FT
 ATTACHMENT_OFFSET_A = 2.0 * FT
 #: Nominal static cable tension, 60 lbf.
 TENSION_A = 60.0 * LBF
-#: Table 1 moments of inertia about the CG: (net buoyancy N, I_G kg m^2).
-INERTIA_TABLE_A = ((0.0, 2405.4 * SLUG * FT**2), (60.0 * LBF, 2457.3 * SLUG * FT**2))
+#: Table 1, neutral body: I_G = 2405.4 slug ft^2 about the CG at m = 86.397 slug ("assume uniform mass
+#: distribution").  Uniform distribution: I_G scales with the mass, so the radius of gyration about the CG
+#: is fixed, k_G^2 = 2405.4 / 86.397 ft^2; this gives Table 1's 60 lbf "about y or z" 2691.6 slug ft^2
+#: exactly (its printed I_G of 2457.3 is the outlier; ../shared/REPORT-NOTES.md, docs/theory.md#body).
+INERTIA_NEUTRAL_A = 2405.4 * SLUG * FT**2
+GYRATION_RADIUS_A = math.sqrt(INERTIA_NEUTRAL_A / MASS_NEUTRAL_A)
 #: Nominal mooring: 120 ft water depth, 20 ft cable (report, "Motion in regular waves").
 DEPTH_A = 120.0 * FT
 CABLE_LENGTH_A = 20.0 * FT
@@ -49,7 +55,10 @@ class Body:
     attachment_offset : float, m
         Distance of the cable attachment ahead of the CG (report: 2 ft).
     inertia_cg : float or None, kg m^2
-        Pitch/yaw moment of inertia about the CG; None interpolates Table 1.
+        Pitch/yaw moment of inertia about the CG; None: ``m k_G^2`` with ``gyration_radius``.
+    gyration_radius : float or None, m
+        Radius of gyration about the CG ``k_G`` (used when ``inertia_cg`` is None); None: Scheme A's
+        ``sqrt(2405.4 / 86.397) ft`` (Table 1, uniform mass distribution: ``I_G`` proportional to the mass).
     drag_coefficient : float
         Cross-flow drag coefficient ``C_D`` of a circular section (report: 0.4 to 1.2).
     surge_drag : float, kg/m
@@ -61,6 +70,7 @@ class Body:
     zg: float = ZG_A
     attachment_offset: float = ATTACHMENT_OFFSET_A
     inertia_cg: float | None = None
+    gyration_radius: float | None = None
     drag_coefficient: float = 1.0
     surge_drag: float = 0.0
 
@@ -72,6 +82,8 @@ class Body:
                     self.hull.length / 2, "m")
         if self.inertia_cg is not None:
             check_range("inertia_cg", self.inertia_cg, 0.0, None, "kg m2", lo_open=True)
+        if self.gyration_radius is not None:
+            check_range("gyration_radius", self.gyration_radius, 0.0, self.hull.length, "m", lo_open=True)
         check_range("drag_coefficient", self.drag_coefficient, 0.0, 10.0, "1")
         check_range("surge_drag", self.surge_drag, 0.0, None, "kg/m")
         # the hull must contain O (the attachment is on the keel)
@@ -113,11 +125,11 @@ class Body:
 
     @property
     def i_cg(self) -> float:
-        """Moment of inertia about the CG, pitch and yaw (kg m^2)."""
+        """Moment of inertia about the CG, pitch and yaw (kg m^2): ``inertia_cg``, else ``m k_G^2``."""
         if self.inertia_cg is not None:
             return self.inertia_cg
-        (t0, i0), (t1, i1) = INERTIA_TABLE_A
-        return i0 + (i1 - i0) * (self.static_tension - t0) / (t1 - t0)
+        k = GYRATION_RADIUS_A if self.gyration_radius is None else self.gyration_radius
+        return self.mass * k * k  # Table 1 footnote: uniform mass distribution, I_G proportional to m
 
     @property
     def i_y(self) -> float:

@@ -82,7 +82,7 @@
     <ScalarVariable name="case.surge_drag" valueReference="9" description="axial quadratic drag X_uu (report: 0) [kg/m]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg/m" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="case.inertia_cg" valueReference="10" description="pitch/yaw moment of inertia about the CG; 0 = interpolate Table 1 in T_s [kg.m2]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="case.inertia_cg" valueReference="10" description="pitch/yaw moment of inertia about the CG; 0 = proportional to the mass (Table 1, uniform mass distribution) [kg.m2]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" displayUnit="slug.ft2" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="waves.kind" valueReference="11" description="none | regular | irregular" causality="parameter" variability="fixed" initial="exact">
