@@ -72,7 +72,8 @@ CASE_PARAMETERS = {
     "case.drag_coefficient": ("drag_coefficient", "1", None, "cross-flow drag coefficient C_D"),
     "case.surge_drag": ("surge_drag", "kg/m", None, "axial quadratic drag X_uu (report: 0)"),
     "case.inertia_cg": ("inertia_cg", "kg.m2", "slug.ft2",
-                        "pitch/yaw moment of inertia about the CG; 0 = proportional to the mass (Table 1, uniform mass distribution)"),
+                        "pitch/yaw moment of inertia about the CG; 0 = proportional to the mass "
+                        "(Table 1, uniform mass distribution)"),
 }
 
 #: wave parameters -> (WaveField field, FMI type, unit, display unit, description)

@@ -68,8 +68,9 @@ def test_conclusion6_tension_exceeds_static_in_sea_state_5_and_170_lbf_at_25ft()
 
 def test_conclusion6_pitch_near_30_degrees_at_20ft():
     """'the pitch motion may be in excess of 30 degrees at h_1/3 = 20 feet', and Conclusion 4: in excess
-    of 30 deg in sea states 6 and 7.  Ours (400 ft depth, C_D A = 0.2 ft edge; I_G proportional to the mass): 30.1 deg at
-    20 ft, 30 deg at 20.0 ft, 69 deg at 26 ft.  Tolerance: the 30-degree crossing within 10 % of 20 ft."""
+    of 30 deg in sea states 6 and 7.  Ours (400 ft depth, C_D A = 0.2 ft edge; I_G proportional to the
+    mass): 30.1 deg at 20 ft, 30 deg at 20.0 ft, 69 deg at 26 ft.  Tolerance: the 30-degree crossing
+    within 10 % of 20 ft."""
     hs = np.linspace(16.0, 26.0, 101)
     p = significant(scheme_a(**VERTICAL_WORST), hs * FT, cda=ENV).envelope("pitch")[1][0]
     assert np.interp(30 * DEG, p, hs) == pytest.approx(20.0, rel=0.10)

@@ -1,9 +1,11 @@
 """Irregular seas: significant amplitudes, extremes and slack-cable rates (Eqs. 12-13).
 
 ``A_1/3 = 2 sqrt(m0)`` with ``m0 = integral R^2 S d omega`` (Eq. 12) and the Pierson-Moskowitz
-spectrum (Eq. 13), over the report's envelope ``0.2 <= C_D A <= 2.0`` ft with RAOs between 0.25 and
-1.4 rad/s.  Beyond the report: the Gaussian equivalent linearisation (``damping="stochastic"``,
-``B_ij = sqrt(8/pi) rho C_D sigma_j G_ij``), the most probable extremes ``sqrt(2 m0 ln N)`` and the
+spectrum (Eq. 13) or any spectrum of :mod:`moored_body.model.spectra` (JONSWAP, two-parameter,
+tabulated); short-crested seas sum the response spectra over the directions of a spreading function,
+``m0 = sum_k w_k integral |R(omega, beta + theta_k)|^2 S d omega`` (issue 11), over the report's
+envelope ``0.2 <= C_D A <= 2.0`` ft with RAOs between 0.25 and 1.4 rad/s.  Beyond the report: the
+Gaussian equivalent linearisation (``damping="stochastic"``, ``B_ij = sqrt(8/pi) rho C_D sigma_j G_ij``), the most probable extremes ``sqrt(2 m0 ln N)`` and the
 slack-cable rate ``nu = 1/(2 pi) sqrt(m2/m0) exp(-T_s^2 / (2 m0))`` per hour.
 
 Derivation and sources: docs/theory.md#irregular-seas.
@@ -19,8 +21,8 @@ import numpy as np
 
 from ..model.errors import ParameterError
 from ..model.hydrodynamics import as_cases, coefficients, excitation_from_coefficients
+from ..model.spectra import LONG_CRESTED, PiersonMoskowitz, Spreading
 from ..model.units import FT, RHO_SEA
-from ..model.waves import pm_spectrum
 from .rao import (
     ANGLE_LIMIT,
     CDA_A,
@@ -130,8 +132,9 @@ def _summary(cases, m0: dict, m2: dict, *, hs, omega, cda, converged, duration,
                   damping_velocity_std=damping_velocity_std)
 
 
-def _statistics(cases, amp2: dict, omega, hs, duration, cda, converged) -> Seaway:
-    spec = pm_spectrum(omega[:, None], hs[None, :])  # (n_omega, n_hs), Eq. (13)
+def _statistics(cases, amp2: dict, omega, hs, duration, cda, converged, spectrum=None) -> Seaway:
+    spectrum = PiersonMoskowitz() if spectrum is None else spectrum
+    spec = spectrum.density(omega[:, None], hs[None, :])  # (n_omega, n_hs), Eq. (13) by default
     moments = {mode: _moments(amp2[mode], omega, spec) for mode in MODES}
     return _summary(cases, {m: v[0] for m, v in moments.items()}, {m: v[1] for m, v in moments.items()},
                     hs=hs, omega=omega, cda=cda, converged=converged, duration=duration)
@@ -149,9 +152,22 @@ def _check(hs, omega, duration):
     return hs, omega
 
 
+def _headings(cases, spreading: Spreading):
+    """The cases turned to every direction of ``spreading``: ``(cases x directions)`` flat, and the weights."""
+    theta, weights = spreading.directions()
+    if theta.size == 1:
+        return list(cases), weights
+    out = []
+    for c in cases:
+        for t in theta:
+            h = float(np.angle(np.exp(1j * (c.heading + t))))  # wrapped to (-pi, pi]
+            out.append(c.replace(heading=h))
+    return out, weights
+
+
 def significant(cases, hs, *, cda=CDA_A, damping: str = "equivalent", omega=None,
-                duration: float = 3 * 3600.0) -> Seaway:
-    """Significant amplitudes of every mode and of the tension in P-M seas (Eq. 12).
+                duration: float = 3 * 3600.0, spectrum=None, spreading: Spreading = LONG_CRESTED) -> Seaway:
+    """Significant amplitudes of every mode and of the tension in irregular seas (Eq. 12).
 
     Parameters
     ----------
@@ -168,33 +184,51 @@ def significant(cases, hs, *, cda=CDA_A, damping: str = "equivalent", omega=None
         Frequency grid (default the report's 0.25 to 1.4 rad/s).
     duration : float, s
         Exposure for the most probable maxima (default 3 h).
+    spectrum : a spectrum of :mod:`moored_body.model.spectra`, optional
+        The sea's spectrum shape, evaluated at each ``hs`` (default: Pierson-Moskowitz, Eq. 13).
+    spreading : Spreading
+        Directional spreading about each case's heading (default long-crested: the case's heading only).
+        The response spectra are summed over the directions with their weights.
     """
     cases = as_cases(cases)
     hs, omega = _check(hs, omega, duration)
+    spectrum = PiersonMoskowitz() if spectrum is None else spectrum
+    turned, weights = _headings(cases, spreading)
+    nd = weights.size
     if damping == "equivalent":
         cda = np.atleast_1d(np.asarray(cda, dtype=float))
         n, k = len(cases), cda.size
-        r = rao([c for c in cases for _ in range(k)], omega=omega, cda=np.tile(cda, n))
-        amp2 = {m: (np.abs(getattr(r, m)) ** 2).reshape(n, k, -1) for m in MODES}
-        conv = np.broadcast_to(r.converged.all(axis=-1).reshape(n, k, 1), (n, k, hs.size))
-        return _statistics(cases, amp2, omega, hs, duration, cda, conv)
+        r = rao([c for c in turned for _ in range(k)], omega=omega, cda=np.tile(cda, n * nd))
+        amp2 = {m: np.einsum("ndkw,d->nkw", (np.abs(getattr(r, m)) ** 2).reshape(n, nd, k, -1), weights)
+                for m in MODES}
+        conv = np.broadcast_to(r.converged.all(axis=-1).reshape(n, nd, k).all(axis=1)[..., None], (n, k, hs.size))
+        return _statistics(cases, amp2, omega, hs, duration, cda, conv, spectrum)
     if damping == "stochastic":
-        return _stochastic(cases, hs, omega, duration)
+        return _stochastic(cases, hs, omega, duration, spectrum=spectrum, turned=turned, weights=weights)
     raise ParameterError("damping", damping, "'equivalent' or 'stochastic'")
 
 
-def _stochastic(cases, hs, omega, duration, tol: float = 1e-9, max_iter: int = 300) -> Seaway:
-    coef = coefficients(cases)
+def _stochastic(cases, hs, omega, duration, tol: float = 1e-9, max_iter: int = 300, *, spectrum=None,
+                turned=None, weights=None) -> Seaway:
+    turned = list(cases) if turned is None else turned
+    weights = np.ones(1) if weights is None else weights
+    nd = weights.size
+    coef = coefficients(turned)
     n, nh, nw = len(cases), hs.size, omega.size
-    w = np.broadcast_to(omega, (n, nw))
-    f = excitation_from_coefficients(cases, coef, w)
-    spec = pm_spectrum(omega[:, None], hs[None, :]).T  # (n_hs, n_omega)
-    # flatten (case, hs) into rows
-    rows = np.repeat(np.arange(n), nh)
+    w = np.broadcast_to(omega, (n * nd, nw))
+    f = excitation_from_coefficients(turned, coef, w)  # (n * nd, n_omega, 5)
+    spectrum = PiersonMoskowitz() if spectrum is None else spectrum
+    spec = spectrum.density(omega[:, None], hs[None, :]).T  # (n_hs, n_omega)
+    # flatten (case, hs, direction) into rows; the drag is linearised per (case, hs) with the
+    # velocity variances summed over the directions
+    ci = np.repeat(np.arange(n), nh * nd)
+    di = np.tile(np.arange(nd), n * nh)
+    hi = np.tile(np.repeat(np.arange(nh), nd), n)
+    rows = ci * nd + di  # index into the turned cases
     cf = type(coef)(**{k: getattr(coef, k)[rows] for k in type(coef).__dataclass_fields__})
-    wr = np.broadcast_to(omega, (n * nh, nw))
+    wr = np.broadcast_to(omega, (rows.size, nw))
     fr = f[rows]
-    sr = np.tile(spec, (n, 1))
+    sr = spec[hi] * weights[di][:, None]
     cd = cf.cd[:, None]
     xuu = cf.x_uu[:, None]
 
@@ -209,15 +243,16 @@ def _stochastic(cases, hs, omega, duration, tol: float = 1e-9, max_iter: int = 3
         return x1, x2, x5, x6
 
     def sigmas(xs):
-        return [np.sqrt(np.trapezoid(wr**2 * np.abs(x) ** 2 * sr, omega, axis=-1)) for x in xs]
+        var = (np.trapezoid(wr**2 * np.abs(x) ** 2 * sr, omega, axis=-1) for x in xs)
+        return [np.repeat(np.sqrt(v.reshape(n * nh, nd).sum(axis=1)), nd) for v in var]  # summed over directions
 
     # start from velocity sigmas of 0.1 (m/s, rad/s); the relaxed fixed point forgets the start
-    sig = [np.full(n * nh, 0.1) for _ in range(4)]
-    conv = np.zeros(n * nh, bool)
+    sig = [np.full(rows.size, 0.1) for _ in range(4)]
+    conv = np.zeros(rows.size, bool)
     for it in range(max_iter):
         xs = responses(sig)
         new = sigmas(xs)
-        err = np.zeros(n * nh)
+        err = np.zeros(rows.size)
         for j in range(4):
             nj = new[j]
             quiet = np.isfinite(nj) & (nj == 0.0)  # a mode this sea does not excite: no drag, sigma = 0
@@ -234,14 +269,16 @@ def _stochastic(cases, hs, omega, duration, tol: float = 1e-9, max_iter: int = 3
     xs = responses(sig)
     x1, x2, x5, x6 = xs
     t3 = _tension(cf, wr, fr[..., 2], x5, RHO_SEA * cd * GAUSS_LIN * sig[2][:, None] * cf.g35[:, None])
+    conv = conv.reshape(n * nh, nd).all(axis=1)
     if not conv.all():
         log.warning("stochastic linearisation: %d of %d sea states not converged", (~conv).sum(), conv.size)
-    # moments per (case, hs) row, each with that row's own sea state
+    # moments per (case, hs), each with that row's own sea state, summed over the directions
     m0, m2 = {}, {}
     for m, x in zip(MODES, (x1, x2, x5, x6, t3)):
         a2 = np.abs(x) ** 2
-        m0[m] = np.trapezoid(a2 * sr, omega, axis=-1).reshape(n, 1, nh)
-        m2[m] = np.trapezoid(a2 * wr**2 * sr, omega, axis=-1).reshape(n, 1, nh)
+        m0[m] = np.trapezoid(a2 * sr, omega, axis=-1).reshape(n, nh, nd).sum(axis=-1).reshape(n, 1, nh)
+        m2[m] = np.trapezoid(a2 * wr**2 * sr, omega, axis=-1).reshape(n, nh, nd).sum(axis=-1).reshape(n, 1, nh)
     return _summary(cases, m0, m2, hs=hs, omega=omega, cda=np.array([np.nan]), converged=conv.reshape(n, 1, nh),
                     duration=duration,
-                    damping_velocity_std={m: v.reshape(n, 1, nh) for m, v in zip(MODES[:4], sig)})
+                    damping_velocity_std={m: v.reshape(n, nh, nd)[..., 0].reshape(n, 1, nh)
+                                          for m, v in zip(MODES[:4], sig)})
