@@ -5,8 +5,9 @@ spectrum (Eq. 13) or any spectrum of :mod:`moored_body.model.spectra` (JONSWAP, 
 tabulated); short-crested seas sum the response spectra over the directions of a spreading function,
 ``m0 = sum_k w_k integral |R(omega, beta + theta_k)|^2 S d omega`` (issue 11), over the report's
 envelope ``0.2 <= C_D A <= 2.0`` ft with RAOs between 0.25 and 1.4 rad/s.  Beyond the report: the
-Gaussian equivalent linearisation (``damping="stochastic"``, ``B_ij = sqrt(8/pi) rho C_D sigma_j G_ij``), the most probable extremes ``sqrt(2 m0 ln N)`` and the
-slack-cable rate ``nu = 1/(2 pi) sqrt(m2/m0) exp(-T_s^2 / (2 m0))`` per hour.
+Gaussian equivalent linearisation (``damping="stochastic"``, ``B_ij = sqrt(8/pi) rho C_D sigma_j G_ij``),
+the most probable extremes ``sqrt(2 m0 ln N)`` and the slack-cable rate
+``nu = 1/(2 pi) sqrt(m2/m0) exp(-T_s^2 / (2 m0))`` per hour.
 
 Derivation and sources: docs/theory.md#irregular-seas.
 """
