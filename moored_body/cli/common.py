@@ -21,8 +21,11 @@ from typing import Any
 import numpy as np
 
 from ..model.body import Case, scheme_a
+from ..model.casefile import CaseFile, current_source, load_case
 from ..model.errors import MooredBodyError, ParameterError
 from ..model.parameters import CASE_PARAMETERS
+from ..model.spectra import KINDS as SPECTRUM_KINDS
+from ..model.spectra import SPREADING_KINDS, Spreading, make_spectrum
 from ..model.units import ANGLE, FORCE, LENGTH, MASS
 
 #: units of the echoed case fields (SI)
@@ -55,6 +58,8 @@ def add_units_option(p: argparse.ArgumentParser) -> None:
 def add_case_options(p: argparse.ArgumentParser) -> None:
     """The case options every analysis takes (defaults: the report's nominal case)."""
     g = p.add_argument_group("case (defaults: Scheme A, 120 ft depth, 20 ft cable, 60 lbf, head seas)")
+    g.add_argument("--case", metavar="FILE", help="a case file (TOML: hull, body, mooring); the options below "
+                   "change it")
     g.add_argument("--depth", type=parse_float, help="water depth h [m | ft]; inf for deep water")
     g.add_argument("--cable-length", type=parse_float,
                    help="cable length h_B, bottom to baseline [m | ft]; inf allowed (implies deep water)")
@@ -68,6 +73,45 @@ def add_case_options(p: argparse.ArgumentParser) -> None:
                    help="cable attachment ahead of the CG [m | ft] (report: 2 ft)")
     g.add_argument("--cd", type=parse_float, help="cross-flow drag coefficient C_D (default 1.0)")
     add_units_option(p)
+
+
+def add_sea_options(p: argparse.ArgumentParser) -> None:
+    """The irregular sea's spectrum and spreading (defaults: Pierson-Moskowitz, Eq. 13, long-crested)."""
+    g = p.add_argument_group("sea (defaults: Pierson-Moskowitz, Eq. 13, long-crested)")
+    g.add_argument("--spectrum", choices=SPECTRUM_KINDS, default="pm",
+                   help="pm (Eq. 13), two-parameter (with --tp or --tz), jonswap (--tp, --gamma), "
+                        "tabulated (--spectrum-file)")
+    g.add_argument("--tp", type=parse_float, help="peak period [s] (two-parameter, jonswap)")
+    g.add_argument("--tz", type=parse_float, help="zero-crossing period [s] (two-parameter)")
+    g.add_argument("--gamma", type=parse_float, help="JONSWAP peak enhancement, 1 to 10 (default 3.3)")
+    g.add_argument("--spectrum-file", help="CSV with a header 'f,S' (Hz, m^2/Hz) or 'omega,S' (rad/s, m^2 s/rad)")
+    g.add_argument("--spreading", choices=SPREADING_KINDS, default="none",
+                   help="directional spreading about the heading: none (long-crested), cos-2s, cos-n")
+    g.add_argument("--spreading-exponent", type=parse_float, help="s of cos-2s or n of cos^n (default 2)")
+    g.add_argument("--directions", type=int, help="number of directions of a short-crested sea (default 25)")
+
+
+def sea_from_args(args: argparse.Namespace):
+    """``(spectrum, spreading)`` from the sea options; an option the chosen kind does not use is refused."""
+    kind = args.spectrum
+    kinds_of = {"tp": "two-parameter or jonswap", "tz": "two-parameter", "gamma": "jonswap",
+                "spectrum_file": "tabulated"}
+    for dest, allowed in kinds_of.items():
+        if getattr(args, dest, None) is not None and kind not in allowed.split(" or "):
+            opt = "--" + dest.replace("_", "-")
+            raise CliError(f"{opt}: allowed only with --spectrum {allowed}. Got: {getattr(args, dest)} "
+                           f"with --spectrum {kind}")
+    if args.spreading == "none":
+        for dest in ("spreading_exponent", "directions"):
+            if getattr(args, dest, None) is not None:
+                raise CliError(f"--{dest.replace('_', '-')}: allowed only with --spreading cos-2s or cos-n. "
+                               f"Got: {getattr(args, dest)} with --spreading none")
+    spectrum = make_spectrum(kind, tp=args.tp, tz=args.tz, gamma=3.3 if args.gamma is None else args.gamma,
+                             file=args.spectrum_file)
+    spreading = Spreading(kind=args.spreading,
+                          exponent=2.0 if args.spreading_exponent is None else args.spreading_exponent,
+                          n_directions=25 if args.directions is None else args.directions)
+    return spectrum, spreading
 
 
 #: option dest -> (case field, quantity, option name): the case parameters that have a CLI option with a unit
@@ -108,9 +152,34 @@ def reraise_for_cli(exc: ParameterError, system: str) -> CliError:
     return CliError(f"{opt}: allowed {exc.allowed} {exc.unit}. Got: {exc.value!r} {exc.unit}".replace("  ", " "))
 
 
+def case_file_from_args(args: argparse.Namespace) -> CaseFile | None:
+    """The ``--case`` file, loaded (None without the option)."""
+    path = getattr(args, "case", None)
+    if path is None:
+        return None
+    try:
+        return load_case(path)
+    except ParameterError as exc:
+        raise CliError(f"--case {path}: {exc}") from None
+
+
+def require_current_coefficients(args: argparse.Namespace, case: Case) -> str:
+    """Where the current loads of ``case`` come from (``current_source``), or a CLI refusal naming what is missing."""
+    try:
+        source = current_source(case_file_from_args(args), case)
+    except ParameterError as exc:
+        raise CliError(f"--case {getattr(args, 'case', None)}: {exc}") from None
+    if source != "report":  # the estimate is not yet carried through statics and stability: refuse, never Table 4/5
+        raise CliError(f"--case {args.case}: current.coefficients: allowed 'report' (Tables 4 and 5, Scheme A's "
+                       f"hull) in this version; the slender-body estimate is not yet used by the current and "
+                       f"stability analyses. Got: {source!r}")
+    return source
+
+
 def case_from_args(args: argparse.Namespace) -> Case:
-    """Build the :class:`Case` from the case options, converting from ``--units``."""
+    """Build the :class:`Case` from ``--case`` (or Scheme A) and the case options, converting from ``--units``."""
     system = args.units
+    cf = case_file_from_args(args)
     changes: dict[str, Any] = {}
     for dest, (fld, q, opt) in _CASE_OPTS.items():
         v = getattr(args, dest, None)
@@ -135,7 +204,7 @@ def case_from_args(args: argparse.Namespace) -> Case:
         raise CliError("--submergence: allowed only with --depth inf (otherwise it is depth - cable length). "
                        f"Got: {args.submergence:g} {LENGTH.unit(system)}")
     try:
-        return scheme_a(**changes)
+        return scheme_a(**changes) if cf is None else cf.case.replace(**changes)
     except ParameterError as exc:
         raise reraise_for_cli(exc, system) from None
 

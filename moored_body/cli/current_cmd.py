@@ -35,6 +35,7 @@ from .common import (
     nonnegative_option,
     parse_float,
     positive_option,
+    require_current_coefficients,
     table,
 )
 
@@ -83,6 +84,7 @@ def _plane_json(res: st.PlaneStability, derivative: str) -> dict:
 
 def _stability(args) -> int:
     case = case_from_args(args)
+    require_current_coefficients(args, case)
     speed = math.inf if args.speed is None else _speed_si(args, args.speed, "--speed", allow_inf=True)
     v = st.vertical_stability(case, speed, source=args.mass_properties)
     h = st.horizontal_stability(case, speed, source=args.mass_properties)
@@ -238,6 +240,7 @@ def _print_block(res: dict, s: str) -> None:
 
 def _current(args) -> int:
     base = case_from_args(args)
+    require_current_coefficients(args, base)
     cases = _tension_cases(args, base)
     speeds = np.array([_speed_si(args, u, "--speed", allow_inf=False) for u in args.speed])
     results = [_one_tension(args, c, speeds) for c in cases]

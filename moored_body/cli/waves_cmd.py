@@ -10,17 +10,20 @@ import numpy as np
 from ..frequency.rao import CDA_A, MODES, natural_frequencies, rao
 from ..frequency.seaway import CDA_ENVELOPE, OMEGA_BAND, significant
 from ..model.hydrodynamics import DOF, coefficients, excitation
-from ..model.units import ANGLE, ANGLE_PER_LENGTH, FORCE, FORCE_PER_LENGTH, FREQUENCY, FT, LENGTH
+from ..model.spectra import PiersonMoskowitz, Tabulated, spectral_moment
+from ..model.units import ANGLE, ANGLE_PER_LENGTH, FORCE, FORCE_PER_LENGTH, FREQUENCY, FT, LENGTH, G
 from ..model.waves import omega_from_wavelength, pm_characteristics
 from .common import (
     CliError,
     add_case_options,
+    add_sea_options,
     add_units_option,
     case_from_args,
     emit_json,
     nonnegative_option,
     parse_float,
     positive_option,
+    sea_from_args,
     table,
 )
 
@@ -116,7 +119,10 @@ def _seaway(args) -> int:
         raise CliError("--omega-min/--omega-max: allowed 0 < min < max rad/s. "
                        f"Got: {args.omega_min:g}, {args.omega_max:g}")
     omega = np.linspace(args.omega_min, args.omega_max, args.points)
+    spectrum, spreading = sea_from_args(args)
     kw = dict(omega=omega, duration=args.duration * 3600.0)
+    if not isinstance(spectrum, PiersonMoskowitz) or not spreading.long_crested:
+        kw |= dict(spectrum=spectrum, spreading=spreading)
     if args.damping == "stochastic":
         sw = significant(case, hs, damping="stochastic", **kw)
     else:
@@ -130,6 +136,9 @@ def _seaway(args) -> int:
     payload["flags"] = {k: v[0, 0] for k, v in sw.flags.items()}
     payload["converged"] = sw.converged[0, 0]
     payload["duration"] = sw.duration
+    if "spectrum" in kw:
+        payload["sea"] = {"spectrum": spectrum.kind, "spreading": spreading.kind,
+                          "directions": int(spreading.directions()[0].size)}
     if args.envelope:
         env = significant(case, hs, cda=np.array(CDA_ENVELOPE), **kw)
         payload["envelope"] = {"cda": np.array(CDA_ENVELOPE)} | {
@@ -139,6 +148,8 @@ def _seaway(args) -> int:
                  "most_probable_max": {m: _SIG_Q[m].si for m in MODES},
                  "zero_crossing_period": {m: "s" for m in MODES}, "slack_events_per_hour": "1/h",
                  "flags": {k: "1" for k in sw.flags}, "converged": "1", "duration": "s"}
+        if "sea" in payload:
+            units["sea"] = {"spectrum": "1", "spreading": "1", "directions": "1"}
         if args.envelope:
             units["envelope"] = {"cda": "m"} | {m: {"min": _SIG_Q[m].si, "max": _SIG_Q[m].si} for m in MODES}
         emit_json(payload, units, case)
@@ -146,8 +157,9 @@ def _seaway(args) -> int:
     s = args.units
     damp = "stochastic linearisation" if args.damping == "stochastic" else \
         f"C_D A = {LENGTH.from_si(sw.cda[0], s):g} {LENGTH.unit(s)}"
-    print(f"Significant amplitudes (Eq. 12) in Pierson-Moskowitz seas, {damp}; "
-          f"maxima in {args.duration:g} h")
+    sea = "Pierson-Moskowitz seas (Eq. 13)" if "spectrum" not in kw else \
+        f"{spectrum.kind} seas, spreading {spreading.kind} ({spreading.directions()[0].size} directions)"
+    print(f"Significant amplitudes (Eq. 12) in {sea}, {damp}; maxima in {args.duration:g} h")
     heads = [f"h1/3 [{LENGTH.unit(s)}]"] + [f"{m} [{_SIG_Q[m].unit(s)}]" for m in MODES] + \
         [f"T3 max [{FORCE.unit(s)}]", "slack/h", "flags"]
     rows = []
@@ -170,23 +182,66 @@ def _seaway(args) -> int:
 
 
 # -- spectrum ------------------------------------------------------------------------------
+def _characteristics(spectrum, hs: float) -> dict:
+    """Table 3's characteristics: closed forms for Eq. (13) (``pm_characteristics``), numerical otherwise
+    (the peak of the density, ``2 pi sqrt(m0/m2)``, the 3 %/95 % co-cumulative range, ``(2/3) g Tz^2/(2 pi)``)."""
+    if isinstance(spectrum, PiersonMoskowitz):
+        c = pm_characteristics(hs)
+        return {k: (float(v) if np.ndim(v) == 0 else v) for k, v in c.items()}
+    wp = float(np.max(spectrum.omega)) if isinstance(spectrum, Tabulated) else 25 * spectrum.peak_frequency()
+    w = np.linspace(0.0, wp, 200001)
+    sd = spectrum.density(w, hs)
+    cum = np.concatenate([[0.0], np.cumsum(0.5 * (sd[1:] + sd[:-1]) * np.diff(w))])
+    cum /= cum[-1]
+    w_lo, w_hi = np.interp([0.05, 0.97], cum, w)
+    m0, m2 = (float(spectral_moment(spectrum, n, hs)[0]) for n in (0, 2))
+    t_z = 2 * np.pi * np.sqrt(m0 / m2)
+    return {"peak_period": float(2 * np.pi / w[int(np.argmax(sd))]), "average_period": t_z,
+            "significant_period_range": np.array([2 * np.pi / w_hi, 2 * np.pi / w_lo]),
+            "average_wavelength": float((2.0 / 3.0) * G * t_z**2 / (2 * np.pi))}
+
+
 def _spectrum(args) -> int:
-    hs = _positive(args, "hs", args.hs, LENGTH)
-    c = pm_characteristics(hs)
+    spectrum, _spreading = sea_from_args(args)
+    if args.hs is None:
+        if not isinstance(spectrum, Tabulated):
+            raise CliError(f"--hs: allowed (0, inf) {LENGTH.unit(args.units)} (required unless --spectrum tabulated). "
+                           "Got: none")
+        hs = spectrum.hs
+    else:
+        hs = _positive(args, "hs", args.hs, LENGTH)
+    if args.omega_max <= args.omega_min or args.omega_min < 0:
+        raise CliError("--omega-min/--omega-max: allowed 0 <= min < max rad/s. "
+                       f"Got: {args.omega_min:g}, {args.omega_max:g}")
+    if not (2 <= args.points <= 100_000):
+        raise CliError(f"--points: allowed [2, 100000]. Got: {args.points}")
+    c = _characteristics(spectrum, hs)
+    omega = np.linspace(args.omega_min, args.omega_max, args.points)
+    dens = spectrum.density(omega, hs)
+    moments = {f"m{n}": float(spectral_moment(spectrum, n, hs)[0]) for n in (0, 1, 2)}
     payload = {"hs": hs, "peak_period": float(c["peak_period"]), "average_period": float(c["average_period"]),
                "significant_period_range": c["significant_period_range"],
-               "average_wavelength": float(c["average_wavelength"])}
+               "average_wavelength": float(c["average_wavelength"]),
+               "spectrum": spectrum.kind, "omega": omega, "density": dens, "moments": moments,
+               "hs_from_m0": 4 * np.sqrt(moments["m0"])}
     if args.json:
         emit_json(payload, {"hs": "m", "peak_period": "s", "average_period": "s",
-                            "significant_period_range": "s", "average_wavelength": "m"})
+                            "significant_period_range": "s", "average_wavelength": "m", "spectrum": "1",
+                            "omega": "rad/s", "density": "m2 s/rad",
+                            "moments": {"m0": "m2", "m1": "m2/s", "m2": "m2/s2"}, "hs_from_m0": "m"})
         return 0
     s = args.units
     lo, hi = c["significant_period_range"]
-    print(f"Pierson-Moskowitz spectrum (Eq. 13), h1/3 = {args.hs:g} {LENGTH.unit(s)} (Table 3 characteristics)")
+    name = {"pm": "Pierson-Moskowitz spectrum (Eq. 13)", "two-parameter": "two-parameter Pierson-Moskowitz spectrum",
+            "jonswap": "JONSWAP spectrum (renormalised to Hs)", "tabulated": "tabulated spectrum"}[spectrum.kind]
+    print(f"{name}, h1/3 = {LENGTH.from_si(hs, s):g} {LENGTH.unit(s)} (Table 3 characteristics)")
     print(f"  period of maximum energy   {payload['peak_period']:.3f} s")
     print(f"  average period             {payload['average_period']:.3f} s")
     print(f"  significant range          {lo:.3f} - {hi:.3f} s")
     print(f"  average wavelength         {LENGTH.from_si(payload['average_wavelength'], s):.4g} {LENGTH.unit(s)}")
+    print(f"  moments m0 {moments['m0']:.5g} m2, m1 {moments['m1']:.5g} m2/s, m2 {moments['m2']:.5g} m2/s2; "
+          f"4 sqrt(m0) = {LENGTH.from_si(payload['hs_from_m0'], s):.5g} {LENGTH.unit(s)}")
+    print(table(["omega [rad/s]", "S [m2 s/rad]"], [[float(w), float(d)] for w, d in zip(omega, dens)]))
     return 0
 
 
@@ -251,7 +306,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--omega", type=parse_float, nargs="+", help="frequencies [rad/s] instead of wavelengths")
     p.set_defaults(func=_rao)
 
-    p = sub.add_parser("seaway", help="significant amplitudes, maxima and slack events in P-M seas")
+    p = sub.add_parser("seaway", help="significant amplitudes, maxima and slack events in irregular seas")
     add_case_options(p)
     p.add_argument("--hs", type=parse_float, nargs="+", required=True, help="significant wave heights [m | ft]")
     p.add_argument("--cda", type=parse_float, help="damping factor C_D A [m | ft] (default 1 ft)")
@@ -262,11 +317,16 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--omega-min", type=parse_float, default=OMEGA_BAND[0], help="[rad/s] (default 0.25)")
     p.add_argument("--omega-max", type=parse_float, default=OMEGA_BAND[1], help="[rad/s] (default 1.4)")
     p.add_argument("--points", type=int, default=116, help="frequency grid points (default 116)")
+    add_sea_options(p)
     p.set_defaults(func=_seaway)
 
-    p = sub.add_parser("spectrum", help="Pierson-Moskowitz characteristics (Table 3)")
-    p.add_argument("--hs", type=parse_float, required=True, help="significant wave height [m | ft]")
+    p = sub.add_parser("spectrum", help="spectrum ordinates, moments and Table 3 characteristics")
+    p.add_argument("--hs", type=parse_float, help="significant wave height [m | ft] (default: a tabulated file's)")
+    p.add_argument("--omega-min", type=parse_float, default=0.2, help="ordinates from [rad/s] (default 0.2)")
+    p.add_argument("--omega-max", type=parse_float, default=2.0, help="ordinates to [rad/s] (default 2.0)")
+    p.add_argument("--points", type=int, default=37, help="ordinates (default 37)")
     add_units_option(p)
+    add_sea_options(p)
     p.set_defaults(func=_spectrum)
 
     p = sub.add_parser("coefficients", help="added inertia, restoring terms and exciting forces")

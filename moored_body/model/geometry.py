@@ -166,3 +166,190 @@ def scheme_a_hull() -> HullProfile:
         return HullProfile.fit()
     except ParameterError as exc:  # pragma: no cover - the defaults are a valid fit
         raise ConvergenceError(f"Scheme A tail fit failed: {exc}") from exc
+
+
+_MONOTONE = "R non-decreasing from the nose to the largest section and non-increasing from there to the tail"
+#: The segment shapes of a :class:`ProfileHull`.
+SEGMENT_SHAPES = ("ellipsoid", "cylinder", "cone", "points")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Segment:
+    """One piece of a :class:`ProfileHull`, from the nose aft.
+
+    Parameters
+    ----------
+    shape : "ellipsoid" | "cylinder" | "cone" | "points"
+        ``ellipsoid``: a semi-ellipsoidal end from radius 0 to ``r_end`` (nose) or from ``r_start`` to 0
+        (tail) over ``length`` (a hemisphere when ``length`` equals the radius);
+        ``cylinder``: constant ``r_start``; ``cone``: linear from ``r_start`` to ``r_end``;
+        ``points``: linear between ``points`` ``(s, R)`` (s from the segment's start).
+    length : float, m
+    r_start, r_end : float, m
+    points : tuple of (float, float), m
+    """
+
+    shape: str
+    length: float
+    r_start: float = 0.0
+    r_end: float = 0.0
+    points: tuple[tuple[float, float], ...] = ()
+
+    def __post_init__(self) -> None:
+        if self.shape not in SEGMENT_SHAPES:
+            raise ParameterError("hull segment shape", self.shape, "one of " + ", ".join(SEGMENT_SHAPES))
+        check_range("hull segment length", self.length, 0.0, None, "m", lo_open=True)
+        check_range("hull segment radius", self.r_start, 0.0, None, "m")
+        check_range("hull segment radius", self.r_end, 0.0, None, "m")
+        if self.shape == "ellipsoid" and (self.r_start > 0) == (self.r_end > 0):
+            raise ParameterError("ellipsoid segment radii", (self.r_start, self.r_end),
+                                 "exactly one of r_start (a tail) and r_end (a nose) positive, the other 0", "m")
+
+    def _pieces(self):
+        """``(s0, s1, kind, a, b)`` pieces in segment coordinates: kind 'lin' (R = a + b s) or 'ell'."""
+        if self.shape == "points":
+            s = [p[0] for p in self.points]
+            r = [p[1] for p in self.points]
+            return [(s[i], s[i + 1], "lin", r[i], (r[i + 1] - r[i]) / (s[i + 1] - s[i])) for i in range(len(s) - 1)]
+        if self.shape == "cylinder":
+            return [(0.0, self.length, "lin", self.r_start, 0.0)]
+        if self.shape == "cone":
+            return [(0.0, self.length, "lin", self.r_start, (self.r_end - self.r_start) / self.length)]
+        return [(0.0, self.length, "ell", self.r_start, self.r_end)]
+
+    def radius_at(self, s):
+        s = np.asarray(s, dtype=float)
+        out = np.zeros_like(s)
+        for s0, s1, kind, a, b in self._pieces():
+            sel = (s >= s0) & (s <= s1)
+            if kind == "lin":
+                out = np.where(sel, a + b * (s - s0), out)
+            else:
+                big, L = max(a, b), self.length
+                u = (L - s) / L if b > 0 else s / L  # 1 at the pointed end, 0 at the full section
+                out = np.where(sel, big * np.sqrt(np.clip(1 - u * u, 0.0, None)), out)
+        return out
+
+    def nodes(self):
+        """``(s, w, R)`` Gauss nodes over the segment (s from its start)."""
+        t, w = np.polynomial.legendre.leggauss(_N_NODES)
+        out = []
+        for s0, s1, kind, a, b in self._pieces():
+            if kind == "lin":
+                s = (t + 1) * (s1 - s0) / 2 + s0
+                out.append((s, w * (s1 - s0) / 2, a + b * (s - s0)))
+            else:  # s = L (1 - cos phi) (nose) or L sin... : R = R_max sin phi, smooth in phi
+                big, L = max(a, b), self.length
+                phi = (t + 1) * np.pi / 4
+                if b > 0:  # nose: pointed at s = 0
+                    s = L * (1 - np.cos(phi))
+                else:  # tail: full at s = 0, pointed at s = L
+                    s = L * np.cos(phi)
+                out.append((s, w * np.pi / 4 * L * np.sin(phi), big * np.sin(phi)))
+        return tuple(np.concatenate(z) for z in zip(*out))
+
+
+@dataclass(frozen=True, kw_only=True)
+class ProfileHull:
+    """Any body of revolution: segments from the nose aft (issue 11 case files).
+
+    Same interface as :class:`HullProfile`: ``length``, ``radius`` (the largest section radius, also the
+    keel depth of the cable attachment, as ``R0`` in the report), ``radius_at``, ``nodes``, ``volume``,
+    ``lcb_from_nose``.
+
+    Raises
+    ------
+    ParameterError
+        if a radius is negative, the ends are not closed or blunt by a monotone profile (the radius must
+        not decrease from the nose to the largest section, nor increase from the last largest section to
+        the tail), or the hull has no volume.
+    """
+
+    segments: tuple[Segment, ...]
+
+    def __post_init__(self) -> None:
+        if not self.segments:
+            raise ParameterError("hull segments", 0, "one or more segments")
+        s = np.linspace(0.0, self.length, 2001)
+        r = self.radius_at(s)
+        k = int(np.argmax(r))
+        k2 = len(r) - 1 - int(np.argmax(r[::-1]))
+        tol = 1e-9 * float(r.max())
+        bad_nose = np.nonzero(np.diff(r[: k + 1]) < -tol)[0]
+        bad_tail = np.nonzero(np.diff(r[k2:]) > tol)[0]
+        if bad_nose.size:
+            raise ParameterError("hull profile", f"R decreases ahead of the largest section at s = "
+                                 f"{s[bad_nose[0]]:.4g} m", _MONOTONE)
+        if bad_tail.size:
+            raise ParameterError("hull profile", f"R increases aft of the largest section at s = "
+                                 f"{s[k2 + bad_tail[0]]:.4g} m", _MONOTONE)
+        if not self.volume > 0:
+            raise ParameterError("hull volume", self.volume, "(0, inf)", "m^3")
+
+    @property
+    def length(self) -> float:
+        """Overall length (m)."""
+        return float(sum(g.length for g in self.segments))
+
+    @cached_property
+    def _starts(self) -> np.ndarray:
+        return np.concatenate([[0.0], np.cumsum([g.length for g in self.segments])[:-1]])
+
+    @cached_property
+    def radius(self) -> float:
+        """Largest section radius ``R0`` (m)."""
+        return float(max(self._quadrature[2].max(), max(max(g.r_start, g.r_end) for g in self.segments),
+                         max((p[1] for g in self.segments for p in g.points), default=0.0)))
+
+    def radius_at(self, s):
+        """Radius (m) at distance ``s`` (m) aft of the nose; 0 outside."""
+        s = np.asarray(s, dtype=float)
+        out = np.zeros_like(s)
+        for s0, g in zip(self._starts, self.segments):
+            sel = (s >= s0) & (s <= s0 + g.length)
+            out = np.where(sel, g.radius_at(s - s0), out)
+        return out
+
+    @cached_property
+    def _quadrature(self):
+        parts = []
+        for s0, g in zip(self._starts, self.segments):
+            s, w, r = g.nodes()
+            parts.append((s + s0, w, r))
+        return tuple(np.concatenate(z) for z in zip(*parts))
+
+    def nodes(self):
+        """Quadrature nodes ``(s, w, R)`` (m), as :meth:`HullProfile.nodes`."""
+        return self._quadrature
+
+    @cached_property
+    def volume(self) -> float:
+        """Displaced volume (m^3)."""
+        s, w, r = self.nodes()
+        return float(np.sum(w * np.pi * r**2))
+
+    @cached_property
+    def lcb_from_nose(self) -> float:
+        """Centre of buoyancy aft of the nose (m)."""
+        s, w, r = self.nodes()
+        return float(np.sum(w * np.pi * r**2 * s)) / self.volume
+
+
+def points_hull(points) -> ProfileHull:
+    """A :class:`ProfileHull` from a table of ``(s, R)`` points (m), s from the nose, strictly increasing."""
+    pts = np.asarray(points, dtype=float)
+    if pts.ndim != 2 or pts.shape[1] != 2 or pts.shape[0] < 2:
+        raise ParameterError("hull points", np.shape(points), "two or more (s, R) pairs", "m")
+    if np.any(~np.isfinite(pts)):
+        raise ParameterError("hull points", pts.tolist(), "finite numbers", "m")
+    bad = np.nonzero(np.diff(pts[:, 0]) <= 0)[0]
+    if bad.size:
+        raise ParameterError(f"hull points s (row {bad[0] + 2})", float(pts[bad[0] + 1, 0]),
+                             f"> {pts[bad[0], 0]:g}, the previous row (strictly increasing from the nose)", "m")
+    neg = np.nonzero(pts[:, 1] < 0)[0]
+    if neg.size:
+        raise ParameterError(f"hull points R (row {neg[0] + 1})", float(pts[neg[0], 1]), "[0, inf)", "m")
+    s0 = pts[0, 0]
+    seg = Segment(shape="points", length=float(pts[-1, 0] - s0),
+                  points=tuple((float(a - s0), float(b)) for a, b in pts))
+    return ProfileHull(segments=(seg,))

@@ -61,14 +61,15 @@ def stochastic_damping(case: Case, waves: WaveField, fk: np.ndarray | None = Non
     """Equivalent-linear damping of an irregular sea, 5 x 5 (SI): the Gaussian linearisation.
 
     ``B_ij = sqrt(8/pi) rho C_D sigma_j G_ij`` (and ``sqrt(8/pi) X_uu sigma_1``) with the velocity
-    standard deviations ``sigma_j`` of ``seaway.significant(damping="stochastic")`` for this P-M sea
-    over the wave field's band: the frequency-domain equivalent of the quadratic drag in an
+    standard deviations ``sigma_j`` of ``seaway.significant(damping="stochastic")`` for this sea (its
+    spectrum and spreading) over the wave field's band: the frequency-domain equivalent of the quadratic drag in an
     irregular sea (App. B's ``8/(3 pi) omega |xi_0|`` is its regular-wave counterpart; the report's
     fixed ``C_D A`` at every frequency has no time-domain equivalent).  Modes the sea does not
     excite (``fk``, the excitation per component, zero) get no damping.
     """
     sea = significant(case, [waves.hs], damping="stochastic",
-                      omega=np.linspace(waves.omega_min, waves.omega_max, 400))
+                      omega=np.linspace(waves.omega_min, waves.omega_max, 400), spectrum=waves.spectrum_model(),
+                      spreading=waves.spreading_model())
     if not bool(np.all(sea.converged)):
         raise ConvergenceError("linear damping: the stochastic linearisation of the seaway did not converge")
     sig = {m: float(v.reshape(-1)[0]) for m, v in sea.damping_velocity_std.items()}

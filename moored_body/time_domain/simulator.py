@@ -184,8 +184,14 @@ class Simulator:
         # waves: c_k = A_k e^{i phi_k}; excitation per unit amplitude, Eq. (A14)
         self._omega_k, amp, phase = waves.components()
         self._c = amp * np.exp(1j * phase)
-        self._fk = (excitation(case, self._omega_k)[0].T.copy() if self._omega_k.size
-                    else np.zeros((5, 0), complex))
+        # component headings beta + theta_k (a short-crested sea: one set of components per direction)
+        theta = waves.directions()
+        self._heading_k = case.heading + theta
+        self._fk = np.zeros((5, self._omega_k.size), complex)
+        for t in np.unique(theta):
+            sel = theta == t
+            turned = case if t == 0.0 else case.replace(heading=float(np.angle(np.exp(1j * (case.heading + t)))))
+            self._fk[:, sel] = excitation(turned, self._omega_k[sel])[0].T
         self._ramp_t = settings.ramp_time
         if settings.damping == "linear" and waves.kind == "regular" and settings.cda > 0:
             self._b = linear_damping(case, waves.omega, settings.cda)
@@ -226,7 +232,10 @@ class Simulator:
         depth = case.mooring.depth
         k = wavenumber(w, depth)
         gam, dlt = depth_factors(k, depth, case.h_c, case.axis_depth)  # (A6)
-        cb, sb = math.cos(case.heading), math.sin(case.heading)
+        if np.all(self._heading_k == case.heading):  # long-crested
+            cb, sb = math.cos(case.heading), math.sin(case.heading)
+        else:  # short-crested: per component
+            cb, sb = np.cos(self._heading_k), np.sin(self._heading_k)
         # the orbital velocity varies slowly along the hull (K L < 2 for omega < 1.8 rad/s at
         # 6 m): evaluated at 9 Chebyshev points and interpolated (error < 1e-6 relative)
         x = self._drag.x

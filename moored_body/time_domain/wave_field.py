@@ -1,8 +1,15 @@
-"""Wave fields that drive the time-domain model: none, a regular wave or a Pierson-Moskowitz sea.
+"""Wave fields that drive the time-domain model: none, a regular wave or an irregular sea.
 
-A wave field is a set of components ``(omega_k, A_k, phi_k)``; the elevation at O is
-``Re sum_k A_k exp(-i omega_k t + i phi_k)`` (time factor of Eq. 4) and each component excites
-the body with the frequency-domain force of (A14).  The heading is the case's.
+A wave field is a set of components ``(omega_k, A_k, phi_k)`` with directions ``theta_k`` relative to
+the case's heading; the elevation at O is ``Re sum_k A_k exp(-i omega_k t + i phi_k)`` (time factor of
+Eq. 4) and each component excites the body with the frequency-domain force of (A14) at the heading
+``beta + theta_k``.  The irregular sea's spectrum is Pierson-Moskowitz (Eq. 13) or any of
+:mod:`moored_body.model.spectra`; a short-crested sea repeats the components in every direction of its
+spreading function with the direction's weight (issue 11).
+
+The random numbers come from :func:`uniform_draws`, the one place that names the generator (numpy's
+``default_rng`` until the portable ``uniform_stream`` shared with the native FMU is on main: the swap is
+that function's one line).
 """
 
 from __future__ import annotations
@@ -12,10 +19,16 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..model.errors import ParameterError, check_range
+from ..model.spectra import KINDS as SPECTRUM_KINDS
+from ..model.spectra import SPREADING_KINDS, Spreading, make_spectrum
 from ..model.units import FT
-from ..model.waves import pm_spectrum
 
 KINDS = ("none", "regular", "irregular")
+
+
+def uniform_draws(seed: int, n: int) -> np.ndarray:
+    """``n`` uniform numbers in [0, 1) from ``seed``: the one place that names the generator."""
+    return np.random.default_rng(seed).uniform(0.0, 1.0, n)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -37,6 +50,20 @@ class WaveField:
         Seed of the random phases (and of the frequency jitter).
     omega_min, omega_max : float, rad/s
         Band of the irregular sea.
+    spectrum : "pm" | "two-parameter" | "jonswap" | "tabulated"
+        The irregular sea's spectrum (:mod:`moored_body.model.spectra`), at ``hs``.
+    tp, tz : float or None, s
+        Peak or zero-crossing period (two-parameter: one of them; JONSWAP: ``tp``).
+    gamma : float
+        JONSWAP peak enhancement, in [1, 10].
+    spectrum_file : str or None
+        CSV of the tabulated spectrum (scaled to ``hs``).
+    spreading : "none" | "cos-2s" | "cos-n"
+        Directional spreading about the case's heading; ``none`` is long-crested.
+    spreading_exponent : float
+        ``s`` of cos-2s or ``n`` of cos^n.
+    n_directions : int
+        Directions of a short-crested sea (each carries ``n_components`` components).
 
     The irregular sea is a sum of ``n`` components in ``n`` equal bands of width
     ``d omega``; each frequency is drawn uniformly inside its band (so the frequencies are
@@ -53,6 +80,14 @@ class WaveField:
     seed: int = 1
     omega_min: float = 0.2
     omega_max: float = 1.6
+    spectrum: str = "pm"
+    tp: float | None = None
+    tz: float | None = None
+    gamma: float = 3.3
+    spectrum_file: str | None = None
+    spreading: str = "none"
+    spreading_exponent: float = 2.0
+    n_directions: int = 9
 
     def __post_init__(self) -> None:
         if self.kind not in KINDS:
@@ -64,6 +99,40 @@ class WaveField:
             raise ParameterError("n_components", self.n_components, "an integer in [1, 5000]")
         check_range("omega_min", self.omega_min, 0.0, None, "rad/s", lo_open=True)
         check_range("omega_max", self.omega_max, self.omega_min, None, "rad/s", lo_open=True)
+        if self.spectrum not in SPECTRUM_KINDS:
+            raise ParameterError("spectrum", self.spectrum, "one of " + ", ".join(SPECTRUM_KINDS))
+        if self.spreading not in SPREADING_KINDS:
+            raise ParameterError("spreading", self.spreading, "one of " + ", ".join(SPREADING_KINDS))
+        self.spectrum_model()  # validates the periods, gamma and the file now
+        self.spreading_model()
+        if int(self.n_components) * self.spreading_model().directions()[0].size > 20000:
+            raise ParameterError("n_components", self.n_components,
+                                 "n_components x n_directions <= 20000 for a short-crested sea")
+
+    def spectrum_model(self):
+        """The irregular sea's spectrum (:mod:`moored_body.model.spectra`)."""
+        return make_spectrum(self.spectrum, tp=self.tp, tz=self.tz, gamma=self.gamma, file=self.spectrum_file)
+
+    def spreading_model(self) -> Spreading:
+        """The directional spreading (long-crested for ``spreading="none"``)."""
+        return Spreading(kind=self.spreading, exponent=self.spreading_exponent, n_directions=self.n_directions)
+
+    def _irregular(self):
+        n = int(self.n_components)
+        theta, weights = self.spreading_model().directions()
+        nd = theta.size
+        u = uniform_draws(self.seed, 2 * n * nd)
+        dw = (self.omega_max - self.omega_min) / n
+        spec = self.spectrum_model()
+        ws, amps, phases, dirs = [], [], [], []
+        for d in range(nd):  # direction d: jitter then phases, 2 n draws
+            ud = u[2 * n * d: 2 * n * (d + 1)]
+            w = self.omega_min + dw * (np.arange(n) + ud[:n])
+            ws.append(w)
+            amps.append(np.sqrt(2.0 * spec.density(w, self.hs) * dw * weights[d]))  # Eq. (13) by default
+            phases.append(2 * np.pi * ud[n:])
+            dirs.append(np.full(n, theta[d]))
+        return (np.concatenate(ws), np.concatenate(amps), np.concatenate(phases), np.concatenate(dirs))
 
     def components(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Frequencies (rad/s), amplitudes (m) and phases (rad) of the wave components."""
@@ -71,13 +140,15 @@ class WaveField:
             return np.zeros(0), np.zeros(0), np.zeros(0)
         if self.kind == "regular":
             return np.array([self.omega]), np.array([self.amplitude]), np.zeros(1)
-        rng = np.random.default_rng(self.seed)
-        n = int(self.n_components)
-        dw = (self.omega_max - self.omega_min) / n
-        w = self.omega_min + dw * (np.arange(n) + rng.uniform(0.0, 1.0, n))
-        amp = np.sqrt(2.0 * pm_spectrum(w, self.hs) * dw)  # Eq. (13)
-        phase = rng.uniform(0.0, 2 * np.pi, n)
-        return w, amp, phase
+        return self._irregular()[:3]
+
+    def directions(self) -> np.ndarray:
+        """Direction of every component relative to the case's heading (rad), in the order of ``components``."""
+        if self.kind == "none":
+            return np.zeros(0)
+        if self.kind == "regular":
+            return np.zeros(1)
+        return self._irregular()[3]
 
 
-__all__ = ["WaveField", "KINDS"]
+__all__ = ["WaveField", "KINDS", "uniform_draws"]

@@ -9,16 +9,18 @@ import numpy as np
 
 from ...frequency.rao import MODES
 from ...frequency.seaway import significant
+from ...model.errors import ParameterError
+from ...model.spectra import Spreading, make_spectrum
 from ...model.units import FREQUENCY, LENGTH, TIME
 from ..archive import Dataset, Variable
-from ..spec import StudyError, check_value, positive_tuple
+from ..spec import StudyError, check_value, parameter_message, positive_tuple
 from .base import Layout, batches
 from .rao import FLAGS
 
 KIND = "seaway"
 #: units of seaway statistics
 SEAWAY_UNITS = {"surge": "m", "sway": "m", "pitch": "rad", "yaw": "rad", "tension": "N"}
-QUANTITIES = {"hs": LENGTH, "cda": LENGTH, "omega": FREQUENCY, "duration": TIME}
+QUANTITIES = {"hs": LENGTH, "cda": LENGTH, "omega": FREQUENCY, "duration": TIME, "tp": TIME, "tz": TIME}
 work_units = batches
 
 
@@ -37,6 +39,20 @@ class Spec:
         RAO grid; None uses the seaway module's default (the report's 0.25..1.4 rad/s).
     duration : float, s
         Exposure for the most probable maxima.
+    spectrum : "pm" | "two-parameter" | "jonswap" | "tabulated"
+        The sea's spectrum at each ``hs`` (:mod:`moored_body.model.spectra`; default Eq. 13).
+    tp, tz : float or None, s
+        Peak or zero-crossing period (two-parameter: one of them; JONSWAP: ``tp``).
+    gamma : float or None
+        JONSWAP peak enhancement (default 3.3).
+    spectrum_file : str or None
+        CSV of a tabulated spectrum (scaled to each ``hs``).
+    spreading : "none" | "cos-2s" | "cos-n"
+        Directional spreading about each case's heading (default long-crested).
+    spreading_exponent : float or None
+        ``s`` of cos-2s or ``n`` of cos^n (default 2).
+    n_directions : int or None
+        Directions of a short-crested sea (default 25).
     """
 
     kind: str = field(default=KIND, init=False)
@@ -45,6 +61,14 @@ class Spec:
     damping: str = "equivalent"
     omega: tuple[float, ...] | None = None
     duration: float = 3 * 3600.0
+    spectrum: str = "pm"
+    tp: float | None = None
+    tz: float | None = None
+    gamma: float | None = None
+    spectrum_file: str | None = None
+    spreading: str = "none"
+    spreading_exponent: float | None = None
+    n_directions: int | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "hs", positive_tuple("analyses.seaway.hs", self.hs, "m"))
@@ -54,10 +78,25 @@ class Spec:
         if self.omega is not None:
             object.__setattr__(self, "omega", positive_tuple("analyses.seaway.omega", self.omega, "rad/s"))
         check_value("analyses.seaway.duration", self.duration, 0.0, None, "s", lo_open=True)
+        self.sea()  # validates the spectrum and the spreading now
+
+    def sea(self):
+        """``(spectrum, spreading)`` of the settings; a bad one raises :class:`StudyError` naming the key."""
+        try:
+            spectrum = make_spectrum(self.spectrum, tp=self.tp, tz=self.tz,
+                                     gamma=3.3 if self.gamma is None else self.gamma, file=self.spectrum_file)
+            spreading = Spreading(kind=self.spreading,
+                                  exponent=2.0 if self.spreading_exponent is None else self.spreading_exponent,
+                                  n_directions=25 if self.n_directions is None else self.n_directions)
+        except ParameterError as exc:
+            raise StudyError(f"analyses.seaway.{exc.name}: {parameter_message(exc)}") from None
+        return spectrum, spreading
 
 
 def compute(study, spec: Spec, start: int, stop: int) -> dict[str, np.ndarray]:
     kw = {"omega": np.asarray(spec.omega)} if spec.omega is not None else {}
+    if spec.spectrum != "pm" or spec.spreading != "none":
+        kw["spectrum"], kw["spreading"] = spec.sea()
     sw = significant(study.cases(start, stop), np.asarray(spec.hs), cda=np.asarray(spec.cda), damping=spec.damping,
                      duration=spec.duration, **kw)
     out = {}

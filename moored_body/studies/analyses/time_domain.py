@@ -22,7 +22,7 @@ KIND = "time_domain"
 QUANTITIES = {"duration": TIME, "dt": TIME, "current_speed": SPEED, "current_direction": ANGLE}
 #: units of the keys of the ``waves`` and ``settings`` tables in a study file
 WAVE_QUANTITIES = {"amplitude": LENGTH, "omega": FREQUENCY, "hs": LENGTH, "omega_min": FREQUENCY,
-                   "omega_max": FREQUENCY}
+                   "omega_max": FREQUENCY, "tp": TIME, "tz": TIME}
 SETTINGS_QUANTITIES = {"cda": LENGTH, "axial_stiffness": FORCE, "ramp_time": TIME}
 TIME_SERIES_UNITS = {
     "surge": "m", "sway": "m", "heave": "m", "pitch": "rad", "yaw": "rad", "surge_velocity": "m/s",

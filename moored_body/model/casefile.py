@@ -1,0 +1,297 @@
+"""Case files (issue 11): any axisymmetric body on its single-cable mooring, described in TOML.
+
+A case file has ``units = "si"`` or ``"us"`` (the report's ft, lbf, slug, deg) and the tables
+``[hull]``, ``[body]``, ``[mooring]`` and optionally ``[current]``; every key is checked and every refusal
+names the key, its value, the allowed range and the unit.  The Scheme A example,
+``moored_body/model/data/scheme_a.toml`` (:func:`scheme_a_path`), gives the built-in default case
+exactly (the same :class:`~moored_body.model.body.Case`, so the same numbers).
+
+``[hull]``, one of:
+
+* ``nose``/``tail`` primitives on a parallel middle body: ``length``, ``radius``,
+  ``nose = {shape = "ellipsoid", length = ...}`` (a hemisphere when its length is the radius),
+  ``tail = {shape = "cone", length = ..., end_radius = ...}`` or ``{shape = "ellipsoid", length = ...}`` or
+  ``{shape = "cone", fit = {neutral_mass = ..., lcb_from_nose = ...}}`` (the conical taper fitted to a
+  displaced volume, given as ``volume`` or as the neutral body's mass ``rho V``, and a centre of
+  buoyancy, as Scheme A's is fitted to Table 1);
+* ``points = [[s, R], ...]``: a table of radii ``R`` at distances ``s`` aft of the nose, linear between.
+
+``[body]``: ``static_tension`` (the net buoyancy ``B - W``, Eq. 1) or ``mass`` (then ``T_s = rho g V - m g``,
+refused when the hull's volume is too small for the weight); ``zg`` (CG above the axis) or
+``cg_above_baseline`` (Table 1's form, ``z_G = cg_above_baseline - R0``); ``attachment_offset`` (cable ahead
+of the CG) or ``cg_from_nose`` (then the offset that trims the body level, Eq. 2); ``inertia_cg`` or
+``gyration_radius`` (required for a hull other than Scheme A's, whose default is ``I_G`` proportional to
+the mass); ``drag_coefficient``; ``surge_drag``.  ``[mooring]``: ``depth``, ``cable_length``,
+``submergence`` (deep water only), ``snap_tension``; top level ``heading``.
+
+``[current]``: ``coefficients = "report"`` (Tables 4 and 5; the Scheme A hull only) or ``"estimate"``
+(slender-body theory with viscous crossflow, flagged as an estimate).  Without it the current and
+stability analyses of a new hull refuse (:func:`current_source`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import tomllib
+
+from .body import Body, Case, Mooring
+from .errors import ParameterError
+from .geometry import HullProfile, ProfileHull, Segment, points_hull, scheme_a_hull
+from .parameters import BY_NAME
+from .units import INERTIA, LENGTH, MASS, RHO_SEA, G, Quantity
+
+VOLUME = Quantity("m3", "ft3", LENGTH.factor**3)
+#: key -> quantity of every number a case file may hold (beyond the case parameters' own)
+QUANTITIES: dict[str, Quantity] = {
+    "length": LENGTH, "radius": LENGTH, "end_radius": LENGTH, "neutral_mass": MASS, "volume": VOLUME,
+    "lcb_from_nose": LENGTH, "mass": MASS, "cg_from_nose": LENGTH, "gyration_radius": LENGTH,
+    "cg_above_baseline": LENGTH,
+    **{p.name: p.quantity for p in BY_NAME.values()},
+}
+CURRENT_SOURCES = ("report", "estimate")
+
+
+class CaseFileError(ParameterError):
+    """A bad case file: the key (with its table), its value, what is allowed and the unit."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class CaseFile:
+    """A loaded case file: the :class:`Case`, where its current-load coefficients come from, and its path.
+
+    Attributes
+    ----------
+    case : Case
+    current : "report" | "estimate" | None
+        None: the file gives none (a current or stability analysis of a new hull refuses).
+    path : str
+    name : str
+    """
+
+    case: Case
+    current: str | None
+    path: str = ""
+    name: str = ""
+
+
+def scheme_a_path() -> Path:
+    """The Scheme A example case file shipped with the package."""
+    return Path(str(resources.files("moored_body.model") / "data" / "scheme_a.toml"))
+
+
+def _num(table: dict, key: str, where: str, system: str, *, required: bool = False, default=None):
+    if key not in table:
+        if required:
+            raise CaseFileError(f"{where}.{key}", None, "a number (required)", QUANTITIES[key].unit(system))
+        return default
+    v = table[key]
+    q = QUANTITIES[key]
+    if isinstance(v, str) and v.strip().lower() in ("inf", "+inf"):
+        v = math.inf
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or math.isnan(v):
+        raise CaseFileError(f"{where}.{key}", v, "a number", q.unit(system))
+    return q.to_si(float(v), system)
+
+
+def _check_keys(table: dict, allowed: set[str], where: str) -> None:
+    if not isinstance(table, dict):
+        raise CaseFileError(where, table, "a table")
+    unknown = sorted(set(table) - allowed)
+    if unknown:
+        raise CaseFileError(f"{where}.{unknown[0]}", table[unknown[0]], "one of the keys " + ", ".join(sorted(allowed)))
+
+
+def _hull(t: dict, system: str):
+    where = "hull"
+    if "points" in t:
+        _check_keys(t, {"points"}, where)
+        pts = t["points"]
+        try:
+            rows = [(LENGTH.to_si(float(a), system), LENGTH.to_si(float(b), system)) for a, b in pts]
+        except (TypeError, ValueError):
+            raise CaseFileError("hull.points", pts, "a list of [s, R] pairs", LENGTH.unit(system)) from None
+        return points_hull(rows)
+    _check_keys(t, {"length", "radius", "nose", "tail"}, where)
+    length = _num(t, "length", where, system, required=True)
+    radius = _num(t, "radius", where, system, required=True)
+    nose = t.get("nose", {"shape": "ellipsoid", "length": LENGTH.from_si(radius, system)})
+    tail = t.get("tail", {"shape": "ellipsoid", "length": LENGTH.from_si(radius, system)})
+    _check_keys(nose, {"shape", "length"}, "hull.nose")
+    _check_keys(tail, {"shape", "length", "end_radius", "fit"}, "hull.tail")
+    if nose.get("shape") != "ellipsoid":
+        raise CaseFileError("hull.nose.shape", nose.get("shape"),
+                            "'ellipsoid' (a hemisphere when its length is the radius)")
+    ln = _num(nose, "length", "hull.nose", system, required=True)
+    shape = tail.get("shape")
+    if shape not in ("cone", "ellipsoid"):
+        raise CaseFileError("hull.tail.shape", shape, "'cone' or 'ellipsoid'")
+    if "fit" in tail:
+        if shape != "cone" or ln != radius:
+            raise CaseFileError("hull.tail.fit", tail["fit"], "only for a conical tail behind a hemispherical nose")
+        fit = tail["fit"]
+        _check_keys(fit, {"neutral_mass", "volume", "lcb_from_nose"}, "hull.tail.fit")
+        if ("neutral_mass" in fit) == ("volume" in fit):
+            raise CaseFileError("hull.tail.fit", sorted(fit), "exactly one of neutral_mass and volume")
+        vol = (_num(fit, "volume", "hull.tail.fit", system) if "volume" in fit
+               else _num(fit, "neutral_mass", "hull.tail.fit", system) / RHO_SEA)  # Eq. (1) with T_s = 0
+        lcb = _num(fit, "lcb_from_nose", "hull.tail.fit", system, required=True)
+        return HullProfile.fit(length=length, radius=radius, volume=vol, lcb_from_nose=lcb)
+    lt = _num(tail, "length", "hull.tail", system, required=True)
+    if shape == "cone":
+        rt = _num(tail, "end_radius", "hull.tail", system, required=True)
+        if ln == radius:  # hemispherical nose: the built-in profile class (the same numbers as Scheme A's)
+            return HullProfile(length=length, radius=radius, tail_length=lt, tail_radius=rt)
+    mid = length - ln - lt
+    if not mid >= 0:
+        raise CaseFileError("hull.length", LENGTH.from_si(length, system),
+                            f">= nose + tail = {LENGTH.from_si(ln + lt, system):g}", LENGTH.unit(system))
+    segs = [Segment(shape="ellipsoid", length=ln, r_end=radius)]
+    if mid > 0:
+        segs.append(Segment(shape="cylinder", length=mid, r_start=radius))
+    if shape == "cone":
+        segs.append(Segment(shape="cone", length=lt, r_start=radius, r_end=rt))
+    else:
+        segs.append(Segment(shape="ellipsoid", length=lt, r_start=radius))
+    return ProfileHull(segments=tuple(segs))
+
+
+def case_from_dict(d: dict[str, Any], *, path: str = "") -> CaseFile:
+    """Build a :class:`CaseFile` from the parsed TOML ``d`` (see the module docstring for the keys)."""
+    _check_keys(d, {"units", "name", "heading", "hull", "body", "mooring", "current"}, "case file")
+    system = d.get("units", "si")
+    if system not in ("si", "us"):
+        raise CaseFileError("units", system, "'si' or 'us'")
+    if "hull" not in d:
+        raise CaseFileError("hull", None, "a [hull] table")
+    try:
+        hull = _hull(d["hull"], system)
+    except CaseFileError:
+        raise
+    except ParameterError as exc:  # from the profile classes: named hull...
+        name = exc.name if exc.name.startswith("hull") else f"hull.{exc.name}"
+        raise CaseFileError(name, exc.value, exc.allowed, exc.unit) from None
+    b = d.get("body", {})
+    _check_keys(b, {"static_tension", "mass", "zg", "cg_above_baseline", "attachment_offset", "cg_from_nose",
+                    "inertia_cg", "gyration_radius", "drag_coefficient", "surge_drag"}, "body")
+    buoyancy = RHO_SEA * G * hull.volume
+    if ("static_tension" in b) == ("mass" in b):
+        raise CaseFileError("body.static_tension/mass", sorted(k for k in ("static_tension", "mass") if k in b),
+                            "exactly one of static_tension (net buoyancy) and mass")
+    if "mass" in b:
+        m = _num(b, "mass", "body", system)
+        ts = buoyancy - m * G
+        if not ts > 0:
+            raise CaseFileError("body.mass", MASS.from_si(m, system),
+                                f"(0, {MASS.from_si(buoyancy / G, system):.6g}): less than the displaced mass "
+                                f"rho V (the hull's volume is too small for this weight)", MASS.unit(system))
+    else:
+        ts = _num(b, "static_tension", "body", system)
+    kw: dict[str, Any] = {"static_tension": ts}
+    for k in ("zg", "inertia_cg", "gyration_radius", "drag_coefficient", "surge_drag"):
+        v = _num(b, k, "body", system)
+        if v is not None:
+            kw[k] = v
+    if "cg_above_baseline" in b:
+        if "zg" in b:
+            raise CaseFileError("body.zg/cg_above_baseline", "both", "one of them")
+        cg = b["cg_above_baseline"]
+        if isinstance(cg, bool) or not isinstance(cg, (int, float)) or not math.isfinite(cg):
+            raise CaseFileError("body.cg_above_baseline", cg, "a number", LENGTH.unit(system))
+        # Table 1 gives the CG height above the baseline; the axis is R0 above it (in the file's units)
+        r0 = d["hull"].get("radius", LENGTH.from_si(hull.radius, system))
+        kw["zg"] = LENGTH.to_si(cg - r0, system)
+    if "inertia_cg" in kw and "gyration_radius" in kw:
+        raise CaseFileError("body.inertia_cg/gyration_radius", "both", "one of them")
+    is_a = hull == scheme_a_hull()
+    if not is_a and "inertia_cg" not in kw and "gyration_radius" not in kw:
+        raise CaseFileError("body.inertia_cg", None, "inertia_cg or gyration_radius (required for a hull other "
+                            "than Scheme A's)", INERTIA.unit(system))
+    if ("attachment_offset" in b) and ("cg_from_nose" in b):
+        raise CaseFileError("body.attachment_offset/cg_from_nose", "both", "one of them")
+    if "cg_from_nose" in b:
+        s_g = _num(b, "cg_from_nose", "body", system)
+        if not 0 < s_g < hull.length:
+            raise CaseFileError("body.cg_from_nose", LENGTH.from_si(s_g, system),
+                                f"(0, {LENGTH.from_si(hull.length, system):g}) (inside the hull)", LENGTH.unit(system))
+        # zero trim, Eq. (2): x_B - x_G = s_G - s_B = -x_G T_s / B, so the offset (= -x_G) is (s_G - s_B) B / T_s
+        kw["attachment_offset"] = (s_g - hull.lcb_from_nose) * buoyancy / ts
+    elif "attachment_offset" in b:
+        kw["attachment_offset"] = _num(b, "attachment_offset", "body", system)
+    try:
+        body = Body(hull=hull, **kw)
+    except ParameterError as exc:
+        raise _restated(exc, "body", system) from None
+    s_cg = body.x_nose - body.x_g
+    if not 0 < s_cg < hull.length:
+        raise CaseFileError("body.attachment_offset", LENGTH.from_si(body.attachment_offset, system),
+                            "an offset that puts the CG inside the hull", LENGTH.unit(system))
+    mo = d.get("mooring", {})
+    _check_keys(mo, {"depth", "cable_length", "submergence", "snap_tension"}, "mooring")
+    mkw = {k: _num(mo, k, "mooring", system) for k in ("depth", "cable_length", "submergence", "snap_tension")
+           if k in mo}
+    try:
+        mooring = Mooring(**mkw)
+        heading = _num(d, "heading", "case file", system, default=math.pi)
+        case = Case(body=body, mooring=mooring, heading=heading)
+    except ParameterError as exc:
+        raise _restated(exc, "mooring", system) from None
+    cur = d.get("current")
+    source = None
+    if cur is not None:
+        _check_keys(cur, {"coefficients"}, "current")
+        source = cur.get("coefficients")
+        if source not in CURRENT_SOURCES:
+            raise CaseFileError("current.coefficients", source, "'report' (Tables 4, 5) or 'estimate'")
+        if source == "report" and not is_a:
+            raise CaseFileError("current.coefficients", source, "'estimate' ('report' is Tables 4 and 5 of the "
+                                "Scheme A hull only)")
+    return CaseFile(case=case, current=source, path=path, name=str(d.get("name", "")))
+
+
+def _restated(exc: ParameterError, table: str, system: str) -> CaseFileError:
+    q = QUANTITIES.get(exc.name)
+    if q is not None and system == "us" and isinstance(exc.value, (int, float)):
+        return CaseFileError(f"{table}.{exc.name}", q.from_si(exc.value, system),
+                             f"{exc.allowed} {exc.unit} (SI)", q.unit(system))
+    return CaseFileError(f"{table}.{exc.name}", exc.value, exc.allowed, exc.unit)
+
+
+def load_case(path) -> CaseFile:
+    """Read a case file (TOML).
+
+    Raises
+    ------
+    CaseFileError
+        naming the key, value, allowed range and unit (a missing or unreadable file, bad TOML included).
+    """
+    p = Path(path)
+    try:
+        text = p.read_text()
+    except OSError:
+        raise CaseFileError("case file", str(p), "a readable TOML file") from None
+    try:
+        d = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise CaseFileError(f"case file {p}", str(exc), "valid TOML") from None
+    return case_from_dict(d, path=str(p))
+
+
+def current_source(cf: CaseFile | None, case: Case) -> str:
+    """Where the current-load coefficients of ``case`` come from: ``"report"`` (Tables 4 and 5) for the Scheme
+    A hull, else the case file's ``[current]``; refuses when there is neither."""
+    if cf is not None and cf.current is not None:
+        return cf.current
+    if case.body.hull == scheme_a_hull():
+        return "report"
+    raise CaseFileError("current.coefficients", None,
+                        "a [current] table in the case file: coefficients = 'estimate' (slender-body theory with "
+                        "viscous crossflow) for a hull other than Scheme A's (Tables 4 and 5 are Scheme A's)")
+
+
+__all__ = ["CaseFile", "CaseFileError", "load_case", "case_from_dict", "scheme_a_path", "current_source",
+           "QUANTITIES", "CURRENT_SOURCES"]
