@@ -1,0 +1,75 @@
+"""RAOs in a steady current with the strip drag linearised about the current (issue 11, part 4): the
+linearisation's limits and the zero-current identity."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.special import erf
+
+from moored_body import rao, scheme_a
+from moored_body.frequency.current_rao import gaussian_coefficients, harmonic_coefficients, rao_in_current
+from moored_body.model.errors import ParameterError
+from moored_body.model.units import FT
+
+W = np.linspace(0.25, 1.4, 24)
+
+
+def test_harmonic_balance_without_current_is_appendix_b():
+    cy, cz, my, mz = harmonic_coefficients(0.0, 0.0, 0.3, 0.0)
+    assert cy == pytest.approx(8 / (3 * math.pi) * 0.3, rel=1e-6) and cz == 0.0 and my == pytest.approx(0, abs=1e-12)
+
+
+@pytest.mark.parametrize("u", [1e-3, 1e-2])
+def test_small_oscillation_in_line_is_2U_across_is_U(u):
+    """In line with the current the coefficient is 2|U|, across it |U| (not 2|U|)."""
+    cy, cz, _, _ = harmonic_coefficients(0.8, 0.0, u, 1j * u)
+    assert cy == pytest.approx(2 * 0.8, rel=1e-4)
+    assert cz == pytest.approx(0.8, rel=1e-4)
+
+
+def test_mean_increment_of_an_in_line_oscillation_below_the_current_speed():
+    """|u| < V in line: f = -(V + u)^2, so <f> - f(V) = -<u^2> = -a^2/2 (no flow reversal)."""
+    _, _, my, _ = harmonic_coefficients(1.0, 0.0, 0.4, 0.0)
+    assert my == pytest.approx(-0.4**2 / 2, rel=1e-9)
+
+
+def test_gaussian_in_line_is_borgman_and_across_tends_to_U():
+    s, v = 0.3, 0.5
+    gy, _ = gaussian_coefficients(v, 0.0, s, 1e-9, n=60)
+    borgman = 2 * (s * math.sqrt(2 / math.pi) * math.exp(-v**2 / (2 * s**2)) + v * erf(v / (s * math.sqrt(2))))
+    assert gy == pytest.approx(borgman, rel=1e-3)
+    _, gz = gaussian_coefficients(v, 0.0, 1e-6, 1e-6)
+    assert gz == pytest.approx(v, rel=1e-6)
+
+
+def test_zero_current_equals_todays_rao_exactly():
+    case = scheme_a(heading=2.5)
+    a = rao_in_current(case, W, amplitude=1.0 * FT, current_speed=0.0)
+    b = rao(case, omega=W, cda=1.0 * FT)
+    for m in ("surge", "sway", "pitch", "yaw", "tension"):
+        np.testing.assert_array_equal(getattr(a, m), getattr(b, m)[0], err_msg=m)
+    assert np.all(a.mean_force == 0) and np.all(a.mean_tension == 0)
+
+
+def test_lateral_current_damps_the_beam_sea_sway_and_pushes_the_body():
+    """Beam seas on a beam current (0.3 m/s): the sway damping grows from 8/(3 pi) |u| to about 2|U| in line,
+    so the sway near its resonance falls; the mean drag increment pushes the body downstream (against
+    -V, i.e. with the current) and the fixed point converges at every frequency."""
+    case = scheme_a(heading=math.pi / 2)
+    r = rao_in_current(case, W, amplitude=1.0 * FT, current_speed=0.3, current_direction=math.pi / 2)
+    r0 = rao(case, omega=W, cda=1.0 * FT)
+    assert np.all(r.converged)
+    ratio = np.abs(r.sway) / np.abs(r0.sway[0])
+    assert ratio[0] < 0.6 and np.all(ratio < 1.0)
+    assert np.all(r.mean_force[:, 1] > 0)  # +y: the current flows towards +y
+    assert np.all(r.mean_offset[:, 1] > 0)
+
+
+def test_bad_inputs_are_refused():
+    with pytest.raises(ParameterError, match="^current_speed"):
+        rao_in_current(scheme_a(), W, amplitude=0.3, current_speed=-1.0)
+    with pytest.raises(ParameterError, match="^amplitude"):
+        rao_in_current(scheme_a(), W, amplitude=0.0, current_speed=0.3)
