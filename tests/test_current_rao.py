@@ -73,3 +73,26 @@ def test_bad_inputs_are_refused():
         rao_in_current(scheme_a(), W, amplitude=0.3, current_speed=-1.0)
     with pytest.raises(ParameterError, match="^amplitude"):
         rao_in_current(scheme_a(), W, amplitude=0.0, current_speed=0.3)
+
+
+def test_head_seas_on_a_cross_current_against_the_time_domain():
+    """Named case 'across': head seas (1 ft, 0.33 rad/s, the pitch resonance) on a 0.3 m/s current across the
+    body, the time-domain model with quadratic strip drag and the current (Table 4/5 loads off, the strip
+    drag's increment only: the model linearised here).  First harmonics over the last 20 of 60 periods.
+    Measured: surge 1.014, pitch 1.008, tension 0.999 (time / frequency domain); the zero-current RAO's
+    pitch is 5.0 times the current-linearised one (the cross current damps the resonance)."""
+    from moored_body.time_domain import TimeDomainSettings, WaveField, simulate
+
+    case = scheme_a()
+    a, w, u = 1.0 * FT, 0.33, 0.3
+    period = 2 * math.pi / w
+    ts = simulate(case, WaveField(kind="regular", amplitude=a, omega=w),
+                  TimeDomainSettings(damping="quadratic", current_loads=False), duration=60 * period,
+                  dt=period / 40, current_speed=u, current_direction=math.pi / 2)
+    fd = rao_in_current(case, np.array([w]), amplitude=a, current_speed=u, current_direction=math.pi / 2)
+    sel = ts.t >= 40 * period
+    for m in ("surge", "pitch", "tension"):
+        h1 = abs(2 * np.mean(ts[m][sel] * np.exp(1j * w * ts.t[sel])))
+        assert h1 == pytest.approx(abs(getattr(fd, m)[0]) * a, rel=0.05), m
+    zero = rao(case, omega=np.array([w]), cda=1.0 * FT)
+    assert abs(zero.pitch[0, 0]) > 4 * abs(fd.pitch[0])

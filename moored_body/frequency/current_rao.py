@@ -167,7 +167,7 @@ def rao_in_current(case, omega, *, amplitude: float, current_speed: float, curre
     r0 = rao(case, omega=omega, cda=case.body.drag_coefficient * amp)
     x1, x2, x5, x6 = r0.surge[0], r0.sway[0], r0.pitch[0], r0.yaw[0]
     conv = np.zeros(nw, bool)
-    for it in range(max_iter):
+    for _ in range(max_iter):
         # section velocity amplitudes (m/s) for this wave amplitude: u = -i omega xi A
         uy = (-1j * omega * amp)[:, None] * (x2[:, None] + x[None, :] * x6[:, None])
         uz = (-1j * omega * amp)[:, None] * (-x[None, :] * x5[:, None])

@@ -87,6 +87,9 @@ class TimeDomainSettings:
         Length of the smooth ``(1 - cos)/2`` start of the wave excitation (0: none).
     max_step : float, s
         Largest internal sub-step.
+    current_loads : bool
+        Table 4's static and Table 5's derivative loads of the current (default True); False leaves the
+        strip drag's increment only (the model of ``frequency.current_rao``, for checking it).
     """
 
     damping: str = "quadratic"
@@ -96,8 +99,11 @@ class TimeDomainSettings:
     orbital_velocity: bool = False
     ramp_time: float = RAMP_DEFAULT
     max_step: float = MAX_STEP_DEFAULT
+    current_loads: bool = True
 
     def __post_init__(self) -> None:
+        if not isinstance(self.current_loads, bool):
+            raise ParameterError("current_loads", self.current_loads, "true or false")
         if self.damping not in DAMPINGS:
             raise ParameterError("damping", self.damping, "one of " + ", ".join(DAMPINGS))
         if self.cable not in CABLES:
@@ -202,6 +208,7 @@ class Simulator:
         self._quadratic = settings.damping == "quadratic"
         self._drag = StripDrag(case)
         self._lift = CurrentLoads(case)
+        self._current_loads = settings.current_loads
         self._orbital = settings.orbital_velocity and self._quadratic and self._omega_k.size > 0
         if self._orbital:
             self._setup_orbital(case)
@@ -335,8 +342,9 @@ class Simulator:
         u_w = 0.0
         if sp:
             cur = self._current_xy()
-            f += self._lift.static(q, cur)
-            f += self._lift.dynamic(q, v, cur)
+            if self._current_loads:
+                f += self._lift.static(q, cur)
+                f += self._lift.dynamic(q, v, cur)
             water, u_w = self._lift.water_crossflow(q, cur, self._drag.n)
             if self._quadratic:
                 f -= self._drag.force(_ZERO5, water, u_w)  # Table 4 holds the static drag
