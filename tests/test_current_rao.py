@@ -96,3 +96,19 @@ def test_head_seas_on_a_cross_current_against_the_time_domain():
         assert h1 == pytest.approx(abs(getattr(fd, m)[0]) * a, rel=0.05), m
     zero = rao(case, omega=np.array([w]), cda=1.0 * FT)
     assert abs(zero.pitch[0, 0]) > 4 * abs(fd.pitch[0])
+
+
+def test_cli_table_of_zero_current_against_current_linearised(capsys):
+    """``moored-body rao --current-speed``: the reproduce-style table of where the zero-current RAOs go wrong."""
+    import json
+
+    from moored_body.cli import main
+    assert main(["rao", "--units", "us", "--omega", "0.325", "1.0", "--current-speed", "0.6", "--current-direction",
+                 "90", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["units"]["ratio_zero_to_current"]["pitch"] == "1"
+    assert d["current_speed"] == pytest.approx(0.6 * 1852 / 3600)
+    assert d["ratio_zero_to_current"]["pitch"][0] > 3  # at the pitch resonance the report's RAO is 5 times too big
+    assert d["ratio_zero_to_current"]["pitch"][1] == pytest.approx(1.0, abs=0.05)  # away from it, close
+    assert main(["rao", "--current-direction", "1"]) == 2
+    assert "--current-direction: allowed only with --current-speed" in capsys.readouterr().err

@@ -7,11 +7,12 @@ import math
 
 import numpy as np
 
+from ..frequency.current_rao import rao_in_current
 from ..frequency.rao import CDA_A, MODES, natural_frequencies, rao
 from ..frequency.seaway import CDA_ENVELOPE, OMEGA_BAND, significant
 from ..model.hydrodynamics import DOF, coefficients, excitation
 from ..model.spectra import PiersonMoskowitz, Tabulated, spectral_moment
-from ..model.units import ANGLE, ANGLE_PER_LENGTH, FORCE, FORCE_PER_LENGTH, FREQUENCY, FT, LENGTH, G
+from ..model.units import ANGLE, ANGLE_PER_LENGTH, FORCE, FORCE_PER_LENGTH, FREQUENCY, FT, LENGTH, SPEED, G
 from ..model.waves import omega_from_wavelength, pm_characteristics
 from .common import (
     CliError,
@@ -79,6 +80,11 @@ def _rao(args) -> int:
             raise CliError(f"--points: allowed [2, 100000]. Got: {args.points}")
         r = rao(case, wavelength=np.linspace(lo, hi, args.points), cda=cda)
     amps = r.amplitudes()
+    if args.current_speed is not None:
+        return _rao_current(args, case, r, cda)
+    if args.current_direction is not None:
+        raise CliError(f"--current-direction: allowed only with --current-speed. Got: {args.current_direction:g} "
+                       f"{ANGLE.unit(args.units)}")
     if args.json:
         payload = {"wavelength": r.wavelength[0], "omega": r.omega[0]}
         payload |= {m: amps[m][0] for m in MODES}
@@ -106,6 +112,47 @@ def _rao(args) -> int:
     print(table(heads, rows))
     print("flags at A = C_D A / C_D: T tension limit (Eq. 11), A angle > 30 deg, X excursion > cable/2, "
           "! not converged")
+    return 0
+
+
+def _rao_current(args, case, r, cda) -> int:
+    """The zero-current RAOs beside the current-linearised ones (``frequency.current_rao``) and their ratio:
+    where the report's zero-current RAOs go wrong in a current."""
+    s = args.units
+    u = nonnegative_option(args, "current-speed", args.current_speed, SPEED)
+    d = 0.0 if args.current_direction is None else ANGLE.to_si(args.current_direction, s)
+    amp = cda / case.body.drag_coefficient  # the wave amplitude of the report's C_D A
+    if not amp > 0:
+        raise CliError(f"--cda: allowed (0, inf) {LENGTH.unit(s)} with --current-speed (it sets the wave amplitude "
+                       f"C_D A / C_D). Got: {LENGTH.from_si(cda, s):g} {LENGTH.unit(s)}")
+    c = rao_in_current(case, r.omega[0], amplitude=amp, current_speed=u, current_direction=d)
+    zero = r.amplitudes()
+    cur = {m: np.abs(getattr(c, m)) for m in MODES}
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = {m: np.where(cur[m] > 0, zero[m][0] / cur[m], np.nan) for m in MODES}
+    if args.json:
+        payload = {"omega": r.omega[0], "wavelength": r.wavelength[0], "wave_amplitude": amp, "current_speed": u,
+                   "current_direction": d, "zero_current": {m: zero[m][0] for m in MODES},
+                   "in_current": {m: cur[m] for m in MODES}, "ratio_zero_to_current": ratio,
+                   "mean_offset": {"surge": c.mean_offset[:, 0], "sway": c.mean_offset[:, 1],
+                                   "pitch": c.mean_offset[:, 2]},
+                   "mean_tension": c.mean_tension, "converged": c.converged}
+        units = {"omega": "rad/s", "wavelength": "m", "wave_amplitude": "m", "current_speed": "m/s",
+                 "current_direction": "rad", "zero_current": {m: _RAO_Q[m][1] for m in MODES},
+                 "in_current": {m: _RAO_Q[m][1] for m in MODES}, "ratio_zero_to_current": {m: "1" for m in MODES},
+                 "mean_offset": {"surge": "m", "sway": "m", "pitch": "rad"}, "mean_tension": "N", "converged": "1"}
+        emit_json(payload, units, case)
+        return 0
+    print(f"RAOs at zero current (the report's) and in a {SPEED.from_si(u, s):g} {SPEED.unit(s)} current towards "
+          f"{ANGLE.from_si(d, s):g} {ANGLE.unit(s)}, strip drag linearised about it; wave amplitude "
+          f"{LENGTH.from_si(amp, s):g} {LENGTH.unit(s)}; ratio = zero-current / in current")
+    heads = ["omega [rad/s]"] + [f"{m} 0 / U / ratio [{_RAO_Q[m][0].unit(s)}]" for m in MODES]
+    rows = []
+    for j, w in enumerate(r.omega[0]):
+        rows.append([float(w)] + [f"{_RAO_Q[m][0].from_si(zero[m][0, j], s):.4g} / "
+                                  f"{_RAO_Q[m][0].from_si(cur[m][j], s):.4g} / {ratio[m][j]:.3g}" for m in MODES])
+    print(table(heads, rows))
+    print("model: docs/theory.md#waves-and-current (strip drag only; Table 4/5 lift terms not included)")
     return 0
 
 
@@ -304,6 +351,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--wavelength-max", type=parse_float, default=None, help="[m | ft] (default 2000 ft)")
     p.add_argument("--points", type=int, default=91, help="wavelength grid points (default 91)")
     p.add_argument("--omega", type=parse_float, nargs="+", help="frequencies [rad/s] instead of wavelengths")
+    p.add_argument("--current-speed", type=parse_float,
+                   help="[m/s | knot]: also the RAOs with the strip drag linearised about this current, beside the "
+                        "zero-current ones (wave amplitude C_D A / C_D)")
+    p.add_argument("--current-direction", type=parse_float,
+                   help="direction the current flows towards, from the body's x axis [rad | deg] (default 0)")
     p.set_defaults(func=_rao)
 
     p = sub.add_parser("seaway", help="significant amplitudes, maxima and slack events in irregular seas")
