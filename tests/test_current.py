@@ -355,7 +355,7 @@ def test_report_below_one_knot_velocities_exceed_the_current():
       (V/U >= 0.5) it is still condition 4 up to 1 knot, but only just (ratio 0.56 at 1 knot);
     * deep water, infinite cable (the pitch worst case): 0.35 kn at 10 ft, so at 0.9 knot this is
       condition 3; at 15 ft and above 0.73 kn or more (pitch, L/2 xi_5dot, dominating from 20 ft:
-      1.26 and 1.99 kn at 20 and 25 ft), condition 4 below 1 knot.
+      1.30 and 2.06 kn at 20 and 25 ft with I_G proportional to the mass), condition 4 below 1 knot.
 
     So the statement holds for sea states 5-6 and up; for h_1/3 = 10 ft it is marginal, pinned here.
     """
@@ -369,7 +369,7 @@ def test_report_below_one_knot_velocities_exceed_the_current():
     np.testing.assert_array_equal(classify_regime(speeds[:, None], nominal["max"][None, :]), 4,
                                   err_msg="regime (speed x h_1/3), nominal case")
     deep = oscillation_velocity_irregular(scheme_a(depth=INF, cable_length=INF), hs)
-    np.testing.assert_allclose(deep["max"] / KNOT, [0.35, 0.73, 1.26, 1.99], atol=0.01)  # pinned, ours
+    np.testing.assert_allclose(deep["max"] / KNOT, [0.35, 0.73, 1.30, 2.06], atol=0.01)  # pinned, ours
     regime = classify_regime(speeds[:, None], deep["max"][None, :])
     np.testing.assert_array_equal(regime[:, 1:], 4, err_msg="regime (speed x h_1/3 15-25 ft), deep case")
     np.testing.assert_array_equal(regime[:, 0], [4, 4, 4, 3, 3, 3])  # 10 ft, deep: not condition 4 above 0.7 kn

@@ -209,16 +209,18 @@ def test_eq17_reproduced_from_c12():
 
 
 def test_mass_properties_choice():
-    """Table 5's m', I', x'_G (default) against the case's (m' 0.01045, I'_z 0.000855): both reproduce the
-    report within 0.05 knot; Table 5's are closer, as expected if the report used them."""
+    """Table 5's m', I', x'_G (default) against the case's (m' 0.01045, I'_z 0.000824 with I_G proportional to
+    the mass, issue 11): both reproduce the report's 1.75 and 1.10 knot within 0.02 knot (Table 5's: 1.730,
+    1.094; the case's: 1.765, 1.116).  Table 5's I' = 0.00086 fits Table 1 neither way (REPORT-NOTES): the
+    case's I'_z is 4 % below it."""
     for hb, report in ((20.0, 1.75), (50.0, 1.10)):
         case = cable_case(hb)
         table = S.horizontal_critical_speed(case, source="table") / KNOT
         own = S.horizontal_critical_speed(case, source="case") / KNOT
-        assert abs(table - report) < abs(own - report) < 0.05, f"h_B = {hb} ft: table {table}, case {own} knot"
-        assert own > table, f"h_B = {hb} ft"  # the lighter case body is stable up to a higher speed (1.78, 1.13 knot)
+        assert abs(table - report) < 0.02 and abs(own - report) < 0.02, f"h_B = {hb} ft: table {table}, case {own}"
+        assert own > table, f"h_B = {hb} ft"  # the lighter case body is stable up to a higher speed
     mp = S.mass_properties(scheme_a(), "case")
-    assert mp.m == pytest.approx(TABLE_5.m_prime, rel=0.03) and mp.i_z == pytest.approx(TABLE_5.i_prime, rel=0.03)
+    assert mp.m == pytest.approx(TABLE_5.m_prime, rel=0.03) and mp.i_z == pytest.approx(TABLE_5.i_prime, rel=0.05)
     # the vertical limit does not depend on it (the restoring uses the case's weight)
     v = vertical_case()
     assert S.vertical_critical_speeds(v, source="case")[0] == pytest.approx(S.vertical_critical_speeds(v)[0],
