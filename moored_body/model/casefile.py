@@ -25,7 +25,8 @@ the mass); ``drag_coefficient``; ``surge_drag``.  ``[mooring]``: ``depth``, ``ca
 ``submergence`` (deep water only), ``snap_tension``; top level ``heading``.
 
 ``[current]``: ``coefficients = "report"`` (Tables 4 and 5; the Scheme A hull only) or ``"estimate"``
-(slender-body theory with viscous crossflow, flagged as an estimate).  Without it the current and
+(slender-body theory with viscous crossflow, flagged as an estimate: ``current.estimate``; not yet used
+by the current and stability analyses, which refuse it).  Without it the current and
 stability analyses of a new hull refuse (:func:`current_source`).
 """
 
