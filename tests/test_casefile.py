@@ -140,3 +140,24 @@ def test_us_units_case_file(tmp_path):
     p = tmp_path / "a.toml"
     p.write_text(scheme_a_path().read_text().replace("static_tension = 60.0", "static_tension = 20.0"))
     assert load_case(p).case == scheme_a(static_tension=20.0 * 4.4482216152605)
+
+
+def test_study_file_takes_a_case_file(tmp_path):
+    """``case = "file.toml"`` in a study file: base and axes change the file's case; relative to the study file;
+    the Scheme A file gives the default study's cases; the path survives dumps/loads."""
+    from moored_body.studies.definition import StudyError, dumps, load, loads
+
+    (tmp_path / "cyl.toml").write_text(
+        'units = "si"\n[hull]\nlength = 4.0\nradius = 0.3\n[body]\nstatic_tension = 500.0\nzg = -0.05\n'
+        'attachment_offset = 0.5\ngyration_radius = 1.1\n[mooring]\ndepth = 50.0\ncable_length = 10.0\n')
+    (tmp_path / "s.toml").write_text('name = "cyl"\ncase = "cyl.toml"\n[[axes]]\nname = "cable_length"\n'
+                                     'values = [5.0, 10.0]\n[analyses.natural_frequencies]\n')
+    st = load(tmp_path / "s.toml")
+    base = load_case(tmp_path / "cyl.toml").case
+    assert st.cases() == [base.replace(cable_length=5.0), base.replace(cable_length=10.0)]
+    assert loads(dumps(st)).cases() == st.cases()
+    a = loads(f'name = "a"\ncase = "{scheme_a_path()}"\n[[axes]]\nname = "cable_length"\nvalues = [3.0, 15.0]\n')
+    b = loads('name = "a"\n[[axes]]\nname = "cable_length"\nvalues = [3.0, 15.0]\n')
+    assert a.cases() == b.cases()
+    with pytest.raises(StudyError, match="^case: case file: allowed a readable TOML file"):
+        loads('name = "x"\ncase = "/nonexistent.toml"\n')

@@ -44,12 +44,14 @@ import math
 import sys
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from ..model import parameters
 from ..model.body import Case, scheme_a
+from ..model.casefile import load_case
 from ..model.errors import ParameterError
 from ..model.units import (
     Quantity,
@@ -136,6 +138,9 @@ class Study:
         At most one of each kind.
     batch_size : int
         Cases per work unit.  Batches depend on the study only, never on the executor.
+    case_file : str or None
+        A case file (TOML, :mod:`moored_body.model.casefile`) whose case ``base`` and the axes change,
+        instead of Scheme A (the study file's ``case = "file.toml"``, relative to the study file).
     """
 
     name: str = "study"
@@ -145,8 +150,14 @@ class Study:
     mode: str = "grid"
     analyses: tuple[Analysis, ...] = field(default_factory=lambda: (NaturalFrequencyAnalysis(), RAOAnalysis()))
     batch_size: int = 256
+    case_file: str | None = None
 
     def __post_init__(self) -> None:
+        if self.case_file is not None:
+            try:
+                load_case(self.case_file)
+            except ParameterError as exc:
+                raise StudyError(f"case: {exc}") from None
         if not (isinstance(self.name, str) and self.name and all(c.isalnum() or c in "_-." for c in self.name)
                 and not self.name.startswith(".")):
             raise StudyError(f"name: allowed letters, digits, '_', '-', '.'. Got: {self.name!r}")
@@ -241,15 +252,17 @@ class Study:
         if cached is not None:
             return cached[start:stop]
         pars = self.case_parameters()
+        start0 = None if self.case_file is None else load_case(self.case_file).case
         try:
-            base = _build_case(self.base, scheme_a())
+            base = _build_case(self.base, scheme_a() if start0 is None else start0, start0 is not None)
         except ParameterError as exc:
             raise StudyError(f"base.{exc.name}: {parameter_message(exc)}") from None
         out = []
         for i in range(start, stop):
             point = {k: float(v[i]) for k, v in pars.items()}
             try:
-                out.append(_build_case({**self.base, **point}, scheme_a()) if point else base)
+                out.append(_build_case({**self.base, **point}, scheme_a() if start0 is None else start0,
+                                       start0 is not None) if point else base)
             except ParameterError as exc:
                 where = ", ".join(f"{k}={_fmt(v)}" for k, v in point.items())
                 raise StudyError(f"case {i} ({where}): {exc.name}: {parameter_message(exc)}") from None
@@ -272,7 +285,7 @@ def _fmt(v: float) -> str:
     return "inf" if math.isinf(v) else f"{v:.6g}"
 
 
-def _build_case(changes: Mapping[str, float], start: Case) -> Case:
+def _build_case(changes: Mapping[str, float], start: Case, from_start: bool = False) -> Case:
     """The case of one grid point.
 
     Rules beyond :meth:`Case.replace`: an infinite ``cable_length`` without a ``depth``
@@ -293,7 +306,7 @@ def _build_case(changes: Mapping[str, float], start: Case) -> Case:
         elif abs(ch["cable_length"] - (depth - sub)) > 1e-9 * depth:
             raise ParameterError("submergence", sub, f"depth - cable_length = {depth - ch['cable_length']:g} "
                                  "(or omitted)", "m")
-    return scheme_a(**ch)
+    return start.replace(**ch) if from_start else scheme_a(**ch)
 
 
 
@@ -333,14 +346,15 @@ def _values(name: str, spec, q: Quantity, system: str) -> list[float]:
     return [float(v) for v in q.to_si(arr, system)]
 
 
-def from_dict(data: Mapping[str, Any], *, units: str | None = None) -> Study:
-    """Build a :class:`Study` from parsed TOML (numbers in ``units``, default the file's ``units``)."""
+def from_dict(data: Mapping[str, Any], *, units: str | None = None, root=None) -> Study:
+    """Build a :class:`Study` from parsed TOML (numbers in ``units``, default the file's ``units``; a relative
+    ``case`` file is found from ``root``, the study file's folder)."""
     d = dict(data)
     system = units or d.pop("units", "si")
     d.pop("units", None)
     if system not in ("si", "us"):
         raise StudyError(f"units: allowed 'si' or 'us'. Got: {system!r}")
-    known = {"name", "title", "base", "axes", "mode", "analyses", "batch_size"}
+    known = {"name", "title", "base", "axes", "mode", "analyses", "batch_size", "case"}
     unknown = set(d) - known
     if unknown:
         raise StudyError(f"{sorted(unknown)[0]}: allowed top-level keys {', '.join(sorted(known | {'units'}))}. "
@@ -365,6 +379,11 @@ def from_dict(data: Mapping[str, Any], *, units: str | None = None) -> Study:
             raise StudyError(f"analyses.{kind}: allowed {', '.join(ANALYSES)}. Got: {kind!r}")
         analyses.append(_analysis_from_dict(kind, dict(settings or {}), system))
     kw = {k: d[k] for k in ("name", "title", "mode", "batch_size") if k in d}
+    if "case" in d:
+        if not isinstance(d["case"], str):
+            raise StudyError(f"case: allowed the path of a case file (TOML). Got: {d['case']!r}")
+        path = Path(d["case"]) if root is None or Path(d["case"]).is_absolute() else Path(root) / d["case"]
+        kw["case_file"] = str(path.resolve())
     return Study(base=base, axes=tuple(axes), analyses=tuple(analyses), **kw)
 
 
@@ -411,7 +430,8 @@ def to_dict(study: Study) -> dict[str, Any]:
         s = {k: (list(v) if isinstance(v, tuple) else dict(v) if isinstance(v, Mapping) else v)
              for k, v in s.items() if v is not None}
         analyses[a.kind] = s
-    return {
+    out = {} if study.case_file is None else {"case": study.case_file}
+    return out | {
         "name": study.name, "title": study.title, "units": "si", "mode": study.mode,
         "batch_size": study.batch_size, "base": dict(study.base),
         "axes": [{"name": a.name, "values": list(a.values)} for a in study.axes],
@@ -428,7 +448,7 @@ def dumps(study: Study | Sequence[Study]) -> str:
     return tomli_w.dumps({"study": [to_dict(s) for s in study]})
 
 
-def loads_many(text: str) -> list[Study]:
+def loads_many(text: str, root=None) -> list[Study]:
     """Studies from TOML text (one study, or ``[[study]]`` tables; a top-level ``units`` applies to all)."""
     try:
         data = tomllib.loads(text)
@@ -440,9 +460,9 @@ def loads_many(text: str) -> list[Study]:
         if extra:
             raise StudyError(f"{sorted(extra)[0]}: allowed 'study', 'units', 'title' beside [[study]]. "
                              f"Got: {sorted(extra)[0]!r}")
-        studies = [from_dict(s, units=s.get("units", system)) for s in data["study"]]
+        studies = [from_dict(s, units=s.get("units", system), root=root) for s in data["study"]]
     else:
-        studies = [from_dict(data)]
+        studies = [from_dict(data, root=root)]
     names = [s.name for s in studies]
     if len(set(names)) != len(names):
         raise StudyError(f"study.name: allowed distinct names. Got: {names}")
@@ -469,7 +489,7 @@ def load_many(path) -> tuple[list[Study], str]:
             text = fh.read()
     except OSError as exc:
         raise StudyError(f"study file: allowed a readable file. Got: {path!s} ({exc.strerror})") from None
-    return loads_many(text), text
+    return loads_many(text, root=Path(path).parent), text
 
 
 def load(path) -> Study:
