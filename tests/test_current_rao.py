@@ -112,3 +112,28 @@ def test_cli_table_of_zero_current_against_current_linearised(capsys):
     assert d["ratio_zero_to_current"]["pitch"][1] == pytest.approx(1.0, abs=0.05)  # away from it, close
     assert main(["rao", "--current-direction", "1"]) == 2
     assert "--current-direction: allowed only with --current-speed" in capsys.readouterr().err
+
+
+def test_irregular_sea_on_a_current():
+    """Gaussian linearisation per strip: zero current is ``seaway.significant(damping="stochastic")``
+    exactly; a head current (no cross-flow at rest) stays within 0.3 % of it (strip against modal
+    linearisation); a 0.3 m/s cross current damps the pitch (measured 0.915 and 0.771 of the zero-current
+    significant pitch at h_1/3 = 10 and 20 ft) and pushes the body downstream."""
+    from moored_body.frequency.current_rao import gaussian_mean_increment, significant_in_current
+    from moored_body.frequency.seaway import significant
+
+    case = scheme_a()
+    hs = np.array([10.0, 20.0]) * FT
+    ref = significant(case, hs, damping="stochastic")
+    zero = significant_in_current(case, hs, current_speed=0.0)
+    np.testing.assert_array_equal(zero.significant["pitch"], ref.significant["pitch"][0, 0])
+    head = significant_in_current(case, hs, current_speed=0.3, current_direction=math.pi)
+    cross = significant_in_current(case, hs, current_speed=0.3, current_direction=math.pi / 2)
+    assert np.all(head.converged) and np.all(cross.converged)
+    for m in ("surge", "pitch", "tension"):
+        np.testing.assert_allclose(head.significant[m], ref.significant[m][0, 0], rtol=3e-3, err_msg=m)
+    ratio = cross.significant["pitch"] / ref.significant["pitch"][0, 0]
+    np.testing.assert_allclose(ratio, [0.915, 0.771], atol=0.01)
+    assert np.all(cross.mean_force[:, 1] > 0)
+    my, _ = gaussian_mean_increment(1.0, 0.0, 0.2, 1e-9)
+    assert my == pytest.approx(-0.2**2, rel=1e-6)  # in line, no reversal: -(V + u)^2 -> -sigma^2

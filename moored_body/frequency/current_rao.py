@@ -211,4 +211,104 @@ def rao_in_current(case, omega, *, amplitude: float, current_speed: float, curre
                       current_speed=float(current_speed), current_direction=float(current_direction))
 
 
-__all__ = ["CurrentRAO", "rao_in_current", "harmonic_coefficients", "gaussian_coefficients", "N_PHASE"]
+
+
+
+@dataclass(frozen=True)
+class CurrentSeaway:
+    """Significant amplitudes (Eq. 12) of one case in irregular seas on a current (Gaussian linearisation
+    per strip).  Arrays indexed by ``hs``.
+
+    Attributes
+    ----------
+    hs : m
+    significant : dict mode -> array, m (surge, sway), rad (pitch, yaw), N (tension): ``2 sqrt(m0)``
+    mean_force : (n_hs, 5), N and N m: the mean drag increment
+    converged : bool (n_hs,)
+    """
+
+    hs: np.ndarray
+    significant: dict
+    mean_force: np.ndarray
+    converged: np.ndarray
+
+
+def gaussian_mean_increment(vy, vz, sy, sz, n: int = 40):
+    """``E[-|v| v] + |V| V`` for ``v = V + u``, ``u`` independent Gaussian of standard deviations ``sy, sz``
+    (m/s; Gauss-Hermite): the mean drag increment per unit ``rho C_D R``, (m/s)^2."""
+    t, w = np.polynomial.hermite_e.hermegauss(n)
+    w = w / w.sum()
+    a = np.asarray(vy)[..., None, None] + np.asarray(sy)[..., None, None] * t[:, None]
+    b = np.asarray(vz)[..., None, None] + np.asarray(sz)[..., None, None] * t[None, :]
+    mag = np.hypot(a, b)
+    ww = w[:, None] * w[None, :]
+    m0 = np.hypot(vy, vz)
+    return (-mag * a * ww).sum((-2, -1)) + m0 * np.asarray(vy), (-mag * b * ww).sum((-2, -1)) + m0 * np.asarray(vz)
+
+
+def significant_in_current(case, hs, *, current_speed: float, current_direction: float = 0.0, spectrum=None,
+                           omega=None, tol: float = 1e-8, max_iter: int = 300) -> CurrentSeaway:
+    """Significant amplitudes in irregular seas on a current: the strip drag linearised by the Gaussian
+    expectation about the current on every strip (``gaussian_coefficients``), the strip velocity standard
+    deviations iterated to a fixed point per sea state.  With no current: ``seaway.significant`` with
+    ``damping="stochastic"`` (its modal linearisation), exactly."""
+    from ..model.spectra import PiersonMoskowitz
+    from .seaway import default_omega, significant
+
+    check_range("current_speed", current_speed, 0.0, 50.0, "m/s")
+    hs = np.atleast_1d(np.asarray(hs, dtype=float))
+    omega = default_omega() if omega is None else np.asarray(omega, dtype=float)
+    spectrum = PiersonMoskowitz() if spectrum is None else spectrum
+    modes = ("surge", "sway", "pitch", "yaw", "tension")
+    if current_speed == 0.0:
+        sw = significant(case, hs, damping="stochastic", omega=omega, spectrum=spectrum)
+        return CurrentSeaway(hs=hs, significant={m: sw.significant[m][0, 0] for m in modes},
+                             mean_force=np.zeros((hs.size, 5)), converged=sw.converged[0, 0])
+    coef = coefficients(case)
+    w = omega[None, :]
+    f = excitation_from_coefficients([case], coef, w)[0]
+    x, wq, r = case.body.body_x()
+    cn = RHO_SEA * case.body.drag_coefficient * r * wq
+    cy_cur = current_speed * math.sin(current_direction)
+    vy = -(0.0 if abs(cy_cur) < 1e-14 * current_speed else cy_cur)
+    z = _impedances(coef, w)
+    sig = {m: np.zeros(hs.size) for m in modes}
+    mean = np.zeros((hs.size, 5))
+    conv = np.zeros(hs.size, bool)
+    for j, h in enumerate(hs):
+        spec = spectrum.density(omega, h)
+        sy = np.full(x.size, 0.05)
+        sz = np.full(x.size, 0.05)
+        for _ in range(max_iter):
+            gy, gz = gaussian_coefficients(vy, 0.0, sy, sz)
+            ky, kz = cn * gy, cn * gz
+            b22, b26, b66 = ky.sum(), (ky * x).sum(), (ky * x * x).sum()
+            b55 = (kz * x * x).sum()
+            x1, x5 = _surge_pitch(coef, w, f[None, :, 0], f[None, :, 3], 0.0, b55, z)
+            x2, x6 = _sway_yaw(coef, w, f[None, :, 1], f[None, :, 4], b22, b26, b26, b66, z)
+            uy = omega[None, :] * (x2[0][None, :] + x[:, None] * x6[0][None, :])  # |u_y| per unit amplitude
+            uz = omega[None, :] * (x[:, None] * x5[0][None, :])
+            ny = np.sqrt(np.trapezoid(np.abs(uy) ** 2 * spec, omega, axis=1))
+            nz = np.sqrt(np.trapezoid(np.abs(uz) ** 2 * spec, omega, axis=1))
+            err = 0.0
+            for new, old in ((ny, sy), (nz, sz)):
+                live = new > 1e-12  # a direction this sea does not excite (head seas: u_y) has sigma 0
+                if live.any():
+                    err = max(err, float(np.max(np.abs(new[live] - old[live]) / new[live])))
+            sy = np.where(ny > 1e-12, 0.5 * (sy + ny), 0.0)
+            sz = np.where(nz > 1e-12, 0.5 * (sz + nz), 0.0)
+            if err <= tol:
+                conv[j] = True
+                break
+        t3 = _tension(coef, w, f[None, :, 2], x5, -(kz * x).sum())[0]
+        for m, v in zip(modes, (x1[0], x2[0], x5[0], x6[0], t3)):
+            sig[m][j] = 2.0 * np.sqrt(np.trapezoid(np.abs(v) ** 2 * spec, omega))  # Eq. (12)
+        my, mz = gaussian_mean_increment(vy, 0.0, sy, sz)
+        mean[j] = [0.0, (cn * my).sum(), (cn * mz).sum(), -(cn * x * mz).sum(), (cn * x * my).sum()]
+    if not conv.all():
+        log.warning("current-linearised seaway: %d of %d sea states not converged", (~conv).sum(), conv.size)
+    return CurrentSeaway(hs=hs, significant=sig, mean_force=mean, converged=conv)
+
+
+__all__ = ["CurrentRAO", "CurrentSeaway", "rao_in_current", "significant_in_current", "harmonic_coefficients",
+           "gaussian_coefficients", "gaussian_mean_increment", "N_PHASE"]
