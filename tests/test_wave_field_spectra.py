@@ -11,21 +11,29 @@ from moored_body.model.spectra import Jonswap
 from moored_body.model.units import FT
 from moored_body.model.waves import pm_spectrum
 from moored_body.time_domain import TimeDomainSettings, WaveField, simulate
+from moored_body.time_domain.wave_field import uniform_stream
 
 
 def test_long_crested_components_are_todays():
-    """The long-crested P-M field draws the same frequencies, amplitudes and phases as before issue 11:
-    jitter then phases from one stream of the generator."""
+    """The long-crested P-M field draws the same frequencies, amplitudes and phases as before issue 11: the
+    portable stream (WAVE_GENERATOR), jitters then phases."""
     wf = WaveField(kind="irregular", hs=10 * FT, n_components=50, seed=7)
-    rng = np.random.default_rng(7)  # the generator of wave_field.uniform_draws (until uniform_stream lands)
+    u = uniform_stream(7, 1, 100)
     dw = (wf.omega_max - wf.omega_min) / 50
-    w = wf.omega_min + dw * (np.arange(50) + rng.uniform(0.0, 1.0, 50))
+    w = wf.omega_min + dw * (np.arange(50) + u[:50])
     a = np.sqrt(2.0 * pm_spectrum(w, wf.hs) * dw)
-    ph = rng.uniform(0.0, 2 * np.pi, 50)
+    ph = (2 * np.pi) * u[50:]
     got = wf.components()
     for name, x, y in zip(("omega", "amplitude", "phase"), got, (w, a, ph)):
         np.testing.assert_array_equal(x, y, err_msg=name)
     np.testing.assert_array_equal(wf.directions(), np.zeros(50))
+
+
+def test_short_crested_directions_continue_the_stream():
+    wf = WaveField(kind="irregular", n_components=10, seed=3, spreading="cos-2s", n_directions=3)
+    u = uniform_stream(3, 1, 60)
+    w, _, ph = wf.components()
+    np.testing.assert_array_equal(ph[20:30], (2 * np.pi) * u[50:60])  # direction 2: draws 41..60, phases last
 
 
 def test_short_crested_components_carry_the_spreading_weights():

@@ -1,0 +1,115 @@
+/* mb_sim.h -- the native time-domain model of the moored body (mirror of moored_body.time_domain.Simulator).
+ *
+ * Contract between the physics (mb_sim.c and friends) and the FMI glue (fmi2.c, fmi3.c). SI units throughout.
+ * No globals: everything lives in MBSim. Every function that can fail returns MB_OK or MB_ERROR and fills an
+ * MBError (message names the variable, its value, the allowed range and the unit, like ParameterError).
+ *
+ * Ownership: this header's physics API belongs to the SIMULATOR engineer; changes are announced in
+ * /work/coord/NATIVE-NOTES.md. Sources: mb_sim.c, mb_integrator.c, mb_loads.c, mb_cable.c, mb_rng.c (+ mb_hydro.c);
+ * compile with -ffp-contract=off. mb_sim_setup.h builds the model from a given set-up (tests).
+ */
+#ifndef MB_SIM_H
+#define MB_SIM_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#define MB_OK 0
+#define MB_ERROR 1
+#define MB_NOMEM 2
+
+typedef struct {
+    char message[512];
+} MBError;
+
+enum { MB_WAVES_NONE = 0, MB_WAVES_REGULAR = 1, MB_WAVES_IRREGULAR = 2 };
+enum { MB_DAMPING_LINEAR = 0, MB_DAMPING_QUADRATIC = 1 };
+enum { MB_CABLE_TAUT = 0, MB_CABLE_ELASTIC = 1, MB_CABLE_EXTERNAL = 2 };
+
+/* Parameters: the FMU's parameters (fmu/moored_body_slave.py tables), SI. */
+typedef struct {
+    /* case.* (Case.replace fields; Scheme A defaults from moored_body.body.scheme_a) */
+    double depth;             /* m, INFINITY for deep water */
+    double cable_length;      /* m */
+    double submergence;       /* m, used only with depth INFINITY */
+    double static_tension;    /* N */
+    double snap_tension;      /* N, INFINITY if not a limit */
+    double heading;           /* rad */
+    double zg;                /* m */
+    double attachment_offset; /* m */
+    double drag_coefficient;  /* 1 */
+    double surge_drag;        /* kg/m */
+    double inertia_cg;        /* kg m^2; 0 = library default (body.py) */
+    /* waves.* (WaveField) */
+    int waves_kind;           /* MB_WAVES_* */
+    double amplitude;         /* m */
+    double omega;             /* rad/s */
+    double hs;                /* m */
+    int n_components;         /* 1..5000 */
+    int64_t seed;             /* seed of the portable generator, [0, 2^63 - 1] (mb_rng.h: "splitmix64 v1") */
+    double omega_min;         /* rad/s */
+    double omega_max;         /* rad/s */
+    /* settings.* (TimeDomainSettings) */
+    int damping;              /* MB_DAMPING_* */
+    double cda;               /* m */
+    int cable;                /* MB_CABLE_* */
+    double axial_stiffness;   /* N */
+    int orbital_velocity;     /* bool */
+    double ramp_time;         /* s */
+    double max_step;          /* s */
+} MBParams;
+
+/* Inputs, held over a communication step. */
+typedef struct {
+    double current_speed;     /* m/s */
+    double current_direction; /* rad */
+    double external_force[5]; /* N, N, N, N m, N m: surge, sway, heave, pitch, yaw about O */
+    /* settings.cable = external: force of the external cable on the body at the attachment point,
+     * earth frame (N), and its axial stiffness (N/m, in [0, 1e12]; 0 = explicit coupling). Over a step from
+     * t_n the force is F_in - k_c e_n (e_n . (p - p_n)), p_n the attachment at t_n, e_n = p_n/|p_n| (the
+     * line's axial stiffness along the chord anchor -> attachment; time_domain.py docstring). At rest the
+     * line holds the net buoyancy: cable_force = (0, 0, -T_s). Ignored (but checked finite) in the other
+     * cable modes. */
+    double cable_force[3];
+    double cable_stiffness;
+} MBInputs;
+
+/* Outputs of the current state (Simulator.outputs, plus the new ones). */
+typedef struct {
+    double surge, sway, heave, pitch, yaw;                      /* m, m, m, rad, rad */
+    double surge_velocity, sway_velocity, heave_velocity;       /* m/s */
+    double pitch_rate, yaw_rate;                                /* rad/s */
+    double tension;             /* N, never negative (0 while slack) */
+    double tension_linear;      /* N, the linear model's value (may be negative): taut Eq. (10); elastic
+                                 * EA (l - l0)/l0 unclipped; external -e . F (pull along the chord) */
+    double tension_oscillatory; /* N, tension - T_s */
+    double cable_angle;         /* rad */
+    int slack;                  /* bool */
+    int slack_count, snap_count, overload_count;
+    double wave_elevation;      /* m */
+    int tension_limit, angle_limit; /* bool */
+    double attachment_position[3];  /* m, earth frame, origin at the anchor ((0, 0, h_B) at rest); an infinite
+                                     * cable (taut, deep water): origin at the attachment's rest position */
+    double attachment_velocity[3];  /* m/s, earth frame */
+} MBOutputs;
+
+typedef struct MBSim MBSim; /* opaque; defined in mb_sim.c */
+
+void mb_params_default(MBParams *p);                 /* Scheme A nominal case, WaveField(), TimeDomainSettings() */
+int mb_params_check(const MBParams *p, MBError *err); /* every range check of Case/WaveField/TimeDomainSettings */
+MBSim *mb_sim_new(const MBParams *p, MBError *err);  /* NULL with err filled (MB_ERROR) or NULL with "out of memory" */
+void mb_sim_free(MBSim *s);
+double mb_sim_time(const MBSim *s);                  /* s since start */
+/* dt in (0, 3600] s; inputs checked (current.speed [0, 20] m/s, current.direction [-1000, 1000] rad, forces
+ * finite, cable.stiffness [0, 1e12] N/m); at most 1e7 internal sub-steps per call; a non-finite state is an
+ * error. On error (MB_ERROR, message filled) the state is exactly as before the call. */
+int mb_sim_step(MBSim *s, double dt, const MBInputs *u, MBError *err);
+void mb_sim_outputs(const MBSim *s, const MBInputs *u, MBOutputs *y); /* u unused (may be NULL) */
+/* State bytes (little endian on every platform): "MBst", layout 2, wave generator version, K, a fingerprint of
+ * the MBParams, then the doubles of Python's Simulator.get_state (version 2). A load checks size, magic,
+ * versions, parameters and finiteness (MB_ERROR with a message; the state is untouched then). */
+size_t mb_sim_state_size(const MBSim *s);            /* bytes */
+int mb_sim_state_save(const MBSim *s, void *buf, size_t n); /* MB_ERROR if n is too small */
+int mb_sim_state_load(MBSim *s, const void *buf, size_t n, MBError *err); /* bit-exact restore */
+
+#endif
