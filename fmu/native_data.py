@@ -18,7 +18,7 @@ import numpy as np
 from moored_body import scheme_a_hull
 from moored_body.frequency.rao import MAX_ITER, TOL
 from moored_body.frequency.seaway import GAUSS_LIN
-from moored_body.model.body import INERTIA_TABLE_A
+from moored_body.model.body import GYRATION_RADIUS_A
 from moored_body.model.hydrodynamics import EQ_LIN
 from moored_body.model.units import RHO_SEA, G
 from moored_body.model.waves import PM_ALPHA, PM_B0_COEFF
@@ -51,10 +51,7 @@ def data_header() -> str:
         f"#define MB_PI {_lit(np.pi)}",
         f"#define MB_RHO_SEA {_lit(RHO_SEA)} /* kg/m^3 */",
         f"#define MB_G {_lit(G)} /* m/s^2 */",
-        f"#define MB_INERTIA_T0 {_lit(INERTIA_TABLE_A[0][0])} /* N, Table 1 */",
-        f"#define MB_INERTIA_I0 {_lit(INERTIA_TABLE_A[0][1])} /* kg m^2 */",
-        f"#define MB_INERTIA_T1 {_lit(INERTIA_TABLE_A[1][0])} /* N */",
-        f"#define MB_INERTIA_I1 {_lit(INERTIA_TABLE_A[1][1])} /* kg m^2 */",
+        f"#define MB_GYRATION_RADIUS_A {_lit(GYRATION_RADIUS_A)} /* m, Table 1: I_G = m k_G^2 (uniform mass) */",
         f"#define MB_PM_ALPHA {_lit(PM_ALPHA)} /* Eq. (13) */",
         f"#define MB_PM_B0_COEFF {_lit(PM_B0_COEFF)} /* m^2 s^-4, Eq. (13) */",
         f"#define MB_EQ_LIN {_lit(EQ_LIN)} /* 8/(3 pi), App. B */",

@@ -9,10 +9,7 @@
 #define MB_PI 0x1.921fb54442d18p+1 /* 3.141592653589793 */
 #define MB_RHO_SEA 0x1.007723705414ep+10 /* 1025.8615380116566 */ /* kg/m^3 */
 #define MB_G 0x1.39cff49f79ad7p+3 /* 9.8066352 */ /* m/s^2 */
-#define MB_INERTIA_T0 0x0.0p+0 /* 0.0 */ /* N, Table 1 */
-#define MB_INERTIA_I0 0x1.97a91a90e3756p+11 /* 3261.2844929163502 */ /* kg m^2 */
-#define MB_INERTIA_T1 0x1.0ae4af1b4e3fap+8 /* 266.89329691563 */ /* N */
-#define MB_INERTIA_I1 0x1.a074d8a1ffcd4p+11 /* 3331.6514444347504 */ /* kg m^2 */
+#define MB_GYRATION_RADIUS_A 0x1.9bb7a94bcf57bp+0 /* 1.6082711992342797 */ /* m, Table 1: I_G = m k_G^2 (uniform mass) */
 #define MB_PM_ALPHA 0x1.096bb98c7e282p-7 /* 0.0081 */ /* Eq. (13) */
 #define MB_PM_B0_COEFF 0x1.8f17f7a42c10dp+1 /* 3.11791892544 */ /* m^2 s^-4, Eq. (13) */
 #define MB_EQ_LIN 0x1.b2995e7b7b604p-1 /* 0.8488263631567752 */ /* 8/(3 pi), App. B */

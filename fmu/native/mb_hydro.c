@@ -326,7 +326,7 @@ int mb_case_init(MBCase *c, const MBParams *p, MBError *err)
     }
     if (p->inertia_cg != 0.0 && check_range(err, "case.inertia_cg", p->inertia_cg, 0.0, 0.0, "kg m2",
                                             LO_OPEN | NO_HI)) {
-        return MB_ERROR; /* 0 = None: the Table 1 interpolation (fmu build_case) */
+        return MB_ERROR; /* 0 = None: I_G proportional to the mass (fmu build_case) */
     }
     if (check_range(err, "case.drag_coefficient", p->drag_coefficient, 0.0, 10.0, "1", 0) ||
         check_range(err, "case.surge_drag", p->surge_drag, 0.0, 0.0, "kg/m", NO_HI)) {
@@ -348,9 +348,8 @@ int mb_case_init(MBCase *c, const MBParams *p, MBError *err)
     }
     if (p->inertia_cg != 0.0) {
         c->i_cg = p->inertia_cg;
-    } else { /* Table 1, linear in T_s */
-        c->i_cg = MB_INERTIA_I0 + (MB_INERTIA_I1 - MB_INERTIA_I0) * (c->static_tension - MB_INERTIA_T0) /
-                                      (MB_INERTIA_T1 - MB_INERTIA_T0);
+    } else { /* Body.i_cg: proportional to the mass (Table 1, uniform mass distribution) */
+        c->i_cg = c->mass * MB_GYRATION_RADIUS_A * MB_GYRATION_RADIUS_A;
     }
     c->i_y = c->i_cg + c->mass * (c->x_g * c->x_g + c->zg * c->zg);
     c->i_z = c->i_cg + c->mass * (c->x_g * c->x_g);

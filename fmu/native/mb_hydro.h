@@ -54,7 +54,7 @@ typedef struct {
     double x_g;               /* m, -attachment_offset */
     double x_b;               /* m, W x_G / B (Eq. 2) */
     double x_nose;            /* m, x_B + lcb_from_nose */
-    double i_cg;              /* kg m^2, given or Table 1 interpolation */
+    double i_cg;              /* kg m^2, given or proportional to the mass */
     double i_y, i_z;          /* kg m^2, about O */
     /* Mooring */
     double depth;             /* m, INFINITY = deep */
@@ -82,8 +82,8 @@ typedef struct {
     double restoring[25]; /* Coefficients.restoring_matrix()[0] (heave restrained: 0) */
 } MBCoef;
 
-/* The case of the parameters' case.* fields (scheme_a(**changes) as fmu build_case does: inertia_cg 0 = the
- * Table 1 interpolation, submergence used only in deep water), with every check of Body, Mooring and Case in
+/* The case of the parameters' case.* fields (scheme_a(**changes) as fmu build_case does: inertia_cg 0 =
+ * I_G proportional to the mass, submergence used only in deep water), with every check of Body, Mooring and Case in
  * the Python order. MB_ERROR with the message of the first failing check. */
 int mb_case_init(MBCase *c, const MBParams *p, MBError *err);
 

@@ -117,7 +117,7 @@ void mb_params_default(MBParams *p)
     p->attachment_offset = 2.0 * MB_FT;
     p->drag_coefficient = 1.0;
     p->surge_drag = 0.0;
-    p->inertia_cg = 0.0;               /* Table 1 interpolation */
+    p->inertia_cg = 0.0;               /* I_G proportional to the mass */
     p->waves_kind = MB_WAVES_REGULAR;  /* sea_state.WaveField() */
     p->amplitude = 1.0 * MB_FT;
     p->omega = 0.40;

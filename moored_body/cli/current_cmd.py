@@ -37,6 +37,7 @@ from .common import (
     nonnegative_option,
     parse_float,
     positive_option,
+    require_current_coefficients,
     require_finite,
     table,
 )
@@ -93,6 +94,7 @@ def _plane_json(res: st.PlaneStability, derivative: str) -> dict:
 
 def _stability(args) -> int:
     case = case_from_args(args)
+    require_current_coefficients(args, case)
     speed = math.inf if args.speed is None else _speed_si(args, args.speed, "--speed", allow_inf=True)
     if not math.isinf(speed) and not MIN_STABILITY_SPEED <= speed <= 50.0:
         lo = SPEED.from_si(MIN_STABILITY_SPEED, args.units)
@@ -303,6 +305,7 @@ def _computed_heading_text(found: dict, s: str) -> str:
 
 def _current(args) -> int:
     base = case_from_args(args)
+    require_current_coefficients(args, base)
     cases = _tension_cases(args, base)
     speeds = np.array([_speed_si(args, u, "--speed", allow_inf=False) for u in args.speed])
     results = [_one_tension(args, c, speeds) for c in cases]

@@ -8,16 +8,19 @@ import sys
 
 import numpy as np
 
+from ..frequency.current_rao import rao_in_current
 from ..frequency.rao import CDA_A, COUPLED_MODES, MODES, natural_frequencies, rao
 from ..frequency.seaway import CDA_ENVELOPE, OMEGA_BAND, significant
 from ..model.errors import refusal as _refusal
 from ..model.hydrodynamics import DOF, coefficients, excitation
-from ..model.units import ANGLE, ANGLE_PER_LENGTH, FORCE, FORCE_PER_LENGTH, FREQUENCY, FT, LBF, LENGTH, SLUG
-from ..model.waves import omega_from_wavelength, pm_characteristics, pm_spectrum
+from ..model.spectra import PiersonMoskowitz, Tabulated, spectral_moment
+from ..model.units import ANGLE, ANGLE_PER_LENGTH, FORCE, FORCE_PER_LENGTH, FREQUENCY, FT, LBF, LENGTH, SLUG, SPEED, G
+from ..model.waves import omega_from_wavelength, pm_characteristics
 from .common import (
     CliError,
     add_case_options,
     add_checked,
+    add_sea_options,
     add_units_option,
     case_from_args,
     emit_json,
@@ -26,6 +29,7 @@ from .common import (
     parse_int,
     positive_option,
     require_finite,
+    sea_from_args,
     table,
 )
 from .plots import check_png, pyplot, save_figure
@@ -139,6 +143,11 @@ def _rao(args) -> int:
         r = rao(case, wavelength=np.linspace(lo, hi, 91 if args.points is None else args.points), cda=cda)
     amps = r.amplitudes()
     require_finite("rao", {m: amps[m] for m in MODES}, )
+    if args.current_speed is not None:
+        return _rao_current(args, case, r, cda)
+    if args.current_direction is not None:
+        raise CliError(_refusal("--current-direction", args.current_direction, "only with --current-speed",
+                                ANGLE.unit(args.units)))
     if args.json:
         payload = {"wavelength": r.wavelength[0], "omega": r.omega[0]}
         payload |= {m: amps[m][0] for m in MODES}
@@ -200,6 +209,48 @@ def _plot_rao(path: str, r, amps, phases, s: str, *, by_omega: bool) -> None:
     save_figure(fig, path)
 
 
+def _rao_current(args, case, r, cda) -> int:
+    """The zero-current RAOs beside the current-linearised ones (``frequency.current_rao``) and their ratio:
+    where the report's zero-current RAOs go wrong in a current."""
+    s = args.units
+    u = nonnegative_option(args, "current-speed", args.current_speed, SPEED)
+    d = 0.0 if args.current_direction is None else ANGLE.to_si(args.current_direction, s)
+    amp = cda / case.body.drag_coefficient  # the wave amplitude of the report's C_D A
+    if not amp > 0:
+        raise CliError(_refusal("--cda", LENGTH.from_si(cda, s), "(0, inf) with --current-speed (it sets the wave "
+                                "amplitude C_D A / C_D)", LENGTH.unit(s)))
+    c = rao_in_current(case, r.omega[0], amplitude=amp, current_speed=u, current_direction=d)
+    zero = r.amplitudes()
+    cur = {m: np.abs(getattr(c, m)) for m in MODES}
+    require_finite("rao in current", {**cur, "mean_tension": c.mean_tension, "mean_offset": c.mean_offset})
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = {m: np.where(cur[m] > 0, zero[m][0] / cur[m], np.nan) for m in MODES}
+    if args.json:
+        payload = {"omega": r.omega[0], "wavelength": r.wavelength[0], "wave_amplitude": amp, "current_speed": u,
+                   "current_direction": d, "zero_current": {m: zero[m][0] for m in MODES},
+                   "in_current": {m: cur[m] for m in MODES}, "ratio_zero_to_current": ratio,
+                   "mean_offset": {"surge": c.mean_offset[:, 0], "sway": c.mean_offset[:, 1],
+                                   "pitch": c.mean_offset[:, 2]},
+                   "mean_tension": c.mean_tension, "converged": c.converged}
+        units = {"omega": "rad/s", "wavelength": "m", "wave_amplitude": "m", "current_speed": "m/s",
+                 "current_direction": "rad", "zero_current": {m: _RAO_Q[m][1] for m in MODES},
+                 "in_current": {m: _RAO_Q[m][1] for m in MODES}, "ratio_zero_to_current": {m: "1" for m in MODES},
+                 "mean_offset": {"surge": "m", "sway": "m", "pitch": "rad"}, "mean_tension": "N", "converged": "1"}
+        emit_json(payload, units, case)
+        return 0
+    print(f"RAOs at zero current (the report's) and in a {SPEED.from_si(u, s):g} {SPEED.unit(s)} current towards "
+          f"{ANGLE.from_si(d, s):g} {ANGLE.unit(s)}, strip drag linearised about it; wave amplitude "
+          f"{LENGTH.from_si(amp, s):g} {LENGTH.unit(s)}; ratio = zero-current / in current")
+    heads = ["omega [rad/s]"] + [f"{m} 0 / U / ratio [{_RAO_Q[m][0].unit(s)}]" for m in MODES]
+    rows = []
+    for j, w in enumerate(r.omega[0]):
+        rows.append([float(w)] + [f"{_RAO_Q[m][0].from_si(zero[m][0, j], s):.4g} / "
+                                  f"{_RAO_Q[m][0].from_si(cur[m][j], s):.4g} / {ratio[m][j]:.3g}" for m in MODES])
+    print(table(heads, rows))
+    print("model: docs/theory.md#waves-and-current (strip drag only; Table 4/5 lift terms not included)")
+    return 0
+
+
 # -- seaway --------------------------------------------------------------------------------
 def _seaway(args) -> int:
     if args.plot:
@@ -213,10 +264,13 @@ def _seaway(args) -> int:
         raise CliError(_refusal("--omega-max", args.omega_max, f"> --omega-min ({args.omega_min:g})", "rad/s"))
     refuse_unstable(case, "seaway statistics")
     omega = np.linspace(args.omega_min, args.omega_max, args.points)
+    spectrum, spreading = sea_from_args(args)
     kw = dict(omega=omega, duration=args.duration * 3600.0)
     if args.cd is not None and args.damping == "equivalent" and not args.json:
         print("note: --cd changes no number here: with --damping equivalent the damping is C_D A (--cda) and the "
               "flags use the significant amplitudes; C_D is the drag with --damping stochastic", file=sys.stderr)
+    if not isinstance(spectrum, PiersonMoskowitz) or not spreading.long_crested:
+        kw |= dict(spectrum=spectrum, spreading=spreading)
     if args.damping == "stochastic":
         sw = significant(case, hs, damping="stochastic", **kw)
     else:
@@ -235,6 +289,9 @@ def _seaway(args) -> int:
     require_finite("seaway", {"slack_events_per_hour": sw.slack_rate, **{
         f"{kind} {m}": np.where(sw.significant[m] > 0, getattr(sw, kind)[m], 0.0)
         for kind in ("most_probable_max", "zero_crossing_period") for m in MODES}})
+    if "spectrum" in kw:
+        payload["sea"] = {"spectrum": spectrum.kind, "spreading": spreading.kind,
+                          "directions": int(spreading.directions()[0].size)}
     if args.envelope:
         env = significant(case, hs, cda=np.array(CDA_ENVELOPE), **kw)
         payload["envelope"] = {"cda": np.array(CDA_ENVELOPE)} | {
@@ -244,6 +301,8 @@ def _seaway(args) -> int:
                  "most_probable_max": {m: _SIG_Q[m].si for m in MODES},
                  "zero_crossing_period": {m: "s" for m in MODES}, "slack_events_per_hour": "1/h",
                  "flags": {k: "1" for k in sw.flags}, "converged": "1", "duration": "s"}
+        if "sea" in payload:
+            units["sea"] = {"spectrum": "1", "spreading": "1", "directions": "1"}
         if args.envelope:
             units["envelope"] = {"cda": "m"} | {m: {"min": _SIG_Q[m].si, "max": _SIG_Q[m].si} for m in MODES}
         emit_json(payload, units, case)
@@ -251,8 +310,9 @@ def _seaway(args) -> int:
     s = args.units
     damp = "stochastic linearisation" if args.damping == "stochastic" else \
         f"C_D A = {LENGTH.from_si(sw.cda[0], s):g} {LENGTH.unit(s)}"
-    print(f"Significant amplitudes (Eq. 12) in Pierson-Moskowitz seas, {damp}; "
-          f"maxima in {args.duration:g} h")
+    sea = "Pierson-Moskowitz seas (Eq. 13)" if "spectrum" not in kw else \
+        f"{spectrum.kind} seas, spreading {spreading.kind} ({spreading.directions()[0].size} directions)"
+    print(f"Significant amplitudes (Eq. 12) in {sea}, {damp}; maxima in {args.duration:g} h")
     heads = [f"h1/3 [{LENGTH.unit(s)}]"] + [f"{m} [{_SIG_Q[m].unit(s)}]" for m in MODES] + \
         [f"T3 max [{FORCE.unit(s)}]", "slack/h", "flags"]
     rows = []
@@ -293,37 +353,79 @@ def _seaway(args) -> int:
 
 
 # -- spectrum ------------------------------------------------------------------------------
+def _characteristics(spectrum, hs: float) -> dict:
+    """Table 3's characteristics: closed forms for Eq. (13) (``pm_characteristics``), numerical otherwise
+    (the peak of the density, ``2 pi sqrt(m0/m2)``, the 3 %/95 % co-cumulative range, ``(2/3) g Tz^2/(2 pi)``)."""
+    if isinstance(spectrum, PiersonMoskowitz):
+        c = pm_characteristics(hs)
+        return {k: (float(v) if np.ndim(v) == 0 else v) for k, v in c.items()}
+    wp = float(np.max(spectrum.omega)) if isinstance(spectrum, Tabulated) else 25 * spectrum.peak_frequency()
+    w = np.linspace(0.0, wp, 200001)
+    sd = spectrum.density(w, hs)
+    cum = np.concatenate([[0.0], np.cumsum(0.5 * (sd[1:] + sd[:-1]) * np.diff(w))])
+    cum /= cum[-1]
+    w_lo, w_hi = np.interp([0.05, 0.97], cum, w)
+    m0, m2 = (float(spectral_moment(spectrum, n, hs)[0]) for n in (0, 2))
+    t_z = 2 * np.pi * np.sqrt(m0 / m2)
+    return {"peak_period": float(2 * np.pi / w[int(np.argmax(sd))]), "average_period": t_z,
+            "significant_period_range": np.array([2 * np.pi / w_hi, 2 * np.pi / w_lo]),
+            "average_wavelength": float((2.0 / 3.0) * G * t_z**2 / (2 * np.pi))}
+
+
 def _spectrum(args) -> int:
     if args.plot:
         check_png(args.plot)
-    hs = _positive(args, "hs", args.hs, LENGTH)
-    c = pm_characteristics(hs)
+    spectrum, _spreading = sea_from_args(args)
+    if args.hs is None:
+        if not isinstance(spectrum, Tabulated):
+            raise CliError(_refusal("--hs", "none", "(0, inf) (required unless --spectrum tabulated)",
+                                    LENGTH.unit(args.units), raw=True))
+        hs = spectrum.hs
+    else:
+        hs = _positive(args, "hs", args.hs, LENGTH)
+    if args.omega_max <= args.omega_min:
+        raise CliError(_refusal("--omega-max", args.omega_max, f"> --omega-min ({args.omega_min:g})", "rad/s"))
+    c = _characteristics(spectrum, hs)
+    omega = np.linspace(args.omega_min, args.omega_max, args.points)
+    dens = spectrum.density(omega, hs)
+    moments = {f"m{n}": float(spectral_moment(spectrum, n, hs)[0]) for n in (0, 1, 2)}
     payload = {"hs": hs, "peak_period": float(c["peak_period"]), "average_period": float(c["average_period"]),
                "significant_period_range": c["significant_period_range"],
-               "average_wavelength": float(c["average_wavelength"])}
-    require_finite("spectrum", payload)
+               "average_wavelength": float(c["average_wavelength"]),
+               "spectrum": spectrum.kind, "omega": omega, "density": dens, "moments": moments,
+               "hs_from_m0": 4 * np.sqrt(moments["m0"])}
+    require_finite("spectrum", {k: v for k, v in payload.items() if k not in ("spectrum", "moments")} | moments)
     if args.json:
         emit_json(payload, {"hs": "m", "peak_period": "s", "average_period": "s",
-                            "significant_period_range": "s", "average_wavelength": "m"})
+                            "significant_period_range": "s", "average_wavelength": "m", "spectrum": "1",
+                            "omega": "rad/s", "density": "m2 s/rad",
+                            "moments": {"m0": "m2", "m1": "m2/s", "m2": "m2/s2"}, "hs_from_m0": "m"})
         return 0
     s = args.units
     lo, hi = c["significant_period_range"]
-    print(f"Pierson-Moskowitz spectrum (Eq. 13), h1/3 = {args.hs:g} {LENGTH.unit(s)} (Table 3 characteristics)")
+    name = {"pm": "Pierson-Moskowitz spectrum (Eq. 13)", "two-parameter": "two-parameter Pierson-Moskowitz spectrum",
+            "jonswap": "JONSWAP spectrum (renormalised to Hs)", "tabulated": "tabulated spectrum"}[spectrum.kind]
+    print(f"{name}, h1/3 = {LENGTH.from_si(hs, s):g} {LENGTH.unit(s)} (Table 3 characteristics)")
     print(f"  period of maximum energy   {payload['peak_period']:.3f} s")
     print(f"  average period             {payload['average_period']:.3f} s")
     print(f"  significant range          {lo:.3f} - {hi:.3f} s")
     print(f"  average wavelength         {LENGTH.from_si(payload['average_wavelength'], s):.4g} {LENGTH.unit(s)}")
+    print(f"  moments m0 {moments['m0']:.5g} m2, m1 {moments['m1']:.5g} m2/s, m2 {moments['m2']:.5g} m2/s2; "
+          f"4 sqrt(m0) = {LENGTH.from_si(payload['hs_from_m0'], s):.5g} {LENGTH.unit(s)}")
+    print(table(["omega [rad/s]", "S [m2 s/rad]"], [[float(w), float(d)] for w, d in zip(omega, dens)]))
     if args.plot:
         plt = pyplot()
         w = np.linspace(0.05, 3.0, 600)
-        spec = pm_spectrum(w, hs)
+        spec = spectrum.density(w, hs)
         unit = f"{LENGTH.unit(s)}^2 s/rad"
         fig, ax = plt.subplots(figsize=(7, 4))
         ax.plot(w, spec * LENGTH.from_si(1.0, s) ** 2)
         ax.axvline(2 * math.pi / payload["peak_period"], color="0.5", ls=":", label="period of maximum energy")
         ax.set_xlabel("omega [rad/s]")
         ax.set_ylabel(f"S(omega) [{unit}]")
-        ax.set_title(f"Pierson-Moskowitz spectrum (Eq. 13), h1/3 = {args.hs:g} {LENGTH.unit(s)}")
+        name = "Pierson-Moskowitz spectrum (Eq. 13)" if isinstance(spectrum, PiersonMoskowitz) else \
+            f"{spectrum.kind} spectrum"
+        ax.set_title(f"{name}, h1/3 = {LENGTH.from_si(hs, s):g} {LENGTH.unit(s)}")
         ax.legend(fontsize=8)
         ax.grid(True, alpha=0.3)
         save_figure(fig, args.plot)
@@ -410,10 +512,16 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--points", type=parse_int, default=None, help="wavelength grid points (default 91)")
     p.add_argument("--omega", type=parse_float, nargs="+", help="frequencies [rad/s] instead of wavelengths")
     _plot_option(p, "amplitudes and phases against wavelength (or omega)")
-    add_checked(p, "--cda", "--wavelength-min", "--wavelength-max", "--points", "--omega")
+    add_checked(p, "--cda", "--wavelength-min", "--wavelength-max", "--points", "--omega",
+                "--current-speed", "--current-direction")
+    p.add_argument("--current-speed", type=parse_float,
+                   help="[m/s | knot]: also the RAOs with the strip drag linearised about this current, beside the "
+                        "zero-current ones (wave amplitude C_D A / C_D)")
+    p.add_argument("--current-direction", type=parse_float,
+                   help="direction the current flows towards, from the body's x axis [rad | deg] (default 0)")
     p.set_defaults(func=_rao)
 
-    p = sub.add_parser("seaway", help="significant amplitudes, maxima and slack events in P-M seas")
+    p = sub.add_parser("seaway", help="significant amplitudes, maxima and slack events in irregular seas")
     add_case_options(p)
     p.add_argument("--hs", type=parse_float, nargs="+", required=True, help="significant wave heights [m | ft]")
     p.add_argument("--cda", type=parse_float, help="damping factor C_D A [m | ft] (default 1 ft)")
@@ -426,13 +534,18 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--points", type=parse_int, default=116, help="frequency grid points (default 116)")
     _plot_option(p, "significant amplitudes and most probable maxima against h1/3")
     add_checked(p, "--hs", "--cda", "--duration", "--omega-min", "--omega-max", "--points")
+    add_sea_options(p)
     p.set_defaults(func=_seaway)
 
-    p = sub.add_parser("spectrum", help="Pierson-Moskowitz characteristics (Table 3)")
-    p.add_argument("--hs", type=parse_float, required=True, help="significant wave height [m | ft]")
+    p = sub.add_parser("spectrum", help="spectrum ordinates, moments and Table 3 characteristics")
+    p.add_argument("--hs", type=parse_float, help="significant wave height [m | ft] (default: a tabulated file's)")
+    p.add_argument("--omega-min", type=parse_float, default=0.2, help="ordinates from [rad/s] (default 0.2)")
+    p.add_argument("--omega-max", type=parse_float, default=2.0, help="ordinates to [rad/s] (default 2.0)")
+    p.add_argument("--points", type=parse_int, default=37, help="ordinates (default 37)")
     add_units_option(p)
     _plot_option(p, "the spectrum S(omega)")
-    add_checked(p, "--hs")
+    add_checked(p, "--hs", "--omega-min", "--omega-max", "--points")
+    add_sea_options(p)
     p.set_defaults(func=_spectrum)
 
     p = sub.add_parser("coefficients", help="added inertia, restoring terms and exciting forces")

@@ -14,7 +14,7 @@ import math
 from dataclasses import dataclass
 
 from .errors import ParameterError
-from .units import ANGLE, DIMENSIONLESS, FORCE, FREQUENCY, FT, INERTIA, LENGTH, SLUG, SPEED, Quantity
+from .units import ANGLE, DIMENSIONLESS, FORCE, FREQUENCY, FT, INERTIA, LENGTH, SLUG, SPEED, TIME, Quantity
 
 #: axial quadratic drag X_uu (kg/m; the report's slug/ft)
 DRAG_PER_LENGTH = Quantity("kg/m", "slug/ft", SLUG / FT)
@@ -146,9 +146,11 @@ CASE_PARAMETERS: tuple[Parameter, ...] = (
               quantity=LENGTH, label="Attachment fwd of CG",
               description="cable attachment ahead of the CG (report: 2 ft)",
               cli="--attachment-offset", fmu="case.attachment_offset"),
-    Parameter(name="inertia_cg", symbol="I_G", hint="blank: Table 1 interpolation",
+    Parameter(name="inertia_cg", symbol="I_G", hint="blank: proportional to the mass (Table 1)",
               quantity=INERTIA, label="Inertia about CG I_G", lo=0.0, lo_open=True,
-              optional=True, description="pitch/yaw moment of inertia about the CG; 0 = interpolate Table 1 in T_s",
+              optional=True,
+              description="pitch/yaw moment of inertia about the CG; 0 = proportional to the mass "
+                          "(Table 1, uniform mass distribution)",
               fmu="case.inertia_cg"),
     Parameter(name="drag_coefficient", symbol="C_D", hint="report: 0.4 to 1.2",
               quantity=DIMENSIONLESS, label="Cross-flow C_D", lo=0.0, hi=10.0,
@@ -207,6 +209,21 @@ ANALYSIS_PARAMETERS: tuple[Parameter, ...] = (
     Parameter(name="oscillation_velocity", quantity=SPEED, label="Oscillation velocity", lo=0.0, hi=30.0,
               description="oscillation velocity of the body for the wave-current regime",
               cli="--oscillation-velocity"),
+    Parameter(name="tp", quantity=TIME, label="Peak period T_p", lo=0.0, lo_open=True, hi=100.0,
+              description="peak period of a two-parameter or JONSWAP spectrum", cli="--tp"),
+    Parameter(name="tz", quantity=TIME, label="Zero-crossing period T_z", lo=0.0, lo_open=True, hi=100.0,
+              description="zero-crossing period of a two-parameter spectrum", cli="--tz"),
+    Parameter(name="gamma", quantity=DIMENSIONLESS, label="JONSWAP gamma", lo=1.0, hi=10.0,
+              description="JONSWAP peak enhancement factor (1: the two-parameter Pierson-Moskowitz)", cli="--gamma"),
+    Parameter(name="spreading_exponent", quantity=DIMENSIONLESS, label="Spreading exponent", lo=0.0, lo_open=True,
+              hi=100.0, description="s of cos-2s or n of cos^n spreading", cli="--spreading-exponent"),
+    Parameter(name="directions", quantity=COUNT, label="Directions", lo=1, hi=361, integer=True,
+              description="number of directions of a short-crested sea", cli="--directions"),
+    Parameter(name="current_speed", quantity=SPEED, label="Current speed U", lo=0.0, hi=50.0,
+              description="steady current speed for the current-linearised RAOs", cli="--current-speed"),
+    Parameter(name="current_direction", quantity=ANGLE, label="Current direction", lo=-2 * math.pi,
+              hi=2 * math.pi, description="direction the current flows towards, from the body's x axis",
+              cli="--current-direction"),
     Parameter(name="tensions", quantity=FORCE, label="Static tensions", lo=0.0, lo_open=True,
               description="static cable tensions T_s (below the buoyancy)", cli="--tensions"),
 )

@@ -45,12 +45,14 @@ import math
 import sys
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from ..model import parameters
 from ..model.body import Case, scheme_a
+from ..model.casefile import load_case
 from ..model.errors import ParameterError, refusal
 from ..model.units import (
     Quantity,
@@ -137,6 +139,9 @@ class Study:
         At most one of each kind.
     batch_size : int
         Cases per work unit.  Batches depend on the study only, never on the executor.
+    case_file : str or None
+        A case file (TOML, :mod:`moored_body.model.casefile`) whose case ``base`` and the axes change,
+        instead of Scheme A (the study file's ``case = "file.toml"``, relative to the study file).
     """
 
     name: str = "study"
@@ -146,8 +151,14 @@ class Study:
     mode: str = "grid"
     analyses: tuple[Analysis, ...] = field(default_factory=lambda: (NaturalFrequencyAnalysis(), RAOAnalysis()))
     batch_size: int = 256
+    case_file: str | None = None
 
     def __post_init__(self) -> None:
+        if self.case_file is not None:
+            try:
+                load_case(self.case_file)
+            except ParameterError as exc:
+                raise StudyError(f"case: {exc}") from None
         if not (isinstance(self.name, str) and self.name and all(c.isalnum() or c in "_-." for c in self.name)
                 and not self.name.startswith(".")):
             raise StudyError(f"name: allowed letters, digits, '_', '-', '.'. Got: {self.name!r}")
@@ -273,15 +284,17 @@ class Study:
         if cached is not None:
             return cached[start:stop]
         pars = self.case_parameters_of(start, stop)
+        start0 = None if self.case_file is None else load_case(self.case_file).case
         try:
-            base = _build_case(self.base, scheme_a())
+            base = _build_case(self.base, scheme_a() if start0 is None else start0, start0 is not None)
         except ParameterError as exc:
             raise StudyError(f"base.{exc.name}: {parameter_message(exc)}") from None
         out = []
         for i in range(start, stop):
             point = {k: float(v[i - start]) for k, v in pars.items()}
             try:
-                out.append(_build_case({**self.base, **point}, scheme_a()) if point else base)
+                out.append(_build_case({**self.base, **point}, scheme_a() if start0 is None else start0,
+                                       start0 is not None) if point else base)
             except ParameterError as exc:
                 where = ", ".join(f"{k}={_fmt(v)}" for k, v in point.items())
                 raise StudyError(f"case {i} ({where}): {exc.name}: {parameter_message(exc)}") from None
@@ -304,7 +317,7 @@ def _fmt(v: float) -> str:
     return "inf" if math.isinf(v) else f"{v:.6g}"
 
 
-def _build_case(changes: Mapping[str, float], start: Case) -> Case:
+def _build_case(changes: Mapping[str, float], start: Case, from_start: bool = False) -> Case:
     """The case of one grid point.
 
     Rules beyond :meth:`Case.replace`: an infinite ``cable_length`` without a ``depth``
@@ -325,7 +338,7 @@ def _build_case(changes: Mapping[str, float], start: Case) -> Case:
         elif abs(ch["cable_length"] - (depth - sub)) > 1e-9 * depth:
             raise ParameterError("submergence", sub, f"depth - cable_length = {depth - ch['cable_length']:g} "
                                  "(or omitted)", "m")
-    return scheme_a(**ch)
+    return start.replace(**ch) if from_start else scheme_a(**ch)
 
 
 
@@ -429,12 +442,12 @@ def _string(name: str, v, allowed: str = "a string") -> str:
     return v
 
 
-def from_dict(data: Mapping[str, Any], *, units: str | None = None) -> Study:
+def from_dict(data: Mapping[str, Any], *, units: str | None = None, root=None) -> Study:
     """Build a :class:`Study` from parsed TOML (numbers in ``units``, default the file's ``units``).
 
     Strict: unknown keys, wrong types (strings or booleans for numbers, arrays where one number belongs,
     a value where a table belongs) and an empty study are refused, naming the key, the value and what is
-    allowed.
+    allowed. A relative ``case`` file is found from ``root``, the study file's folder.
     """
     d = _table("study", data)
     if not d:
@@ -444,7 +457,7 @@ def from_dict(data: Mapping[str, Any], *, units: str | None = None) -> Study:
     d.pop("units", None)
     if system not in ("si", "us"):
         raise _refuse("units", system, "'si' or 'us'")
-    known = {"name", "title", "base", "axes", "mode", "analyses", "batch_size"}
+    known = {"name", "title", "base", "axes", "mode", "analyses", "batch_size", "case"}
     unknown = set(d) - known
     if unknown:
         k = sorted(unknown)[0]
@@ -483,6 +496,11 @@ def from_dict(data: Mapping[str, Any], *, units: str | None = None) -> Study:
             raise _refuse(f"analyses.{kind}", settings, f"only the analyses {', '.join(ANALYSES)}")
         analyses.append(_analysis_from_dict(kind, _table(f"analyses.{kind}", settings or {}), system))
     kw = {k: d[k] for k in ("name", "title", "mode", "batch_size") if k in d}
+    if "case" in d:
+        if not isinstance(d["case"], str):
+            raise _refuse("case", d["case"], "the path of a case file (TOML)")
+        path = Path(d["case"]) if root is None or Path(d["case"]).is_absolute() else Path(root) / d["case"]
+        kw["case_file"] = str(path.resolve())
     return Study(base=base, axes=tuple(axes), analyses=tuple(analyses), **kw)
 
 
@@ -540,7 +558,8 @@ def to_dict(study: Study) -> dict[str, Any]:
         s = {k: (list(v) if isinstance(v, tuple) else dict(v) if isinstance(v, Mapping) else v)
              for k, v in s.items() if v is not None}
         analyses[a.kind] = s
-    return {
+    out = {} if study.case_file is None else {"case": study.case_file}
+    return out | {
         "name": study.name, "title": study.title, "units": "si", "mode": study.mode,
         "batch_size": study.batch_size, "base": dict(study.base),
         "axes": [{"name": a.name, "values": list(a.values)} for a in study.axes],
@@ -557,7 +576,7 @@ def dumps(study: Study | Sequence[Study]) -> str:
     return tomli_w.dumps({"study": [to_dict(s) for s in study]})
 
 
-def loads_many(text: str) -> list[Study]:
+def loads_many(text: str, root=None) -> list[Study]:
     """Studies from TOML text (one study, or ``[[study]]`` tables; a top-level ``units`` applies to all)."""
     try:
         data = tomllib.loads(text)
@@ -572,9 +591,9 @@ def loads_many(text: str) -> list[Study]:
         if not isinstance(data["study"], list) or not data["study"] or \
                 not all(isinstance(x, Mapping) for x in data["study"]):
             raise _refuse("study", data["study"], "a non-empty array of tables ([[study]])")
-        studies = [from_dict(s, units=s.get("units", system)) for s in data["study"]]
+        studies = [from_dict(s, units=s.get("units", system), root=root) for s in data["study"]]
     else:
-        studies = [from_dict(data)]
+        studies = [from_dict(data, root=root)]
     names = [s.name for s in studies]
     if len(set(names)) != len(names):
         raise StudyError(f"study.name: allowed distinct names. Got: {names}")
@@ -601,7 +620,7 @@ def load_many(path) -> tuple[list[Study], str]:
             text = fh.read()
     except OSError as exc:
         raise StudyError(f"study file: allowed a readable file. Got: {path!s} ({exc.strerror})") from None
-    return loads_many(text), text
+    return loads_many(text, root=Path(path).parent), text
 
 
 def load(path) -> Study:

@@ -96,6 +96,9 @@ class TimeDomainSettings:
         Length of the smooth ``(1 - cos)/2`` start of the wave excitation (0: none).
     max_step : float, s
         Largest internal sub-step.
+    current_loads : bool
+        Table 4's static and Table 5's derivative loads of the current (default True); False leaves the
+        strip drag's increment only (the model of ``frequency.current_rao``, for checking it).
     """
 
     damping: str = "quadratic"
@@ -105,8 +108,11 @@ class TimeDomainSettings:
     orbital_velocity: bool = False
     ramp_time: float = RAMP_DEFAULT
     max_step: float = MAX_STEP_DEFAULT
+    current_loads: bool = True
 
     def __post_init__(self) -> None:
+        if not isinstance(self.current_loads, bool):
+            raise ParameterError("current_loads", self.current_loads, "true or false")
         if self.damping not in DAMPINGS:
             raise ParameterError("damping", self.damping, "one of " + ", ".join(DAMPINGS))
         if self.cable not in CABLES:
@@ -208,8 +214,14 @@ class Simulator:
         # waves: c_k = A_k e^{i phi_k}; excitation per unit amplitude, Eq. (A14)
         self._omega_k, amp, phase = waves.components()
         self._c = amp * np.exp(1j * phase)
-        self._fk = (excitation(case, self._omega_k)[0].T.copy() if self._omega_k.size
-                    else np.zeros((5, 0), complex))
+        # component headings beta + theta_k (a short-crested sea: one set of components per direction)
+        theta = waves.directions()
+        self._heading_k = case.heading + theta
+        self._fk = np.zeros((5, self._omega_k.size), complex)
+        for t in np.unique(theta):
+            sel = theta == t
+            turned = case if t == 0.0 else case.replace(heading=float(np.angle(np.exp(1j * (case.heading + t)))))
+            self._fk[:, sel] = excitation(turned, self._omega_k[sel])[0].T
         self._ramp_t = settings.ramp_time
         if settings.damping == "linear" and waves.kind == "regular" and settings.cda > 0:
             self._b = linear_damping(case, waves.omega, settings.cda)
@@ -220,6 +232,7 @@ class Simulator:
         self._quadratic = settings.damping == "quadratic"
         self._drag = StripDrag(case)
         self._lift = CurrentLoads(case)
+        self._current_loads = settings.current_loads
         self._orbital = settings.orbital_velocity and self._quadratic and self._omega_k.size > 0
         if self._orbital:
             self._setup_orbital(case)
@@ -254,7 +267,10 @@ class Simulator:
         depth = case.mooring.depth
         k = wavenumber(w, depth)
         gam, dlt = depth_factors(k, depth, case.h_c, case.axis_depth)  # (A6)
-        cb, sb = math.cos(case.heading), math.sin(case.heading)
+        if np.all(self._heading_k == case.heading):  # long-crested
+            cb, sb = math.cos(case.heading), math.sin(case.heading)
+        else:  # short-crested: per component
+            cb, sb = np.cos(self._heading_k), np.sin(self._heading_k)
         # the orbital velocity varies slowly along the hull (K L < 2 for omega < 1.8 rad/s at
         # 6 m): evaluated at 9 Chebyshev points and interpolated (error < 1e-6 relative)
         x = self._drag.x
@@ -366,8 +382,9 @@ class Simulator:
         u_w = 0.0
         if sp:
             cur = self._current_xy()
-            f += self._lift.static(q, cur)
-            f += self._lift.dynamic(q, v, cur)
+            if self._current_loads:
+                f += self._lift.static(q, cur)
+                f += self._lift.dynamic(q, v, cur)
             water, u_w = self._lift.water_crossflow(q, cur, self._drag.n)
             if self._quadratic:
                 f -= self._drag.force(_ZERO5, water, u_w)  # Table 4 holds the static drag
