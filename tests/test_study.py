@@ -93,8 +93,8 @@ def test_infinite_cable_implies_infinite_depth():
 
 @pytest.mark.parametrize("text, words", [
     ('name = "x"\n[[axes]]\nname = "colour"\nvalues = [1]\n', ["axes[0].name", "colour", "allowed"]),
-    ('name = "x"\n[analyses.rao]\ncda = [-1.0]\n', ["analyses.rao.cda", "-1.0", "[0, inf) m"]),
-    ('name = "x"\n[analyses.seaway]\nhs = [0.0]\n', ["analyses.seaway.hs", "(0, inf) m"]),
+    ('name = "x"\n[analyses.rao]\ncda = [-1.0]\n', ["analyses.rao.cda", "-1.0", "[0, 30.48] m"]),
+    ('name = "x"\n[analyses.seaway]\nhs = [0.0]\n', ["analyses.seaway.hs", "(0, 50] m"]),
     ('name = "x"\nmode = "zip"\n[[axes]]\nname = "depth"\nvalues = [40, 50]\n[[axes]]\nname = "zg"\nvalues = [0]\n',
      ["equal lengths", "depth (2)", "zg (1)"]),
     ('name = "x"\n[base]\ncable_length = 50.0\n', ["base.cable_length", "less than depth", "50.0 m"]),

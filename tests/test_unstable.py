@@ -85,3 +85,67 @@ def test_cli_response_commands_refuse_unstable_cases_with_the_growth_rate(argv):
     assert rc == 2 and out == ""
     msg = err.strip().split("error: ", 1)[1]
     assert REFUSAL_RE.match(msg) and "unstable" in msg and "growth rate" in msg and "1/s" in msg, msg
+
+
+# -- studies: an unstable case is archived as unstable; a NaN nobody documented is never archived ----------
+def _study(tmp_path, extra=""):
+    from moored_body.studies.definition import loads
+    return loads(f"""
+name = "zg_sweep"
+[base]
+depth = 36.576
+[[axes]]
+name = "zg"
+values = [-0.05, {0.26 * FT!r}]
+[analyses.natural_frequencies]
+[analyses.rao]
+omega = [0.3, 0.5]
+{extra}
+""")
+
+
+def test_study_archives_the_unstable_case_with_its_flag_and_growth_rate(tmp_path):
+    from moored_body.studies import archive
+    from moored_body.studies.runner import run_to_archive
+    path = tmp_path / "a.h5"
+    run_to_archive(_study(tmp_path), path)
+    res = archive.load(path, "zg_sweep")
+    nf, r = res.analyses["natural_frequencies"], res.analyses["rao"]
+    np.testing.assert_array_equal(nf["unstable"].data, [False, True], err_msg="natural_frequencies.unstable per zg")
+    g = nf["growth_rate"].data
+    np.testing.assert_allclose(g[1], natural_frequencies(UNSTABLE).growth_rate[0], rtol=1e-12,
+                               err_msg="stored growth rate of the unstable case")
+    assert g[1].max() > 0 and not g[0].any(), g
+    assert r["unstable"].data[1].all() and not r["unstable"].data[0].any(), r["unstable"].data
+    # the NaN Table 2's pitch formula gives is documented in the archive itself
+    assert np.isnan(nf["pitch"].data[1]) and "statically unstable" in nf["pitch"].long_name, nf["pitch"].long_name
+
+
+def test_an_undocumented_nan_is_refused_before_archiving(tmp_path):
+    from moored_body.studies.archive import Dataset, Variable
+    from moored_body.studies.runner import check_finite, run
+    study = _study(tmp_path)
+    res = run(study)
+    ds = res.analyses["rao"]
+    surge = ds["surge"].data.copy()
+    surge[1, 0, 1] = np.nan
+    bad = Dataset(coords=ds.coords, data_vars={**ds.data_vars, "surge": Variable(surge, ds["surge"].dims, "m/m")},
+                  attrs=ds.attrs, aux_coords=ds.aux_coords)
+    from moored_body.model.errors import NonFiniteResultError
+    with pytest.raises(NonFiniteResultError) as ei:
+        check_finite(study, "rao", bad)
+    msg = str(ei.value)
+    assert REFUSAL_RE.match(msg), msg
+    assert "rao.surge" in msg and "zg=0.0792" in msg and "omega=0.5" in msg and "nothing was archived" in msg, msg
+    # the documented NaN of natural_frequencies passes, the infinity of no analysis does
+    check_finite(study, "natural_frequencies", res.analyses["natural_frequencies"])
+
+
+def test_cli_study_run_refuses_a_cda_beyond_the_table_before_computing(tmp_path):
+    f = tmp_path / "s.toml"
+    f.write_text('name = "big"\n[analyses.rao]\nomega = [0.3]\ncda = [1e308]\n')
+    rc, out, err = _run(["study", "run", "-q", str(f), "-o", str(tmp_path / "a.h5")])
+    assert rc == 2, (rc, err)
+    line = err.strip().splitlines()[-1].split("error: ", 1)[1]
+    assert REFUSAL_RE.match(line) and "analyses.rao.cda" in line and "30.48" in line, line
+    assert not (tmp_path / "a.h5").exists()

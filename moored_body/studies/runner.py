@@ -30,7 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..model.errors import ArchiveError, MooredBodyError, refusal
+from ..model.errors import ArchiveError, MooredBodyError, NonFiniteResultError, refusal
 from ..version import __version__
 from .analyses import REGISTRY, Layout
 from .archive import Dataset, StudyResult, Variable, list_studies, write
@@ -468,11 +468,45 @@ def layout(study: Study) -> Layout:
     return Layout(coords, aux, tuple(aux), study.shape, study.dims)
 
 
+def check_finite(study: Study, kind: str, ds: Dataset) -> Dataset:
+    """Refuse (:class:`NonFiniteResultError`) a NaN or infinity that the analysis does not document.
+
+    An analysis module documents the non-finite values it may produce in ``NAN_MEANS`` and ``INF_MEANS``
+    (variable -> meaning); their meaning is appended to the variable's ``long_name`` so the archive says it.
+    Any other NaN or infinity is an answer outside the model's range and is never archived.
+    """
+    mod = REGISTRY[kind]
+    nan_ok, inf_ok = getattr(mod, "NAN_MEANS", {}), getattr(mod, "INF_MEANS", {})
+    out = {}
+    for name, v in ds.data_vars.items():
+        a = v.data
+        if a.dtype.kind in "fc" and name not in ds.aux_coords:  # case parameters (inputs, e.g. depth inf) pass
+            bad = (np.isnan(a) & (name not in nan_ok)) | (np.isinf(a) & (name not in inf_ok))
+            if bad.any():
+                idx = np.unravel_index(int(np.flatnonzero(bad)[0]), a.shape)
+                at = ", ".join(f"{d}={_coord_text(ds, d, i)}" for d, i in zip(v.dims, idx))
+                raise NonFiniteResultError(refusal(
+                    f"study {study.name!r} {kind}.{name}", complex(a[idx]) if a.dtype.kind == "c" else float(a[idx]),
+                    "finite numbers", v.units, detail=f"{int(np.count_nonzero(bad))} of {a.size} values not finite, "
+                    f"first at {at}: the case is beyond the range where the model stays finite; nothing was archived"))
+        means = "; ".join(m for m in (nan_ok.get(name), inf_ok.get(name)) if m)
+        if means:
+            v = Variable(v.data, v.dims, v.units, f"{v.long_name}; {means}" if v.long_name else means)
+        out[name] = v
+    return Dataset(coords=ds.coords, data_vars=out, attrs=ds.attrs, aux_coords=ds.aux_coords)
+
+
+def _coord_text(ds: Dataset, dim: str, i: int) -> str:
+    c = ds.coords.get(dim)
+    return f"{c.data[i]:g}" if c is not None and c.data.dtype.kind in "fiu" else str(i)
+
+
 def assemble(study: Study, parts: dict[Unit, dict[str, np.ndarray]], *, elapsed: float = math.nan) -> StudyResult:
-    """Turn the arrays of all work units into a :class:`StudyResult` (case dims reshaped)."""
+    """Turn the arrays of all work units into a :class:`StudyResult` (case dims reshaped); a NaN or
+    infinity that the analysis does not document is refused (:func:`check_finite`)."""
     lay = layout(study)
-    analyses: dict[str, Dataset] = {a.kind: REGISTRY[a.kind].dataset(a, _concat(a.kind, parts), lay)
-                                    for a in study.analyses}
+    analyses: dict[str, Dataset] = {a.kind: check_finite(study, a.kind, REGISTRY[a.kind].dataset(
+        a, _concat(a.kind, parts), lay)) for a in study.analyses}
     attrs = {
         "title": study.title, "n_cases": study.n_cases, "mode": study.mode,
         "dims": np.array(study.dims, dtype=object), "shape": np.array(study.shape, dtype=np.int64),

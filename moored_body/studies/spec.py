@@ -5,7 +5,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..model.errors import MooredBodyError, ParameterError, check_range, format_value
+from ..model.errors import MooredBodyError, ParameterError, check_range, format_value, refusal
+from ..model.parameters import ANALYSIS_PARAMETERS
+
+_BOUNDS = {p.name: p.hi for p in ANALYSIS_PARAMETERS}
+#: upper bounds of analysis settings shared with the CLI (the one parameter table), SI
+CDA_MAX: float = _BOUNDS["cda"]
+HS_MAX: float = _BOUNDS["hs"]
 
 
 class StudyError(MooredBodyError, ValueError):
@@ -26,19 +32,24 @@ def check_value(name, value, lo, hi, unit, **kw) -> float:
         raise StudyError(str(exc)) from None
 
 
-def positive_tuple(name: str, values, unit: str, *, zero: bool = False) -> tuple[float, ...]:
-    """A non-empty tuple of finite positive (``zero``: non-negative) floats, or :class:`StudyError`."""
+def positive_tuple(name: str, values, unit: str, *, zero: bool = False, hi: float | None = None
+                   ) -> tuple[float, ...]:
+    """A non-empty tuple of finite positive (``zero``: non-negative) floats up to ``hi`` (the parameter
+    table's bound, in ``unit``), or :class:`StudyError`."""
     try:
         arr = np.atleast_1d(np.asarray(values, dtype=float))
     except (TypeError, ValueError):
-        raise StudyError(f"{name}: allowed a list of numbers. Got: {values!r}") from None
+        raise StudyError(refusal(name, repr(values), "a list of numbers", raw=True)) from None
     if arr.ndim != 1 or arr.size == 0:
-        raise StudyError(f"{name}: allowed a non-empty list of numbers. Got: {values!r}")
+        raise StudyError(refusal(name, repr(values), "a non-empty list of numbers", raw=True))
     bad = ~np.isfinite(arr) | ((arr < 0) if zero else (arr <= 0))
+    if hi is not None:
+        bad |= arr > hi
     if bad.any():
         lo = "[0" if zero else "(0"
-        raise StudyError(f"{name}: allowed {lo}, inf) {unit}. Got: {float(arr[bad][0])!r} {unit}")
+        top = "inf)" if hi is None else f"{hi:.6g}]"
+        raise StudyError(refusal(name, float(arr[bad][0]), f"{lo}, {top}", unit))
     return tuple(arr.tolist())
 
 
-__all__ = ["StudyError", "parameter_message", "check_value", "positive_tuple"]
+__all__ = ["CDA_MAX", "HS_MAX", "StudyError", "parameter_message", "check_value", "positive_tuple"]

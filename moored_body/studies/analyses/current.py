@@ -40,6 +40,13 @@ from ..spec import positive_tuple
 from .base import Layout, one_per_case
 
 KIND = "current"
+#: variables that may hold NaN or inf, and what it means there (the runner refuses any other)
+NAN_MEANS = {"pitch_moment_coefficient": "NaN: undefined at zero speed (the coefficient divides by U^2)",
+             "pitch_equilibrium_infinite_speed": "NaN: no positive non-zero pitch equilibrium",
+             "stable_heading": "NaN: no positive non-zero heading equilibrium"}
+INF_MEANS = {"critical_speed_vertical": "inf: stable at every speed",
+             "critical_speed_vertical_simplified": "inf: stable at every speed",
+             "critical_speed_horizontal": "inf: stable at every speed"}
 QUANTITIES = {"speeds": SPEED, "net_buoyancy": FORCE}
 ANGLES = np.linspace(-90.0, 90.0, 181) * DEG
 work_units = one_per_case
@@ -64,7 +71,8 @@ class Spec:
     net_buoyancy: tuple[float, ...] = tuple((np.array([20.0, 60.0, 120.0]) * FORCE.factor).tolist())
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "speeds", positive_tuple("analyses.current.speeds", self.speeds, "m/s", zero=True))
+        object.__setattr__(self, "speeds", positive_tuple("analyses.current.speeds", self.speeds, "m/s",
+                                                                 zero=True, hi=50.0))
         object.__setattr__(self, "net_buoyancy", positive_tuple("analyses.current.net_buoyancy",
                                                                 self.net_buoyancy, "N"))
 

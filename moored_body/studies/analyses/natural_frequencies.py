@@ -13,6 +13,11 @@ from .base import Layout, batches
 
 KIND = "natural_frequencies"
 QUANTITIES: dict = {}
+#: variables that may hold NaN, and what a NaN means there (the runner refuses any other NaN)
+NAN_MEANS = {"pitch": "NaN: statically unstable in pitch (negative restoring; see unstable, growth_rate)",
+             "surge": "NaN: statically unstable in surge (see unstable, growth_rate)",
+             "sway_yaw": "NaN: statically unstable in sway-yaw (see unstable, growth_rate)",
+             "coupled": "NaN: a statically unstable mode (see growth_rate)"}
 work_units = batches
 
 
@@ -25,7 +30,9 @@ class Spec:
 
 def compute(study, spec: Spec, start: int, stop: int) -> dict[str, np.ndarray]:
     nf = natural_frequencies(study.cases(start, stop))
-    return {"pitch": nf.pitch, "surge": nf.surge, "sway_yaw": nf.sway_yaw, "coupled": nf.coupled}
+    growth = np.zeros(nf.coupled.shape) if nf.growth_rate is None else np.asarray(nf.growth_rate, float)
+    return {"pitch": nf.pitch, "surge": nf.surge, "sway_yaw": nf.sway_yaw, "coupled": nf.coupled,
+            "growth_rate": growth, "unstable": growth.max(axis=-1) > 0}
 
 
 def dataset(spec: Spec, d: dict[str, np.ndarray], layout: Layout) -> Dataset:
@@ -35,5 +42,8 @@ def dataset(spec: Spec, d: dict[str, np.ndarray], layout: Layout) -> Dataset:
     dv = {"pitch": cv(d["pitch"], (), "rad/s", "pitch natural frequency, Table 2 formula"),
           "surge": cv(d["surge"], (), "rad/s", "surge natural frequency, Table 2 formula"),
           "sway_yaw": cv(d["sway_yaw"], (), "rad/s", "sway-yaw natural frequency, Table 2 formula"),
-          "coupled": cv(d["coupled"], ("coupled_mode",), "rad/s", "coupled undamped eigenfrequencies")}
+          "coupled": cv(d["coupled"], ("coupled_mode",), "rad/s", "coupled undamped eigenfrequencies"),
+          "growth_rate": cv(d["growth_rate"], ("coupled_mode",), "s-1",
+                            "growth rate sqrt(-omega^2) of a statically unstable coupled mode, 0 if stable"),
+          "unstable": cv(d["unstable"], (), "1", "statically unstable (a negative coupled omega^2)")}
     return layout.dataset(KIND, coords, dv)

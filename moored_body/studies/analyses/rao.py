@@ -10,7 +10,7 @@ import numpy as np
 from ...frequency.rao import CDA_A, MODES, rao
 from ...model.units import FREQUENCY, LENGTH
 from ..archive import Dataset, Variable
-from ..spec import StudyError, positive_tuple
+from ..spec import CDA_MAX, StudyError, positive_tuple
 from .base import Layout, batches
 
 KIND = "rao"
@@ -43,8 +43,9 @@ class Spec:
         if self.grid not in ("omega", "wavelength"):
             raise StudyError(f"analyses.rao.grid: allowed 'omega' or 'wavelength'. Got: {self.grid!r}")
         unit = "rad/s" if self.grid == "omega" else "m"
-        object.__setattr__(self, "values", positive_tuple(f"analyses.rao.{self.grid}", self.values, unit))
-        object.__setattr__(self, "cda", positive_tuple("analyses.rao.cda", self.cda, "m", zero=True))
+        object.__setattr__(self, "values", positive_tuple(f"analyses.rao.{self.grid}", self.values, unit,
+                                                                hi=10.0 if self.grid == "omega" else 1.0e5))
+        object.__setattr__(self, "cda", positive_tuple("analyses.rao.cda", self.cda, "m", zero=True, hi=CDA_MAX))
 
 
 def compute(study, spec: Spec, start: int, stop: int) -> dict[str, np.ndarray]:
@@ -61,6 +62,7 @@ def compute(study, spec: Spec, start: int, stop: int) -> dict[str, np.ndarray]:
     out["converged"] = rs(r.converged)
     out["iterations"] = rs(r.iterations).astype(np.uint16)
     out.update({f: rs(r.flags[f]) for f in FLAGS})
+    out["unstable"] = rs(r.flags["unstable"])
     other = "wavelength" if spec.grid == "omega" else "omega"
     out[other] = getattr(r, other)[::nc]
     out["amplitude"] = rs(r.amplitude)
@@ -80,6 +82,8 @@ def dataset(spec: Spec, d: dict[str, np.ndarray], layout: Layout) -> Dataset:
     dv["iterations"] = cv(d["iterations"], ex, "1")
     for f in FLAGS:
         dv[f] = cv(d[f], ex, "1", f"validity flag {f} at wave amplitude C_D A / C_D")
+    dv["unstable"] = cv(d["unstable"], ex, "1", "statically unstable case: no steady response exists (the "
+                        "amplitudes are the formal linear solution)")
     dv[other] = cv(d[other], (g,), "m" if other == "wavelength" else "rad/s")
     dv["amplitude"] = cv(d["amplitude"], ("cda",), "m", "wave amplitude the flags refer to")
     return layout.dataset(KIND, coords, dv)

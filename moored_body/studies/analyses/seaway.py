@@ -13,11 +13,14 @@ from ...model.errors import ParameterError
 from ...model.spectra import Spreading, make_spectrum
 from ...model.units import FREQUENCY, LENGTH, TIME
 from ..archive import Dataset, Variable
-from ..spec import StudyError, check_value, parameter_message, positive_tuple
+from ..spec import CDA_MAX, HS_MAX, StudyError, check_value, parameter_message, positive_tuple
 from .base import Layout, batches
 from .rao import FLAGS
 
 KIND = "seaway"
+#: variables that may hold NaN, and what a NaN means there (the runner refuses any other NaN)
+NAN_MEANS = {f"{kind}_{m}": "NaN: the sea does not excite this response (significant amplitude 0)"
+             for kind in ("most_probable_max", "zero_crossing_period") for m in MODES}
 #: units of seaway statistics
 SEAWAY_UNITS = {"surge": "m", "sway": "m", "pitch": "rad", "yaw": "rad", "tension": "N"}
 QUANTITIES = {"hs": LENGTH, "cda": LENGTH, "omega": FREQUENCY, "duration": TIME, "tp": TIME, "tz": TIME}
@@ -71,12 +74,14 @@ class Spec:
     n_directions: int | None = None
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "hs", positive_tuple("analyses.seaway.hs", self.hs, "m"))
-        object.__setattr__(self, "cda", positive_tuple("analyses.seaway.cda", self.cda, "m", zero=True))
+        object.__setattr__(self, "hs", positive_tuple("analyses.seaway.hs", self.hs, "m", hi=HS_MAX))
+        object.__setattr__(self, "cda", positive_tuple("analyses.seaway.cda", self.cda, "m", zero=True,
+                                                             hi=CDA_MAX))
         if self.damping not in ("equivalent", "stochastic"):
             raise StudyError(f"analyses.seaway.damping: allowed 'equivalent' or 'stochastic'. Got: {self.damping!r}")
         if self.omega is not None:
-            object.__setattr__(self, "omega", positive_tuple("analyses.seaway.omega", self.omega, "rad/s"))
+            object.__setattr__(self, "omega", positive_tuple("analyses.seaway.omega", self.omega, "rad/s",
+                                                                   hi=10.0))
         check_value("analyses.seaway.duration", self.duration, 0.0, None, "s", lo_open=True)
         self.sea()  # validates the spectrum and the spreading now
 

@@ -10,7 +10,7 @@ import numpy as np
 from ...model.units import LENGTH
 from ...model.waves import pm_characteristics
 from ..archive import Dataset, Variable
-from ..spec import positive_tuple
+from ..spec import HS_MAX, positive_tuple
 from .base import Layout
 
 KIND = "spectrum"
@@ -31,7 +31,7 @@ class Spec:
     hs: tuple[float, ...] = tuple((np.array([1.0, 5.0, 10.0, 20.0, 30.0, 40.0]) * LENGTH.factor).tolist())
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "hs", positive_tuple("analyses.spectrum.hs", self.hs, "m"))
+        object.__setattr__(self, "hs", positive_tuple("analyses.spectrum.hs", self.hs, "m", hi=HS_MAX))
 
 
 def work_units(study, spec: Spec) -> list[tuple[int, int]]:

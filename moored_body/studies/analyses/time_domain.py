@@ -43,6 +43,9 @@ STATISTIC_VARIABLES = {
     "slack_rate": ("1/h", "slack-cable onsets per hour after the wave ramp"),
     "slack_fraction": ("1", "fraction of the samples with a slack cable, after the wave ramp"),
 }
+#: variables that may hold NaN, and what a NaN means there (the runner refuses any other NaN)
+NAN_MEANS = {k: "NaN: fewer than 2 up-crossings of the mean after the wave ramp" for k in STATISTIC_VARIABLES
+             if k.endswith("_zero_crossing_period")}
 work_units = one_per_case
 
 
