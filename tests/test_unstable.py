@@ -100,6 +100,8 @@ values = [-0.05, {0.26 * FT!r}]
 [analyses.natural_frequencies]
 [analyses.rao]
 omega = [0.3, 0.5]
+[analyses.seaway]
+hs = [1.0]
 {extra}
 """)
 
@@ -117,6 +119,7 @@ def test_study_archives_the_unstable_case_with_its_flag_and_growth_rate(tmp_path
                                err_msg="stored growth rate of the unstable case")
     assert g[1].max() > 0 and not g[0].any(), g
     assert r["unstable"].data[1].all() and not r["unstable"].data[0].any(), r["unstable"].data
+    np.testing.assert_array_equal(res.analyses["seaway"]["unstable"].data, [False, True], err_msg="seaway.unstable")
     # the NaN Table 2's pitch formula gives is documented in the archive itself
     assert np.isnan(nf["pitch"].data[1]) and "statically unstable" in nf["pitch"].long_name, nf["pitch"].long_name
 

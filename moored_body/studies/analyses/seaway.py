@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ...frequency.rao import MODES
+from ...frequency.rao import MODES, natural_frequencies
 from ...frequency.seaway import significant
 from ...model.errors import ParameterError
 from ...model.spectra import Spreading, make_spectrum
@@ -102,9 +102,10 @@ def compute(study, spec: Spec, start: int, stop: int) -> dict[str, np.ndarray]:
     kw = {"omega": np.asarray(spec.omega)} if spec.omega is not None else {}
     if spec.spectrum != "pm" or spec.spreading != "none":
         kw["spectrum"], kw["spreading"] = spec.sea()
-    sw = significant(study.cases(start, stop), np.asarray(spec.hs), cda=np.asarray(spec.cda), damping=spec.damping,
+    cases = study.cases(start, stop)
+    sw = significant(cases, np.asarray(spec.hs), cda=np.asarray(spec.cda), damping=spec.damping,
                      duration=spec.duration, **kw)
-    out = {}
+    out = {"unstable": np.asarray(natural_frequencies(cases).unstable, bool)}
     for m in MODES:
         out[f"significant_{m}"] = np.asarray(sw.significant[m], float)
         out[f"most_probable_max_{m}"] = np.asarray(sw.most_probable_max[m], float)
@@ -130,4 +131,6 @@ def dataset(spec: Spec, d: dict[str, np.ndarray], layout: Layout) -> Dataset:
     for f in FLAGS:
         dv[f] = cv(d[f], ex, "1")
     dv["converged"] = cv(d["converged"], ex, "1")
+    dv["unstable"] = cv(d["unstable"], (), "1", "statically unstable case: no stationary response exists (the "
+                        "statistics are the formal linear solution)")
     return layout.dataset(KIND, coords, dv)
