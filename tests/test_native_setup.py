@@ -273,9 +273,10 @@ def test_wavenumber_and_depth_factors(native, depth):
     k_py = np.array([float(wavenumber(w, depth)) for w in omega])  # one omega at a time, as the C solves it
     k_c = np.array([native.wavenumber(w, depth) for w in omega])
     assert_allclose(k_c, k_py, rtol=RTOL, atol=0.0, err_msg=f"wavenumber at depth {depth} m")
-    # Eq. (3) holds to round-off where the Python's start is finite: for K0 h below ~1e-13 (omega = 1e-6 rad/s
-    # at 5 cm depth) 1 - exp(-(K0 h)^1.25) rounds to 0 and both return inf (reported to the lead, waves.py)
-    ok = omega**2 / 9.8066352 * depth > 1e-12 if not math.isinf(depth) else omega > 0
+    # Eq. (3) holds to round-off at every omega > 0, also for K0 h down to ~1e-13 (omega = 1e-6 rad/s at 5 cm
+    # depth), where the former start 1 - exp(-(K0 h)^1.25) rounded to 0 and both returned inf
+    assert np.all(np.isfinite(k_py)) and np.all(np.isfinite(k_c)), (k_py, k_c)
+    ok = omega > 0
     rhs = 9.8066352 * k_c * (1.0 if math.isinf(depth) else np.tanh(k_c * depth))
     assert_allclose(rhs[ok], omega[ok] ** 2, rtol=1e-13, atol=0.0, err_msg=f"dispersion residual at depth {depth} m")
     ok = np.isfinite(k_py)

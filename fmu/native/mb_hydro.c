@@ -511,11 +511,9 @@ int mb_wavenumber(double omega, double depth, double *k, MBError *err)
     }
     double h = depth;
     double x0 = k0 * h;
-    /* start: Guo (2002) explicit approximation */
-    double y = x0 * pow(1.0 - exp(-pow(fmax(x0, 1e-300), 1.25)), -0.4);
-    if (!(x0 > 0)) {
-        y = 0.0;
-    }
+    /* start: Guo (2002) explicit approximation with expm1 (no overflow for small K0 h); below 1e-6 the
+     * shallow-water limit K h = sqrt(K0 h) starts (waves.py does the same) */
+    double y = x0 >= 1e-6 ? x0 * pow(-expm1(-pow(x0, 1.25)), -0.4) : sqrt(fmax(x0, 0.0));
     for (int it = 0; it < 50; it++) {
         double t = tanh(y);
         double f = y * t - x0;

@@ -39,9 +39,11 @@ def wavenumber(omega, depth: float = math.inf, g: float = G):
         return k0
     h = float(depth)
     x0 = k0 * h
-    # start: Guo (2002) explicit approximation, accurate to 0.75 % for all depths
-    y = x0 * (1.0 - np.exp(-np.power(np.maximum(x0, 1e-300), 1.25))) ** (-0.4) if x0.size else x0
-    y = np.where(x0 > 0, y, 0.0)
+    # start: Guo (2002) explicit approximation, accurate to 0.75 % for all depths, written with expm1 so that
+    # it does not overflow for small K0 h; below 1e-6 the shallow-water limit K h = sqrt(K0 h) (its limit) starts
+    with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
+        guo = x0 * (-np.expm1(-np.power(np.maximum(x0, 1e-6), 1.25))) ** (-0.4)
+    y = np.where(x0 >= 1e-6, guo, np.sqrt(np.maximum(x0, 0.0)))
     for _ in range(50):
         t = np.tanh(y)
         f = y * t - x0
