@@ -14,6 +14,7 @@ import pytest
 from moored_body import coefficients, natural_frequencies, rao, scheme_a
 from moored_body.cli import main
 from moored_body.model.casefile import CaseFileError, case_from_dict, load_case, scheme_a_path
+from moored_body.model.errors import REFUSAL_RE
 from moored_body.model.units import RHO_SEA, G
 
 R, LC = 0.3, 3.4  # m: radius and parallel length of the test cylinder
@@ -161,3 +162,22 @@ def test_study_file_takes_a_case_file(tmp_path):
     assert a.cases() == b.cases()
     with pytest.raises(StudyError, match="^case: case file: allowed a readable TOML file"):
         loads('name = "x"\ncase = "/nonexistent.toml"\n')
+
+
+@pytest.mark.parametrize("change, expected", [
+    (("length = 20.104", "length = -3"), "hull.length: allowed (0, inf) ft. Got: -3.0 ft"),
+    (("static_tension = 60.0", "static_tension = 1e6"),
+     "body.static_tension: allowed (0, 2779.74) lbf. Got: 1000000.0 lbf"),
+    (("depth = 120.0", "depth = -5"), "mooring.depth: allowed (0, inf) ft. Got: -5.0 ft"),
+    (("heading = 180 ", "heading = [1, 2] "), "heading: allowed a number deg. Got: [1, 2] deg"),
+])
+def test_us_case_file_refusals_are_in_the_files_units(tmp_path, change, expected):
+    """A US case file's refusal states the value and the allowed range in ft / lbf (not in SI)."""
+    text = scheme_a_path().read_text()
+    assert change[0] in text, change
+    p = tmp_path / "bad.toml"
+    p.write_text(text.replace(change[0], change[1], 1))
+    with pytest.raises(CaseFileError) as ei:
+        load_case(p)
+    assert str(ei.value) == expected, str(ei.value)
+    assert REFUSAL_RE.match(str(ei.value))

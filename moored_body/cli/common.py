@@ -230,6 +230,10 @@ def reraise_for_cli(exc: ParameterError, system: str) -> CliError:
     """Restate a core ParameterError with the option name and the user's units."""
     opt, q = _FIELD_TO_OPT.get(exc.name, (exc.name, None))
     if q is not None and system == "us" and isinstance(exc.value, (int, float)):
+        allowed = q.interval_from_si(exc.allowed, system)
+        if allowed is not None:
+            return CliError(refusal(opt, q.from_si(exc.value, system), allowed, q.unit(system),
+                                    detail=f"= {exc.value:g} {exc.unit}"))
         return CliError(refusal(opt, q.from_si(exc.value, system), f"{exc.allowed} {exc.unit} (SI)", q.unit(system),
                                 detail=f"= {exc.value:g} {exc.unit}"))
     return CliError(refusal(opt, exc.value, exc.allowed, exc.unit))

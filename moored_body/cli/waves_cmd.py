@@ -321,7 +321,8 @@ def _seaway(args) -> int:
                      if sw.flags[k][0, 0, j])
         rows.append([float(LENGTH.from_si(h, s))] + [float(_SIG_Q[m].from_si(sw.significant[m][0, 0, j], s))
                                                       for m in MODES]
-                    + [float(FORCE.from_si(sw.most_probable_max["tension"][0, 0, j], s)),
+                    + [float(FORCE.from_si(sw.most_probable_max["tension"][0, 0, j], s))
+                       if sw.significant["tension"][0, 0, j] > 0 else "-",  # not excited: no maximum
                        float(sw.slack_rate[0, 0, j]), fl or "-"])
     print(table(heads, rows))
     if args.envelope:

@@ -86,16 +86,17 @@ def scheme_a_path() -> Path:
 
 
 def _num(table: dict, key: str, where: str, system: str, *, required: bool = False, default=None):
+    name = f"{where}.{key}" if where else key
     if key not in table:
         if required:
-            raise CaseFileError(f"{where}.{key}", None, "a number (required)", QUANTITIES[key].unit(system))
+            raise CaseFileError(name, None, "a number (required)", QUANTITIES[key].unit(system))
         return default
     v = table[key]
     q = QUANTITIES[key]
     if isinstance(v, str) and v.strip().lower() in ("inf", "+inf"):
         v = math.inf
     if isinstance(v, bool) or not isinstance(v, (int, float)) or math.isnan(v):
-        raise CaseFileError(f"{where}.{key}", v, "a number", q.unit(system))
+        raise CaseFileError(name, v, "a number", q.unit(system))
     return q.to_si(float(v), system)
 
 
@@ -174,8 +175,7 @@ def case_from_dict(d: dict[str, Any], *, path: str = "") -> CaseFile:
     except CaseFileError:
         raise
     except ParameterError as exc:  # from the profile classes: named hull...
-        name = exc.name if exc.name.startswith("hull") else f"hull.{exc.name}"
-        raise CaseFileError(name, exc.value, exc.allowed, exc.unit) from None
+        raise _restated(exc, "hull", system, LENGTH if exc.unit == "m" else None) from None
     b = d.get("body", {})
     _check_keys(b, {"static_tension", "mass", "zg", "cg_above_baseline", "attachment_offset", "cg_from_nose",
                     "inertia_cg", "gyration_radius", "drag_coefficient", "surge_drag"}, "body")
@@ -237,10 +237,13 @@ def case_from_dict(d: dict[str, Any], *, path: str = "") -> CaseFile:
            if k in mo}
     try:
         mooring = Mooring(**mkw)
-        heading = _num(d, "heading", "case file", system, default=math.pi)
-        case = Case(body=body, mooring=mooring, heading=heading)
     except ParameterError as exc:
         raise _restated(exc, "mooring", system) from None
+    heading = _num(d, "heading", "", system, default=math.pi)
+    try:
+        case = Case(body=body, mooring=mooring, heading=heading)
+    except ParameterError as exc:
+        raise _restated(exc, "", system) from None
     cur = d.get("current")
     source = None
     if cur is not None:
@@ -254,12 +257,16 @@ def case_from_dict(d: dict[str, Any], *, path: str = "") -> CaseFile:
     return CaseFile(case=case, current=source, path=path, name=str(d.get("name", "")))
 
 
-def _restated(exc: ParameterError, table: str, system: str) -> CaseFileError:
-    q = QUANTITIES.get(exc.name)
-    if q is not None and system == "us" and isinstance(exc.value, (int, float)):
-        return CaseFileError(f"{table}.{exc.name}", q.from_si(exc.value, system),
-                             f"{exc.allowed} {exc.unit} (SI)", q.unit(system))
-    return CaseFileError(f"{table}.{exc.name}", exc.value, exc.allowed, exc.unit)
+def _restated(exc: ParameterError, table: str, system: str, q=None) -> CaseFileError:
+    """A library ParameterError (SI) restated with the file's key and in the file's units."""
+    q = q or QUANTITIES.get(exc.name.rsplit(".", 1)[-1])
+    name = exc.name if not table or exc.name.startswith(table) else f"{table}.{exc.name}"
+    if q is not None and system == "us" and isinstance(exc.value, (int, float)) and not isinstance(exc.value, bool):
+        allowed = q.interval_from_si(exc.allowed, system)
+        if allowed is None:
+            return CaseFileError(name, q.from_si(exc.value, system), f"{exc.allowed} {exc.unit} (SI)", q.unit(system))
+        return CaseFileError(name, q.from_si(exc.value, system), allowed, q.unit(system))
+    return CaseFileError(name, exc.value, exc.allowed, exc.unit)
 
 
 def load_case(path) -> CaseFile:

@@ -11,6 +11,7 @@ Units and constants (g, the sea-water density of Table 1): docs/theory.md#units.
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 
 FT = 0.3048  #: m per international foot (exact)
@@ -42,6 +43,23 @@ class Quantity:
 
     def unit(self, system: str) -> str:
         return self.si if system == "si" else self.us
+
+    def interval_from_si(self, allowed: str, system: str) -> str | None:
+        """An SI interval text such as ``(0, 12364.9)`` or ``[-0.2667, 0.2667]`` in ``system`` units, or None
+        when ``allowed`` is not a plain interval (then it can only be stated in SI)."""
+        m = _INTERVAL.match(allowed.strip())
+        if m is None:
+            return None
+
+        def f(t: str) -> str:
+            v = float(t)
+            return t if math.isinf(v) else f"{self.from_si(v, system):.6g}"
+
+        return f"{m['l']}{f(m['a'])}, {f(m['b'])}{m['r']}{m['rest'] or ''}"
+
+
+_NUM = r"[-+]?(?:inf|\d+(?:\.\d*)?(?:e[-+]?\d+)?)"
+_INTERVAL = re.compile(rf"^(?P<l>[\[(])\s*(?P<a>{_NUM}),\s*(?P<b>{_NUM})\s*(?P<r>[\])])(?P<rest> or inf)?$")
 
 
 LENGTH = Quantity("m", "ft", FT)
