@@ -37,8 +37,24 @@ VOLUME_A = MASS_NEUTRAL_A / RHO_SEA
 _N_NODES = 24  # Gauss points per segment; S_A is piecewise polynomial, so this is exact for it
 
 
+class _Displacement:
+    """Volume and centre of buoyancy from the quadrature nodes ``nodes() -> (s, w, R)`` of a hull."""
+
+    @cached_property
+    def volume(self) -> float:
+        """Displaced volume ``integral S_A ds`` (m^3)."""
+        s, w, r = self.nodes()
+        return float(np.sum(w * np.pi * r**2))
+
+    @cached_property
+    def lcb_from_nose(self) -> float:
+        """Longitudinal centre of buoyancy aft of the nose (m)."""
+        s, w, r = self.nodes()
+        return float(np.sum(w * np.pi * r**2 * s)) / self.volume
+
+
 @dataclass(frozen=True, kw_only=True)
-class HullProfile:
+class HullProfile(_Displacement):
     """Hemispherical nose, cylinder, conical tail.
 
     Parameters
@@ -106,17 +122,6 @@ class HullProfile:
         """
         return self._quadrature
 
-    @cached_property
-    def volume(self) -> float:
-        """Displaced volume ``integral S_A ds`` (m^3)."""
-        s, w, r = self.nodes()
-        return float(np.sum(w * np.pi * r**2))
-
-    @cached_property
-    def lcb_from_nose(self) -> float:
-        """Longitudinal centre of buoyancy aft of the nose (m)."""
-        s, w, r = self.nodes()
-        return float(np.sum(w * np.pi * r**2 * s)) / self.volume
 
     # -- fit ----------------------------------------------------------------------
     @classmethod
@@ -250,7 +255,7 @@ class Segment:
 
 
 @dataclass(frozen=True, kw_only=True)
-class ProfileHull:
+class ProfileHull(_Displacement):
     """Any body of revolution: segments from the nose aft (issue 11 case files).
 
     Same interface as :class:`HullProfile`: ``length``, ``radius`` (the largest section radius, also the
@@ -322,17 +327,6 @@ class ProfileHull:
         """Quadrature nodes ``(s, w, R)`` (m), as :meth:`HullProfile.nodes`."""
         return self._quadrature
 
-    @cached_property
-    def volume(self) -> float:
-        """Displaced volume (m^3)."""
-        s, w, r = self.nodes()
-        return float(np.sum(w * np.pi * r**2))
-
-    @cached_property
-    def lcb_from_nose(self) -> float:
-        """Centre of buoyancy aft of the nose (m)."""
-        s, w, r = self.nodes()
-        return float(np.sum(w * np.pi * r**2 * s)) / self.volume
 
 
 def points_hull(points) -> ProfileHull:
