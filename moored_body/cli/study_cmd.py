@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import csv
 import json
 import math
 import os
@@ -15,6 +14,7 @@ import numpy as np
 from ..model.errors import refusal
 from ..studies import archive as arc
 from ..studies import storage
+from ..studies.export import write_csv
 from .common import CliError, display, jsonable
 from .plots import check_png
 
@@ -240,38 +240,6 @@ def _archive_show(args) -> int:
     return 0
 
 
-def _export_blocks(ds: arc.Dataset):
-    """Tidy tables: one per distinct set of dimensions, coordinates as the first columns.
-
-    Each block holds the variables sharing those dimensions, one row per element; the
-    auxiliary case coordinates (zip studies) are repeated as columns.
-    """
-    groups: dict[tuple[str, ...], list[str]] = {}
-    for n, v in ds.data_vars.items():
-        if n not in ds.aux_coords:
-            groups.setdefault(v.dims, []).append(n)
-    for dims, names in sorted(groups.items(), key=lambda kv: len(kv[0])):
-        coords = [ds.coords[d].data for d in dims]
-        grids = np.meshgrid(*coords, indexing="ij") if dims else []
-        cols: dict[str, np.ndarray] = {d: g.ravel() for d, g in zip(dims, grids)}
-        units = {d: ds.coords[d].units for d in dims}
-        shape = tuple(len(c) for c in coords)
-        for n in list(ds.aux_coords) + names:
-            v = ds.data_vars[n]
-            if not set(v.dims) <= set(dims):
-                continue
-            idx = [dims.index(d) for d in v.dims]
-            arr = np.moveaxis(v.data.reshape(v.data.shape + (1,) * (len(dims) - len(v.dims))),
-                              list(range(len(v.dims))), idx)
-            arr = np.broadcast_to(arr, shape)
-            if np.iscomplexobj(arr):
-                for suffix, part in (("_re", arr.real), ("_im", arr.imag), ("_abs", np.abs(arr))):
-                    cols[n + suffix], units[n + suffix] = part.ravel(), v.units
-            else:
-                cols[n], units[n] = arr.ravel(), v.units
-        yield dims, cols, units
-
-
 def _archive_export(args) -> int:
     if args.format == "json" and args.units != "si":
         raise CliError(f"--units: allowed si with --format json (JSON is always SI, with a unit per variable). "
@@ -306,36 +274,11 @@ def _archive_export(args) -> int:
             json.dump(jsonable(payload), out, allow_nan=False)
             out.write("\n")
         else:
-            w = csv.writer(out)
-            first = True
-            for k in kinds:
-                for dims, cols, units in _export_blocks(r.analyses[k]):
-                    if args.units != "si":
-                        for c in cols:
-                            cols[c], units[c] = display(cols[c], units[c], args.units)
-                    if not first:
-                        w.writerow([])
-                    first = False
-                    w.writerow([f"# study {r.name}; analysis {k}; dims ({' '.join(dims)}); rows: names, units, "
-                                "values"])
-                    w.writerow(list(cols))
-                    w.writerow([units[c] for c in cols])
-                    data = [cols[c] for c in cols]
-                    n = len(data[0]) if data else 0
-                    for j in range(n):
-                        w.writerow([_csv_num(col[j]) for col in data])
+            write_csv(out, r, kinds, None if args.units == "si" else lambda c, u: display(c, u, args.units))
     finally:
         if out is not sys.stdout:
             out.close()
     return 0
-
-
-def _csv_num(x) -> str:
-    if isinstance(x, (bool, np.bool_)):
-        return "1" if x else "0"
-    if isinstance(x, (np.integer, int)):
-        return str(int(x))
-    return repr(float(x))
 
 
 def _archive_compare(args) -> int:
