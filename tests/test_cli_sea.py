@@ -91,3 +91,21 @@ def test_study_file_takes_the_sea_and_names_bad_keys():
         loads(STUDY.format(spectrum="jonswap", tp=-1))
     msg = str(e.value)
     assert msg.startswith("analyses.seaway.tp") and "allowed (0, inf) s" in msg and "Got:" in msg, msg
+
+
+def test_simulate_takes_the_sea_options_and_runs_the_same_wave_field(capsys):
+    """`simulate --spectrum jonswap --spreading cos-2s` drives the time domain with the WaveField of those
+    options (the JSON echoes them), and a sea option without --waves irregular is refused."""
+    argv = ["simulate", "--waves", "irregular", "--hs", "2", "--spectrum", "jonswap", "--tp", "9", "--gamma", "2",
+            "--spreading", "cos-2s", "--spreading-exponent", "4", "--directions", "5", "--components", "30",
+            "--duration", "200", "-q", "--json"]
+    assert main(argv) == 0
+    out = json.loads(capsys.readouterr().out)
+    w = out["waves"]
+    assert (w["spectrum"], w["tp"], w["gamma"], w["spreading"], w["spreading_exponent"], w["n_directions"]) == \
+        ("jonswap", 9.0, 2.0, "cos-2s", 4.0, 5), w
+    assert out["statistics"]["sway"]["std"] > 0, "a short-crested head sea must excite sway"
+    for bad, opt in ((["simulate", "--tp", "9"], "--tp"), (["simulate", "--spreading", "cos-n"], "--spreading")):
+        assert main(bad) == 2
+        err = capsys.readouterr().err
+        assert f"{opt}: allowed only with --waves irregular" in err and "Got:" in err, err

@@ -16,7 +16,7 @@ import time
 
 import numpy as np
 
-from ..model.errors import ParameterError
+from ..model.errors import ParameterError, refusal
 from ..model.units import ANGLE, FORCE, FREQUENCY, FT, LENGTH, SPEED
 from ..studies import archive as arc
 from ..studies.analyses import time_domain as td
@@ -28,6 +28,8 @@ from ..time_domain.statistics import STATISTIC_KEYS, statistics
 from .common import (
     CliError,
     add_case_options,
+    add_checked,
+    add_sea_options,
     case_dict,
     case_from_args,
     describe_case,
@@ -35,6 +37,7 @@ from .common import (
     parse_float,
     positive_option,
     reraise_for_cli,
+    sea_from_args,
     table,
 )
 from .plots import check_png, save_figure
@@ -75,27 +78,33 @@ def _spec(args) -> td.Spec:
     elif args.waves == "irregular":
         hs = 10.0 * FT if args.hs is None else positive_option(args, "hs", args.hs, LENGTH)
         waves |= {"hs": hs, "seed": args.seed, "n_components": args.components}
-    given = [o for o, v, k in (("--amplitude", args.amplitude, "regular"), ("--omega", args.omega, "regular"),
-                               ("--hs", args.hs, "irregular")) if v is not None and args.waves != k]
+        sea_from_args(args)  # the sea options checked together (one the chosen spectrum does not use is refused)
+        waves |= {"spectrum": args.spectrum, "spreading": args.spreading}
+        waves |= {k: v for k, v in (("tp", args.tp), ("tz", args.tz), ("gamma", args.gamma),
+                                    ("spectrum_file", args.spectrum_file),
+                                    ("spreading_exponent", args.spreading_exponent),
+                                    ("n_directions", args.directions)) if v is not None}
+    sea = [("--spectrum", args.spectrum if args.spectrum != "pm" else None),
+           ("--spreading", args.spreading if args.spreading != "none" else None),
+           *((f"--{d.replace('_', '-')}", getattr(args, d)) for d in ("tp", "tz", "gamma", "spectrum_file",
+                                                                        "spreading_exponent", "directions"))]
+    given = [(o, v, k) for o, v, k in (("--amplitude", args.amplitude, "regular"), ("--omega", args.omega, "regular"),
+                                       ("--hs", args.hs, "irregular"), *((o, v, "irregular") for o, v in sea))
+             if v is not None and args.waves != k]
     if given:
-        raise CliError(f"{given[0]}: allowed only with --waves {'regular' if given[0] != '--hs' else 'irregular'}. "
-                       f"Got: {given[0]} with --waves {args.waves}")
+        opt, v, kind = given[0]
+        raise CliError(refusal(opt, v, f"only with --waves {kind}", detail=f"with --waves {args.waves}"))
     settings = {"damping": args.damping, "cable": args.cable, "ramp_time": args.ramp_time}
     if args.cda is not None:
         settings["cda"] = positive_option(args, "cda", args.cda, LENGTH)
     for name, v in (("duration", args.duration), ("dt", args.dt)):
         if not (v > 0 and math.isfinite(v)):
-            raise CliError(f"--{name}: allowed (0, inf) s. Got: {v:g} s")
+            raise CliError(refusal(f"--{name}", v, "(0, inf)", "s"))
     if args.dt > args.duration:
-        raise CliError(f"--dt: allowed (0, --duration {args.duration:g}] s. Got: {args.dt:g} s")
+        raise CliError(refusal("--dt", args.dt, f"(0, --duration {args.duration:g}]", "s"))
     if args.record_every < 1:
-        raise CliError(f"--record-every: allowed an integer >= 1. Got: {args.record_every}")
-    speed = 0.0
-    if args.current_speed is not None:
-        if not (args.current_speed >= 0 and math.isfinite(args.current_speed)):
-            raise CliError(f"--current-speed: allowed [0, inf) {SPEED.unit(s)}. Got: {args.current_speed:g} "
-                           f"{SPEED.unit(s)}")
-        speed = SPEED.to_si(args.current_speed, s)
+        raise CliError(refusal("--record-every", args.record_every, "an integer >= 1"))
+    speed = 0.0 if args.current_speed is None else SPEED.to_si(args.current_speed, s)  # range: add_checked
     direction = 0.0 if args.current_direction is None else ANGLE.to_si(args.current_direction, s)
     try:
         return td.Spec(waves=waves, settings=settings, duration=args.duration, dt=args.dt,
@@ -177,7 +186,9 @@ def _simulate(args) -> int:
     wave = ("no waves" if w["kind"] == "none" else
             f"regular wave A {LENGTH.from_si(w['amplitude'], s):.4g} {LENGTH.unit(s)}, omega {w['omega']:g} rad/s"
             if w["kind"] == "regular" else
-            f"P-M sea h_1/3 {LENGTH.from_si(w['hs'], s):.4g} {LENGTH.unit(s)}, seed {w['seed']}")
+            f"{_SEA_NAMES.get(w.get('spectrum', 'pm'), w.get('spectrum'))} sea h_1/3 "
+            f"{LENGTH.from_si(w['hs'], s):.4g} {LENGTH.unit(s)}"
+            + (f", {w['spreading']} spreading" if w.get("spreading", "none") != "none" else "") + f", seed {w['seed']}")
     print(f"Case: {describe_case(case, s)}")
     print(f"Time-domain run: {wave}, {spec.duration:g} s at dt {spec.dt:g} s, {args.damping} damping, "
           f"{args.cable} cable" + (f", current {SPEED.from_si(spec.current_speed, s):g} {SPEED.unit(s)}"
@@ -225,6 +236,11 @@ def _plot(path: str, t, series, s: str, start: float) -> None:
     save_figure(fig, path)
 
 
+#: the irregular sea's spectrum as the run's description names it
+_SEA_NAMES = {"pm": "P-M (Eq. 13)", "two-parameter": "two-parameter P-M", "jonswap": "JONSWAP",
+              "tabulated": "tabulated"}
+
+
 def register(subparsers) -> None:
     p = subparsers.add_parser(
         "simulate", help="one time-domain run: statistics (std, maxima, most probable maximum, slack events), "
@@ -241,6 +257,8 @@ def register(subparsers) -> None:
     g.add_argument("--components", type=int, default=200, help="wave components of the irregular sea (default 200)")
     g.add_argument("--current-speed", type=parse_float, help="steady current [m/s | knot] (default 0)")
     g.add_argument("--current-direction", type=parse_float, help="current direction [rad | deg] (default 0)")
+    add_checked(p, "--current-speed", "--current-direction")
+    add_sea_options(p)
     g = p.add_argument_group("run")
     g.add_argument("--duration", type=parse_float, default=600.0, help="length of the run [s] (default 600)")
     g.add_argument("--dt", type=parse_float, default=0.05, help="time step [s] (default 0.05)")
