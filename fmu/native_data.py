@@ -20,6 +20,7 @@ from moored_body.frequency.rao import MAX_ITER, TOL
 from moored_body.frequency.seaway import GAUSS_LIN
 from moored_body.model.body import GYRATION_RADIUS_A
 from moored_body.model.hydrodynamics import EQ_LIN
+from moored_body.model.spectra import TZ_OVER_TP, Jonswap
 from moored_body.model.units import RHO_SEA, G
 from moored_body.model.waves import PM_ALPHA, PM_B0_COEFF
 
@@ -31,8 +32,21 @@ def _lit(v: float) -> str:
     return f"{float(v).hex()} /* {float(v)!r} */"
 
 
+#: Gauss-Legendre rules of model/spectra.py: Jonswap.normalisation (400 points), Spreading.directions (32 points)
+JONSWAP_POINTS = 400
+SPREADING_POINTS = 32
+
+
+def _rule(name: str, n: int) -> list[str]:
+    t, w = np.polynomial.legendre.leggauss(n)
+    return [f"/* Gauss-Legendre rule of {n} points on [-1, 1] (numpy.polynomial.legendre.leggauss) */",
+            f"#define {name}_T {{ \\", *(f"    {_lit(v)}, \\" for v in t), "}",
+            f"#define {name}_W {{ \\", *(f"    {_lit(v)}, \\" for v in w), "}"]
+
+
 def data_header() -> str:
     """Text of ``mb_data.h``: constants, the fitted hull (m) and the Gauss-Legendre nodes and weights."""
+    jonswap = Jonswap(tp=10.0)
     hull = scheme_a_hull()
     # nose, parallel body and taper each carry one Gauss rule (geometry.HullProfile._quadrature)
     if not (hull.tail_length > 0 and hull.length - hull.tail_length > hull.radius):
@@ -58,6 +72,11 @@ def data_header() -> str:
         f"#define MB_GAUSS_LIN {_lit(GAUSS_LIN)} /* sqrt(8/pi) */",
         f"#define MB_RAO_TOL {_lit(TOL)} /* frequency_domain.TOL */",
         f"#define MB_RAO_MAX_ITER {int(MAX_ITER)} /* frequency_domain.MAX_ITER */",
+        f"#define MB_TZ_OVER_TP {_lit(TZ_OVER_TP)} /* spectra.TZ_OVER_TP, (4 / (5 pi))^(1/4) */",
+        f"#define MB_JONSWAP_SIGMA_A {_lit(jonswap.sigma_a)} /* spectra.Jonswap.sigma_a */",
+        f"#define MB_JONSWAP_SIGMA_B {_lit(jonswap.sigma_b)} /* spectra.Jonswap.sigma_b */",
+        f"#define MB_JONSWAP_POINTS {JONSWAP_POINTS} /* spectra.Jonswap.normalisation */",
+        f"#define MB_SPREADING_POINTS {SPREADING_POINTS} /* spectra.Spreading.directions */",
         "",
         f"#define MB_HULL_GAUSS_POINTS {n_gauss}",
         f"#define MB_HULL_LENGTH {_lit(hull.length)} /* m */",
@@ -73,6 +92,10 @@ def data_header() -> str:
         "#define MB_HULL_GAUSS_W { \\",
         *(f"    {_lit(v)}, \\" for v in w),
         "}",
+        "",
+        *_rule("MB_JONSWAP_GAUSS", JONSWAP_POINTS),
+        "",
+        *_rule("MB_SPREADING_GAUSS", SPREADING_POINTS),
         "",
         "#endif",
         "",

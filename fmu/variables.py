@@ -22,7 +22,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from moored_body.model.parameters import CASE_PARAMETERS, hull_range
+from moored_body.model.parameters import ANALYSIS_PARAMETERS, CASE_PARAMETERS, hull_range
 
 #: FMI 2 type -> FMI 3 element name
 FMI3_TYPES = {"Real": "Float64", "Integer": "Int32", "Boolean": "Boolean", "Enumeration": "Enumeration"}
@@ -31,7 +31,17 @@ FMI3_TYPES = {"Real": "Float64", "Integer": "Int32", "Boolean": "Boolean", "Enum
 ENUMERATIONS: dict[str, tuple[str, tuple[tuple[str, str], ...]]] = {
     "WaveKind": ("kind of the wave field (WaveField.kind)",
                  (("none", "calm water"), ("regular", "one regular wave of waves.amplitude and waves.omega"),
-                  ("irregular", "Pierson-Moskowitz sea of waves.hs, waves.n_components components")),),
+                  ("irregular", "irregular sea of waves.hs (spectrum waves.spectrum, spreading waves.spreading), "
+                                "waves.n_components components per direction")),),
+    "Spectrum": ("spectrum of the irregular sea (WaveField.spectrum, moored_body.model.spectra)",
+                 (("pm", "Pierson-Moskowitz of the report, Eq. (13), from waves.hs alone"),
+                  ("two-parameter", "two-parameter Pierson-Moskowitz (Bretschneider, ITTC) of waves.hs and waves.tp "
+                                    "or waves.tz, m0 = Hs^2/16"),
+                  ("jonswap", "JONSWAP of waves.hs, waves.tp and waves.gamma, renormalised to m0 = Hs^2/16"))),
+    "Spreading": ("directional spreading of the irregular sea about case.heading (WaveField.spreading)",
+                  (("none", "long-crested"),
+                   ("cos-2s", "cos-2s (Longuet-Higgins), s = waves.spreading_exponent, over (-pi, pi]"),
+                   ("cos-n", "cos^n, n = waves.spreading_exponent, over (-pi/2, pi/2)"))),
     "Damping": ("damping model (TimeDomainSettings.damping)",
                 (("linear", "frequency-domain equivalent linear damping (C_D A = settings.cda; stochastic "
                              "linearisation in an irregular sea)"),
@@ -151,6 +161,18 @@ def _case_variable(p, case) -> Variable:
                  hi_open=p.hi_open, allow_inf=p.allow_inf)
 
 
+def _sea_variable(name: str, field: str, start, description: str, *, optional: bool = False) -> Variable:
+    """An FMU parameter of the sea from a row of :data:`moored_body.model.parameters.ANALYSIS_PARAMETERS` (its
+    range and unit); ``optional``: the start 0 stands for None (not given), so the lower end 0 is admitted."""
+    p = next(q for q in ANALYSIS_PARAMETERS if q.name == name)
+    unit = p.quantity.si.replace(" ", ".")
+    if p.integer:
+        return Variable(name=f"waves.{field}", type="Integer", causality="parameter", field=field, ctype="int",
+                        description=description, start=start, min=p.lo, max=p.hi)
+    return _real(f"waves.{field}", "parameter", field, unit, None, description, 0.0 if start is None else start,
+                 p.lo, p.hi, lo_open=p.lo_open and not optional, hi_open=p.hi_open)
+
+
 def body_variables() -> tuple[Variable, ...]:
     """The moored body's variables (FMI contract of MooredBody.fmu), start values from the library."""
     from moored_body import TimeDomainSettings, WaveField, scheme_a
@@ -164,7 +186,7 @@ def body_variables() -> tuple[Variable, ...]:
         _enum("waves.kind", "waves_kind", "WaveKind", w.kind, "none | regular | irregular"),
         _real("waves.amplitude", P, "amplitude", "m", "ft", "regular wave amplitude", w.amplitude, 0.0),
         _real("waves.omega", P, "omega", "rad/s", None, "regular wave frequency", w.omega, 0.0, lo_open=True),
-        _real("waves.hs", P, "hs", "m", "ft", "significant wave height of the Pierson-Moskowitz sea (Eq. 13)", w.hs,
+        _real("waves.hs", P, "hs", "m", "ft", "significant wave height h_1/3 of the irregular sea", w.hs,
               0.0, lo_open=True),
         Variable(name="waves.n_components", type="Integer", causality=P, field="n_components", ctype="int",
                  description="number of irregular-sea components", start=w.n_components, min=1, max=5000),
@@ -175,6 +197,19 @@ def body_variables() -> tuple[Variable, ...]:
               0.0, lo_open=True),
         _real("waves.omega_max", P, "omega_max", "rad/s", None, "upper end of the irregular-sea band", w.omega_max,
               0.0, lo_open=True),
+        _enum("waves.spectrum", "spectrum", "Spectrum", w.spectrum, "pm (Eq. 13) | two-parameter | jonswap"),
+        _sea_variable("tp", "tp", w.tp, "peak period T_p of the two-parameter or JONSWAP spectrum; 0 = not given "
+                      "(two-parameter: give waves.tp or waves.tz)", optional=True),
+        _sea_variable("tz", "tz", w.tz, "zero-crossing period T_z of the two-parameter spectrum, (4/(5 pi))^(1/4) "
+                      "T_p; 0 = not given", optional=True),
+        _sea_variable("gamma", "gamma", w.gamma, "JONSWAP peak enhancement factor (1: the two-parameter spectrum)"),
+        _enum("waves.spreading", "spreading", "Spreading", w.spreading,
+              "none (long-crested) | cos-2s | cos-n directional spreading about case.heading"),
+        _sea_variable("spreading_exponent", "spreading_exponent", w.spreading_exponent,
+                      "s of cos-2s or n of cos^n spreading"),
+        _sea_variable("directions", "n_directions", w.n_directions,
+                      "number of directions of a short-crested sea (each carries waves.n_components components; "
+                      "waves.n_components x waves.n_directions <= 20000)"),
         _enum("settings.damping", "damping", "Damping", s.damping,
               "linear (frequency-domain equivalent) | quadratic (strip-wise cross-flow drag)"),
         _real("settings.cda", P, "cda", "m", "ft", "damping factor C_D A for damping = linear", s.cda, 0.0, 100.0),

@@ -57,7 +57,9 @@ class MBParams(C.Structure):
                                  "heading", "zg", "attachment_offset", "drag_coefficient", "surge_drag",
                                  "inertia_cg")] + [
         ("waves_kind", C.c_int), ("amplitude", D), ("omega", D), ("hs", D), ("n_components", C.c_int),
-        ("seed", C.c_int64), ("omega_min", D), ("omega_max", D), ("damping", C.c_int), ("cda", D),
+        ("seed", C.c_int64), ("omega_min", D), ("omega_max", D), ("spectrum", C.c_int), ("tp", D), ("tz", D),
+        ("gamma", D), ("spreading", C.c_int), ("spreading_exponent", D), ("n_directions", C.c_int),
+        ("damping", C.c_int), ("cda", D),
         ("cable", C.c_int), ("axial_stiffness", D), ("orbital_velocity", C.c_int), ("ramp_time", D),
         ("max_step", D)]
 
@@ -98,12 +100,14 @@ class MBSimSetup(C.Structure):
                          "tension_margin", "cable_length", "inv_hb", "drag_coefficient", "surge_drag",
                          "heading")] + [
         ("n_strips", C.c_int), ("x", P), ("w", P), ("r", P), ("n_waves", C.c_int), ("omega", P), ("amp", P),
-        ("phase", P), ("fk", P), ("wavenumber", P), ("gamma", P), ("delta", P)]
+        ("phase", P), ("fk", P), ("wavenumber", P), ("gamma", P), ("delta", P), ("heading_k", P)]
 
 
 KINDS = {"none": 0, "regular": 1, "irregular": 2}
 DAMPINGS = {"linear": 0, "quadratic": 1}
 CABLES = {"taut": 0, "elastic": 1, "external": 2}
+SPECTRA = {"pm": 0, "two-parameter": 1, "jonswap": 2}
+SPREADINGS = {"none": 0, "cos-2s": 1, "cos-n": 2}
 
 
 class Lib:
@@ -142,6 +146,10 @@ class Lib:
         p.waves_kind, p.amplitude, p.omega, p.hs = KINDS[waves.kind], waves.amplitude, waves.omega, waves.hs
         p.n_components, p.seed = waves.n_components, waves.seed
         p.omega_min, p.omega_max = waves.omega_min, waves.omega_max
+        p.spectrum, p.gamma = SPECTRA[waves.spectrum], waves.gamma
+        p.tp, p.tz = (0.0 if v is None else v for v in (waves.tp, waves.tz))  # 0 = not given
+        p.spreading, p.spreading_exponent = SPREADINGS[waves.spreading], waves.spreading_exponent
+        p.n_directions = waves.n_directions
         p.damping, p.cda, p.cable = DAMPINGS[settings.damping], settings.cda, CABLES[settings.cable]
         p.axial_stiffness, p.orbital_velocity = settings.axial_stiffness, int(settings.orbital_velocity)
         p.ramp_time, p.max_step = settings.ramp_time, settings.max_step
@@ -245,6 +253,10 @@ def _setup_from_python(case, sim: Simulator):
             arr, ptr = _arr(np.broadcast_to(a, om.shape))
             keep.append(arr)
             setattr(s, name, ptr)
+        if not np.all(sim._heading_k == case.heading):  # a short-crested sea: the components' own headings
+            arr, ptr = _arr(sim._heading_k)
+            keep.append(arr)
+            s.heading_k = ptr
     return keep, s
 
 

@@ -481,9 +481,10 @@ def test_cli_fmu_example_runs_the_native_system_and_writes_csv(tmp_path, capsys,
 
 #: deliberate changes of the contract against the pythonfmu FMU recorded before the native one
 #: (tests/data/reference/fmu_modelDescription_pythonfmu.xml): the free strings became Enumerations
-#: (issue 9), and cable.tension is clipped at zero (its description says so).
+#: (issue 9), cable.tension is clipped at zero (its description says so), and waves.hs is the height of any
+#: of the spectra of waves.spectrum (issue 11), not of the Pierson-Moskowitz sea only.
 _CHANGED_TYPE = {"waves.kind", "settings.damping", "settings.cable"}
-_CHANGED_DESCRIPTION = {"waves.kind", "settings.damping", "settings.cable", "cable.tension"}
+_CHANGED_DESCRIPTION = {"waves.kind", "settings.damping", "settings.cable", "cable.tension", "waves.hs"}
 
 
 @pytest.mark.parametrize("name", BOTH)

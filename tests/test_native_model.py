@@ -26,6 +26,8 @@ The external-cable cases are drawn where the co-simulation with the host's line 
 
 from __future__ import annotations
 
+import ctypes as C
+import dataclasses
 import hashlib
 import math
 import os
@@ -323,6 +325,90 @@ def test_random_cases_cover_the_domain():
     assert sum(p["stiff"] for c, w, s, p in CASES if s.cable == "external") >= 1
 
 
+# -- the seas of issue 11: two-parameter, JONSWAP, short-crested -------------------------------------------
+#: spectrum x spreading, each combination twice (24 cases); spectra.py and wave_field.py in C (mb_hydro.c
+#: mb_sea_*, mb_sim.c components): the same bound as above
+SEA_SPECTRA = ("two-parameter", "jonswap", "pm")
+SEA_SPREADINGS = ("none", "cos-2s", "cos-n", "cos-2s")
+N_SEA_CASES = 24
+
+
+def _sea_cases():
+    rng = np.random.default_rng(20261217)
+    out = []
+    i = 0
+    while len(out) < N_SEA_CASES:
+        j = len(out)
+        case, waves, settings, prog = _draw_case(rng, i)
+        i += 1
+        spectrum, spreading = SEA_SPECTRA[j % 3], SEA_SPREADINGS[j % 4]
+        kw = {"kind": "irregular", "spectrum": spectrum, "spreading": spreading}
+        if spectrum == "jonswap":
+            kw.update(tp=float(rng.uniform(5.0, 15.0)), gamma=float(rng.uniform(1.0, 7.0)))
+        elif spectrum == "two-parameter":  # by the peak or the zero-crossing period
+            kw.update(tp=float(rng.uniform(5.0, 15.0))) if rng.random() < 0.5 else kw.update(
+                tz=float(rng.uniform(4.0, 11.0)))
+        if spreading != "none":
+            kw.update(spreading_exponent=float(rng.uniform(1.0, 15.0) if spreading == "cos-2s" else rng.uniform(
+                0.5, 10.0)), n_directions=int(rng.integers(2, 16)), n_components=int(rng.integers(5, 41)))
+        waves = dataclasses.replace(waves, **kw)
+        try:
+            Simulator(case, waves, settings)
+        except (ConvergenceError, ParameterError):
+            continue
+        out.append((case, waves, settings, prog))
+    return out
+
+
+SEA_CASES = _sea_cases()
+
+
+@pytest.mark.parametrize("idx", range(N_SEA_CASES))
+def test_native_model_matches_simulator_in_design_seas(lib, idx):
+    case, waves, settings, prog = SEA_CASES[idx]
+    py = Simulator(case, waves, settings)
+    stepping = nd.NativeSim(lib, case, waves, settings, ref=py)
+    full = nd.NativeSim(lib, case, waves, settings)
+    ref, got_s, got_f = _run([py, stepping, full], case, settings, prog)
+    assert np.all(np.isfinite(ref)) and np.ptp(ref[:, OUTPUT_KEYS.index("wave_elevation")]) > 0
+    for name, got in (("stepping", got_s), ("full", got_f)):
+        ratio, key, rel = _deviation(ref, got, case)
+        assert ratio <= 1.0, (f"sea case {idx} ({waves.spectrum}, {waves.spreading} x {waves.n_directions}, "
+                              f"{settings.cable}, {settings.damping}, orbital={settings.orbital_velocity}): {name} C "
+                              f"model's {key} deviates {rel:.3g} of its range (allowed {REL:g}, floor {FLOOR:g})")
+
+
+def test_sea_cases_cover_the_new_seas():
+    seen = {(w.spectrum, w.spreading) for _, w, _, _ in SEA_CASES}
+    assert seen == {(a, b) for a in SEA_SPECTRA for b in SEA_SPREADINGS}, seen
+    short = [(w, s) for _, w, s, _ in SEA_CASES if w.spreading != "none"]
+    assert any(s.damping == "linear" for w, s in short)  # the stochastic linearisation over the directions
+    assert any(s.damping == "quadratic" and s.orbital_velocity for w, s in short)  # per-component headings
+    assert any(w.tz is not None for _, w, _, _ in SEA_CASES) and any(
+        w.spectrum == "two-parameter" and w.tp is not None for _, w, _, _ in SEA_CASES)
+
+
+def test_native_rejects_bad_seas(lib):
+    """The C model's own checks (mb_params_check) of the sea, in the library's one refusal format."""
+    from moored_body.model.errors import REFUSAL_RE
+
+    base = lib.params(scheme_a(), WaveField(kind="irregular"), TimeDomainSettings())
+    for change, what in (({"spectrum": 1}, "waves.tp/waves.tz"), ({"spectrum": 1, "tp": 8.0, "tz": 6.0},
+                                                                   "waves.tp/waves.tz"),
+                         ({"spectrum": 2}, "waves.tp"), ({"spectrum": 2, "tp": 8.0, "gamma": 0.5}, "waves.gamma"),
+                         ({"spectrum": 3}, "waves.spectrum"), ({"spreading": 3}, "waves.spreading"),
+                         ({"spreading_exponent": 0.0}, "waves.spreading_exponent"),
+                         ({"n_directions": 362}, "waves.n_directions"), ({"tz": -1.0}, "waves.tz"),
+                         ({"spreading": 1, "n_directions": 5, "n_components": 4001}, "waves.n_components")):
+        p = nd.MBParams.from_buffer_copy(base)
+        for k, v in change.items():
+            setattr(p, k, v)
+        err = nd.MBError()
+        assert lib.dll.mb_params_check(C.byref(p), C.byref(err)) != 0, change
+        msg = err.message.decode()
+        assert msg.startswith(what + ": allowed") and REFUSAL_RE.match(msg), (change, msg)
+
+
 # -- state --------------------------------------------------------------------------------------------
 @pytest.mark.parametrize("cable", ["taut", "elastic", "external"])
 def test_state_save_restore_bit_for_bit(lib, cable):
@@ -509,7 +595,7 @@ def test_model_paths_clean_under_ubsan_and_memcheck():
     exe = _build_check(["-fsanitize=undefined", "-fsanitize-trap=undefined"], "mb_sim_check_ubsan")
     r = subprocess.run([str(exe)], capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stdout + r.stderr
-    assert r.stdout.count(" ok") == 18 and "BAD" not in r.stdout, r.stdout
+    assert r.stdout.count(" ok") == 22 and "BAD" not in r.stdout, r.stdout
     if shutil.which("valgrind") is None:
         pytest.skip("valgrind not installed")
     exe = _build_check(["-target", "x86_64-linux-gnu"] if platform.machine() == "x86_64" else [], "mb_sim_check")

@@ -552,6 +552,161 @@ double mb_pm_spectrum(double omega, double hs)
 }
 
 /* ---------------------------------------------------------------------------------------------------------
+ * spectra.py: TwoParameter, Jonswap (renormalised), Spreading.directions
+ */
+/* _shape_two_parameter: omega_p^4 / omega^5 exp(-5/4 (omega_p/omega)^4) */
+static double shape_two_parameter(double omega, double omega_p)
+{
+    if (!(omega > 0)) {
+        return 0.0;
+    }
+    double x = omega_p / omega;
+    double x4 = pow(x, 4.0);
+    return x4 / omega * exp(-1.25 * x4);
+}
+
+/* Jonswap._shape: the two-parameter shape times gamma^r */
+static double shape_jonswap(double omega, double omega_p, double gamma)
+{
+    double sigma = omega <= omega_p ? MB_JONSWAP_SIGMA_A : MB_JONSWAP_SIGMA_B;
+    double d = omega - omega_p;
+    double r = exp(-(d * d) / (2 * (sigma * sigma) * (omega_p * omega_p)));
+    return shape_two_parameter(omega, omega_p) * pow(gamma, r);
+}
+
+/* Jonswap.normalisation: Gauss-Legendre (400 points) on 5 pieces of the map omega = omega_p t / (1 - t) */
+static double jonswap_normalisation(double omega_p, double gamma)
+{
+    static const double t[MB_JONSWAP_POINTS] = MB_JONSWAP_GAUSS_T;
+    static const double w[MB_JONSWAP_POINTS] = MB_JONSWAP_GAUSS_W;
+    static const double cuts[6] = {0.0, 0.4, 0.5, 0.62, 0.8, 1.0}; /* the peak sits at t = 0.5 */
+    double tmp[MB_JONSWAP_POINTS];
+    double parts = 0.0;
+    for (int j = 0; j < 5; j++) {
+        double a = cuts[j], b = cuts[j + 1];
+        for (int i = 0; i < MB_JONSWAP_POINTS; i++) {
+            double tt = (t[i] + 1) * (b - a) / 2 + a;
+            double om = omega_p * tt / (1 - tt);
+            double jac = omega_p / ((1 - tt) * (1 - tt));
+            tmp[i] = w[i] * (b - a) / 2 * shape_jonswap(om, omega_p, gamma) * jac;
+        }
+        parts += np_sum(tmp, MB_JONSWAP_POINTS);
+    }
+    return parts / 0.2;
+}
+
+/* Spreading.density at theta (rad from the mean direction); c its normalising constant */
+static double spreading_density(int kind, double exponent, double c, double theta)
+{
+    double th = atan2(sin(theta), cos(theta)); /* np.angle(np.exp(1j theta)): wrapped to (-pi, pi] */
+    if (kind == MB_SPREADING_COS2S) {
+        return c * pow(fabs(cos(th / 2)), 2 * exponent);
+    }
+    return fabs(th) < MB_PI / 2 ? c * pow(fabs(cos(th)), exponent) : 0.0;
+}
+
+/* Spreading.directions: n equal bins over (-w, w), each weight the 32-point Gauss integral of D over its bin,
+ * normalised to sum 1 */
+static void spreading_directions(MBSea *sea, int kind, double exponent, int n)
+{
+    static const double t[MB_SPREADING_POINTS] = MB_SPREADING_GAUSS_T;
+    static const double gw[MB_SPREADING_POINTS] = MB_SPREADING_GAUSS_W;
+    if (kind == MB_SPREADING_NONE || n == 1) {
+        sea->n_directions = 1;
+        sea->theta[0] = 0.0;
+        sea->weight[0] = 1.0;
+        return;
+    }
+    double hw = kind == MB_SPREADING_COS2S ? MB_PI : MB_PI / 2; /* Spreading.half_width */
+    double c;
+    if (kind == MB_SPREADING_COS2S) { /* 2^(2s-1) Gamma(s+1)^2 / (pi Gamma(2s+1)) */
+        double s = exponent;
+        c = exp((2 * s - 1) * log(2.0) + 2 * lgamma(s + 1) - lgamma(2 * s + 1)) / MB_PI;
+    } else { /* Gamma(n/2+1) / (sqrt(pi) Gamma(n/2+1/2)) */
+        double m = exponent;
+        c = exp(lgamma(m / 2 + 1) - lgamma(m / 2 + 0.5)) / sqrt(MB_PI);
+    }
+    double edges[MB_MAX_DIRECTIONS + 1], tmp[MB_SPREADING_POINTS];
+    double step = (hw - -hw) / n; /* np.linspace(-w, w, n + 1) */
+    for (int i = 0; i <= n; i++) {
+        edges[i] = i * step + -hw;
+    }
+    edges[n] = hw;
+    double half = (edges[1] - edges[0]) / 2;
+    for (int d = 0; d < n; d++) {
+        double centre = 0.5 * (edges[d + 1] + edges[d]);
+        sea->theta[d] = centre;
+        for (int i = 0; i < MB_SPREADING_POINTS; i++) {
+            tmp[i] = spreading_density(kind, exponent, c, centre + half * t[i]) * gw[i];
+        }
+        sea->weight[d] = np_sum(tmp, MB_SPREADING_POINTS) * half;
+    }
+    double total = np_sum(sea->weight, n);
+    for (int d = 0; d < n; d++) {
+        sea->weight[d] = sea->weight[d] / total;
+    }
+    sea->n_directions = n;
+}
+
+int mb_sea_init(MBSea *sea, const MBParams *p, MBError *err)
+{
+    memset(sea, 0, sizeof *sea);
+    if (p->spectrum < MB_SPECTRUM_PM || p->spectrum > MB_SPECTRUM_JONSWAP) {
+        return fail(err, "waves.spectrum: allowed one of pm (0), two-parameter (1), jonswap (2). Got: %d", p->spectrum);
+    }
+    if (p->spreading < MB_SPREADING_NONE || p->spreading > MB_SPREADING_COSN) {
+        return fail(err, "waves.spreading: allowed one of none (0), cos-2s (1), cos-n (2). Got: %d", p->spreading);
+    }
+    /* 0 stands for None (not given) */
+    if (check_range(err, "waves.tp", p->tp, 0.0, 0.0, "s", NO_HI) ||
+        check_range(err, "waves.tz", p->tz, 0.0, 0.0, "s", NO_HI)) {
+        return MB_ERROR;
+    }
+    sea->kind = p->spectrum;
+    sea->gamma = p->gamma;
+    sea->norm = 1.0;
+    if (p->spectrum == MB_SPECTRUM_TWO_PARAMETER) { /* spectra._peak_omega */
+        if ((p->tp > 0) == (p->tz > 0)) {
+            char a[40], b[40];
+            py_repr(p->tp, a, sizeof a);
+            py_repr(p->tz, b, sizeof b);
+            return fail(err, "waves.tp/waves.tz: allowed exactly one of the peak period waves.tp and the "
+                        "zero-crossing period waves.tz positive (the other 0: not given) s. Got: %s s and %s s", a, b);
+        }
+        sea->omega_p = p->tp > 0 ? 2 * MB_PI / p->tp : 2 * MB_PI * MB_TZ_OVER_TP / p->tz;
+    } else if (p->spectrum == MB_SPECTRUM_JONSWAP) {
+        if (!(p->tp > 0)) {
+            return param_error(err, "waves.tp", p->tp, "a peak period in (0, inf) for the JONSWAP spectrum", "s");
+        }
+        if (check_range(err, "waves.gamma", p->gamma, 1.0, 10.0, "1", 0)) {
+            return MB_ERROR;
+        }
+        sea->omega_p = 2 * MB_PI / p->tp;
+        sea->norm = jonswap_normalisation(sea->omega_p, p->gamma);
+    }
+    if (check_range(err, "waves.spreading_exponent", p->spreading_exponent, 0.0, 100.0, "1", LO_OPEN)) {
+        return MB_ERROR;
+    }
+    if (p->n_directions < 1 || p->n_directions > MB_MAX_DIRECTIONS) {
+        return fail(err, "waves.n_directions: allowed an integer in [1, 361]. Got: %d", p->n_directions);
+    }
+    spreading_directions(sea, p->spreading, p->spreading_exponent, p->n_directions);
+    return MB_OK;
+}
+
+double mb_sea_density(const MBSea *sea, double omega, double hs)
+{
+    if (sea->kind == MB_SPECTRUM_TWO_PARAMETER) {
+        return 5.0 / 16.0 * (hs * hs) * shape_two_parameter(omega, sea->omega_p);
+    }
+    if (sea->kind == MB_SPECTRUM_JONSWAP) {
+        double sh = omega > 0 ? shape_jonswap(omega, sea->omega_p, sea->gamma) : 0.0;
+        return 5.0 / 16.0 * (hs * hs) * sh / sea->norm;
+    }
+    return mb_pm_spectrum(omega, hs); /* Eq. (13) */
+}
+
+/* ---------------------------------------------------------------------------------------------------------
  * hydrodynamics.excitation: Eq. (A14), corrected as in hydrodynamics.py
  */
 static int excitation_one(const MBCase *c, const MBCoef *kc, double omega, double complex f[5], MBError *err)
@@ -833,10 +988,13 @@ int mb_linear_damping(const MBCase *c, const MBCoef *k, double omega, double cda
  * seaway._stochastic (one case, one sea state) and equivalent_damping.stochastic_damping
  */
 typedef struct {
-    double w[MB_STOCH_POINTS], spec[MB_STOCH_POINTS];
-    double complex f[MB_STOCH_POINTS * 5];
+    double w[MB_STOCH_POINTS];
     Imp z[MB_STOCH_POINTS];
     double y[MB_STOCH_POINTS], tmp[MB_STOCH_POINTS];
+    int nd;                /* directions */
+    double *var;           /* nd: the velocity variance of each direction */
+    double *spec;          /* nd x points: S(omega) times the direction's weight */
+    double complex *f;     /* nd x points x 5: the excitation at the direction's heading */
 } Stoch;
 
 static void stoch_sigmas(const MBCoef *k, Stoch *st, const double sig[4], double out[4])
@@ -846,34 +1004,59 @@ static void stoch_sigmas(const MBCoef *k, Stoch *st, const double sig[4], double
            c6 = MB_GAUSS_LIN * sig[3];
     double b11 = k->x_uu * c1, b55 = kd * c5 * k->g55;
     double b22 = kd * c2 * k->g22, b26 = kd * c6 * k->g26, b62 = kd * c2 * k->g62, b66 = kd * c6 * k->g55;
-    /* omega^2 |x_j|^2 S per frequency, in the y buffer, mode by mode */
+    /* omega^2 |x_j|^2 S w_d per frequency, in the y buffer, mode by mode and direction by direction */
     for (int mode = 0; mode < 4; mode++) {
-        for (int i = 0; i < MB_STOCH_POINTS; i++) {
-            double w = st->w[i];
-            const Imp *z = &st->z[i];
-            const double complex *f = st->f + 5 * i;
-            double complex x;
-            if (mode == 0 || mode == 2) { /* _surge_pitch */
-                double complex z11 = mk(z->z11, -(w * b11)), z55 = mk(z->z55, -(w * b55));
-                double complex det = csub(cmul(z11, z55), mk(z->z15 * z->z15, 0.0));
-                x = mode == 0 ? cdiv(csub(cmul(f[0], z55), rmul(z->z15, f[3])), det)
-                              : cdiv(csub(cmul(z11, f[3]), rmul(z->z15, f[0])), det);
-            } else { /* _sway_yaw */
-                double complex z22 = mk(z->z22, -(w * b22)), z26 = mk(z->z26, -(w * b26)),
-                               z62 = mk(z->z26, -(w * b62)), z66 = mk(z->z66, -(w * b66));
-                double complex det = csub(cmul(z22, z66), cmul(z26, z62));
-                x = mode == 1 ? cdiv(csub(cmul(f[1], z66), cmul(z26, f[4])), det)
-                              : cdiv(csub(cmul(z22, f[4]), cmul(z62, f[1])), det);
+        for (int d = 0; d < st->nd; d++) {
+            const double *spec = st->spec + (size_t)d * MB_STOCH_POINTS;
+            for (int i = 0; i < MB_STOCH_POINTS; i++) {
+                double w = st->w[i];
+                const Imp *z = &st->z[i];
+                const double complex *f = st->f + 5 * ((size_t)d * MB_STOCH_POINTS + (size_t)i);
+                double complex x;
+                if (mode == 0 || mode == 2) { /* _surge_pitch */
+                    double complex z11 = mk(z->z11, -(w * b11)), z55 = mk(z->z55, -(w * b55));
+                    double complex det = csub(cmul(z11, z55), mk(z->z15 * z->z15, 0.0));
+                    x = mode == 0 ? cdiv(csub(cmul(f[0], z55), rmul(z->z15, f[3])), det)
+                                  : cdiv(csub(cmul(z11, f[3]), rmul(z->z15, f[0])), det);
+                } else { /* _sway_yaw */
+                    double complex z22 = mk(z->z22, -(w * b22)), z26 = mk(z->z26, -(w * b26)),
+                                   z62 = mk(z->z26, -(w * b62)), z66 = mk(z->z66, -(w * b66));
+                    double complex det = csub(cmul(z22, z66), cmul(z26, z62));
+                    x = mode == 1 ? cdiv(csub(cmul(f[1], z66), cmul(z26, f[4])), det)
+                                  : cdiv(csub(cmul(z22, f[4]), cmul(z62, f[1])), det);
+                }
+                double ax = cabs_np(x);
+                st->y[i] = (w * w) * (ax * ax) * spec[i];
             }
-            double ax = cabs_np(x);
-            st->y[i] = (w * w) * (ax * ax) * st->spec[i];
+            st->var[d] = trapezoid(st->y, st->w, MB_STOCH_POINTS, st->tmp);
         }
-        out[mode] = sqrt(trapezoid(st->y, st->w, MB_STOCH_POINTS, st->tmp));
+        out[mode] = sqrt(np_sum(st->var, st->nd)); /* summed over the directions */
+    }
+}
+
+static void stoch_free(Stoch *st)
+{
+    if (st) {
+        free(st->var);
+        free(st->spec);
+        free(st->f);
+        free(st);
     }
 }
 
 int mb_stochastic_damping(const MBCase *c, const MBCoef *k, double hs, double omega_min, double omega_max,
                           const double complex *fk, int n, double b[25], MBError *err)
+{
+    MBSea sea;
+    memset(&sea, 0, sizeof sea);
+    sea.kind = MB_SPECTRUM_PM;
+    sea.n_directions = 1;
+    sea.weight[0] = 1.0;
+    return mb_stochastic_damping_sea(c, k, &sea, hs, omega_min, omega_max, fk, n, b, err);
+}
+
+int mb_stochastic_damping_sea(const MBCase *c, const MBCoef *k, const MBSea *sea, double hs, double omega_min,
+                              double omega_max, const double complex *fk, int n, double b[25], MBError *err)
 {
     if (!(hs > 0) || !isfinite(hs)) {
         return param_error(err, "waves.hs", hs, "(0, inf)", "m");
@@ -886,8 +1069,16 @@ int mb_stochastic_damping(const MBCase *c, const MBCoef *k, double hs, double om
         snprintf(allowed, sizeof allowed, "(%g, inf)", omega_min);
         return param_error(err, "waves.omega_max", omega_max, allowed, "rad/s");
     }
-    Stoch *st = malloc(sizeof *st);
-    if (!st) {
+    const int nd = sea->n_directions;
+    Stoch *st = calloc(1, sizeof *st);
+    if (st) {
+        st->nd = nd;
+        st->var = malloc((size_t)nd * sizeof(double));
+        st->spec = malloc((size_t)nd * MB_STOCH_POINTS * sizeof(double));
+        st->f = malloc((size_t)nd * MB_STOCH_POINTS * 5 * sizeof(double complex));
+    }
+    if (!st || !st->var || !st->spec || !st->f) {
+        stoch_free(st);
         fail(err, "out of memory");
         return MB_NOMEM;
     }
@@ -897,13 +1088,23 @@ int mb_stochastic_damping(const MBCase *c, const MBCoef *k, double hs, double om
         st->w[i] = i * step + omega_min;
     }
     st->w[MB_STOCH_POINTS - 1] = omega_max;
-    int rc = mb_excitation(c, k, st->w, MB_STOCH_POINTS, st->f, err);
-    if (rc) {
-        free(st);
-        return rc;
+    for (int d = 0; d < nd; d++) {
+        /* seaway._headings: a short-crested sea turns the case to every direction, wrapped to (-pi, pi] */
+        MBCoef kd = *k;
+        if (nd > 1) {
+            double h = k->heading + sea->theta[d];
+            kd.heading = atan2(sin(h), cos(h));
+        }
+        int rc = mb_excitation(c, &kd, st->w, MB_STOCH_POINTS, st->f + (size_t)d * MB_STOCH_POINTS * 5, err);
+        if (rc) {
+            stoch_free(st);
+            return rc;
+        }
+        for (int i = 0; i < MB_STOCH_POINTS; i++) {
+            st->spec[(size_t)d * MB_STOCH_POINTS + (size_t)i] = mb_sea_density(sea, st->w[i], hs) * sea->weight[d];
+        }
     }
     for (int i = 0; i < MB_STOCH_POINTS; i++) {
-        st->spec[i] = mb_pm_spectrum(st->w[i], hs); /* Eq. (13) */
         st->z[i] = impedances(k, st->w[i]);
     }
     /* start from velocity sigmas of 0.1 (m/s, rad/s); relaxed fixed point sigma <- sqrt(sigma new) */
@@ -928,7 +1129,7 @@ int mb_stochastic_damping(const MBCase *c, const MBCoef *k, double hs, double om
             break;
         }
     }
-    free(st);
+    stoch_free(st);
     if (!conv) {
         return fail(err, "linear damping: the stochastic linearisation of the seaway did not converge "
                          "(waves.hs %g m, %d iterations)", hs, MB_STOCH_MAX_ITER);

@@ -5,6 +5,7 @@
  *                                     mb_data.h written by fmu/native_data.py; never refitted in C)
  *   moored_body/body.py               Body / Mooring / Case derived quantities and range checks
  *   moored_body/waves.py              wavenumber (Eq. 3), depth_factors (Eq. A6), pm_spectrum (Eq. 13)
+ *   moored_body/model/spectra.py      TwoParameter, Jonswap (renormalised), Spreading.directions (mb_sea_*)
  *   moored_body/hydrodynamics.py      coefficients() of one case (B1-B3, Eqs. 5-8), excitation (Eq. A14)
  *   moored_body/equivalent_damping.py linear_damping (the rao fixed point), stochastic_damping (seaway)
  * Same algorithms, iterations, tolerances and convergence tests as the Python (tests/test_native_setup.py).
@@ -100,6 +101,26 @@ void mb_depth_factors(double k, double depth, double h_c, double axis_depth, dou
 /* waves.pm_spectrum (m^2 s/rad) at omega (rad/s) for h_1/3 = hs (m, > 0); 0 for omega <= 0. */
 double mb_pm_spectrum(double omega, double hs);
 
+/* The irregular sea's spectrum and directional spreading (model/spectra.py: PiersonMoskowitz, TwoParameter,
+ * Jonswap; Spreading.directions), for WaveField's spectrum_model() and spreading_model(). */
+#define MB_MAX_DIRECTIONS 361
+typedef struct {
+    int kind;          /* MB_SPECTRUM_* */
+    double omega_p;    /* rad/s, peak frequency (two-parameter, JONSWAP) */
+    double gamma;      /* 1, JONSWAP peak enhancement */
+    double norm;       /* 1, Jonswap.normalisation (integral of the shape / 1/5) */
+    int n_directions;  /* 1 for a long-crested sea */
+    double theta[MB_MAX_DIRECTIONS];  /* rad, directions relative to the mean (bin centres) */
+    double weight[MB_MAX_DIRECTIONS]; /* 1, their weights (sum 1) */
+} MBSea;
+
+/* The sea of the parameters' waves.spectrum, tp, tz, gamma, spreading, spreading_exponent, n_directions,
+ * checked in WaveField's order (make_spectrum, then Spreading); MB_ERROR with the refusal. */
+int mb_sea_init(MBSea *sea, const MBParams *p, MBError *err);
+
+/* S(omega) (m^2 s/rad) of the sea at height hs (m): Eq. (13), the two-parameter form or JONSWAP; 0 for omega <= 0 */
+double mb_sea_density(const MBSea *sea, double omega, double hs);
+
 /* hydrodynamics.excitation(case, omega)[0]: f is n x 5 (complex N/m, N m/m per unit amplitude). */
 int mb_excitation(const MBCase *c, const MBCoef *k, const double *omega, int n, double complex *f,
                   MBError *err);
@@ -128,5 +149,9 @@ int mb_linear_damping(const MBCase *c, const MBCoef *k, double omega, double cda
  * MB_ERROR if the iteration does not converge. */
 int mb_stochastic_damping(const MBCase *c, const MBCoef *k, double hs, double omega_min, double omega_max,
                           const double complex *fk, int n, double b[25], MBError *err);
+/* the same for any sea (spectrum and spreading, seaway._stochastic with its spectrum, turned cases and weights):
+ * the velocity variances summed over the directions. MB_NOMEM if out of memory. */
+int mb_stochastic_damping_sea(const MBCase *c, const MBCoef *k, const MBSea *sea, double hs, double omega_min,
+                              double omega_max, const double complex *fk, int n, double b[25], MBError *err);
 
 #endif

@@ -7,7 +7,8 @@
  *     z = (z ^ (z >> 27)) * 0x94D049BB133111EB  (mod 2^64)
  *     x = z ^ (z >> 31)
  * and its double is (x >> 11) * 2^-53 in [0, 1) (the top 53 bits). WaveField.components draws the n
- * frequency jitters first (draws 1..n), then the n phases (draws n+1..2n). The version is recorded in the
+ * frequency jitters first (draws 1..n), then the n phases (draws n+1..2n); a short-crested sea's direction d
+ * (0-based) takes draws 2 n d + 1 .. 2 n (d + 1) in the same order (mb_sim.c components). The version is recorded in the
  * simulator state (Python Simulator.get_state, mb_sim_state_save); any change of the stream changes it.
  */
 #ifndef MB_RNG_H

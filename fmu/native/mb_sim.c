@@ -35,6 +35,7 @@
 #define MB_CABLE_STEP_FACTOR 0.25                   /* time_domain.CABLE_STEP_FACTOR: omega_c h */
 #define MB_ORBITAL_POINTS 9                         /* time_domain.ORBITAL_POINTS */
 #define MB_CABLE_STIFFNESS_MAX 1.0e12               /* time_domain.CABLE_STIFFNESS_MAX, N/m */
+#define MB_MAX_WAVES 20000                          /* WaveField: n_components x directions */
 #define MB_DT_MAX 3600.0                            /* s: the longest communication step (issue 9) */
 #define MB_MAX_SUBSTEPS 10000000.0                  /* sub-steps of one call (no hang on dt / max_step) */
 #define MB_CACHE 4                                  /* cached step matrices (regime, h) */
@@ -126,6 +127,13 @@ void mb_params_default(MBParams *p)
     p->seed = 1;
     p->omega_min = 0.2;
     p->omega_max = 1.6;
+    p->spectrum = MB_SPECTRUM_PM;      /* Eq. (13) */
+    p->tp = 0.0;                       /* None */
+    p->tz = 0.0;                       /* None */
+    p->gamma = 3.3;
+    p->spreading = MB_SPREADING_NONE;  /* long-crested */
+    p->spreading_exponent = 2.0;
+    p->n_directions = 9;
     p->damping = MB_DAMPING_QUADRATIC; /* TimeDomainSettings() */
     p->cda = 1.0 * MB_FT;              /* frequency_domain.CDA_A */
     p->cable = MB_CABLE_TAUT;
@@ -158,6 +166,12 @@ static int check_waves_settings(const MBParams *p, MBError *err)
         snprintf(a, sizeof a, "(%g, inf)", p->omega_min);
         return bad(err, "waves.omega_max", p->omega_max, a, "rad/s");
     }
+    MBSea sea; /* spectrum and spreading (WaveField.spectrum_model, spreading_model) */
+    if (mb_sea_init(&sea, p, err) != MB_OK)
+        return MB_ERROR;
+    if (p->n_components * sea.n_directions > MB_MAX_WAVES)
+        return fail(err, "waves.n_components: allowed waves.n_components x waves.n_directions <= %d for a "
+                    "short-crested sea. Got: %d (x %d directions)", MB_MAX_WAVES, p->n_components, sea.n_directions);
     if (p->damping != MB_DAMPING_LINEAR && p->damping != MB_DAMPING_QUADRATIC)
         return bad(err, "settings.damping", p->damping, "one of linear (0), quadratic (1)", "");
     if (p->cable < MB_CABLE_TAUT || p->cable > MB_CABLE_EXTERNAL)
@@ -261,8 +275,9 @@ static uint64_t params_fingerprint(const MBParams *p)
     const double d[] = {p->depth, p->cable_length, p->submergence, p->static_tension, p->snap_tension, p->heading,
                         p->zg, p->attachment_offset, p->drag_coefficient, p->surge_drag, p->inertia_cg,
                         p->amplitude, p->omega, p->hs, p->omega_min, p->omega_max, p->cda, p->axial_stiffness,
-                        p->ramp_time, p->max_step};
-    const int64_t i[] = {p->waves_kind, p->n_components, p->seed, p->damping, p->cable, p->orbital_velocity};
+                        p->ramp_time, p->max_step, p->tp, p->tz, p->gamma, p->spreading_exponent};
+    const int64_t i[] = {p->waves_kind, p->n_components, p->seed, p->damping, p->cable, p->orbital_velocity,
+                         p->spectrum, p->spreading, p->n_directions};
     h = fnv(h, d, sizeof d);
     return fnv(h, i, sizeof i);
 }
@@ -373,7 +388,7 @@ static const MBMats *mats(MBSim *s, double regime, double h)
 static void orbital_setup(MBSim *s, const MBSimSetup *d)
 {
     const int K = s->K, n = s->drag.n, m = MB_ORBITAL_POINTS;
-    double cb = cos(d->heading), sb = sin(d->heading);
+    const double cb0 = cos(d->heading), sb0 = sin(d->heading);
     const double *x = s->drag.x;
     double lo = x[0], hi = x[0];
     for (int i = 1; i < n; i++) {
@@ -396,6 +411,8 @@ static void orbital_setup(MBSim *s, const MBSimSetup *d)
     /* u = g K / omega gamma A horizontally, w = -i g K / omega delta A vertically, phase K x cos(beta) (App. A) */
     double *cre = s->orb_c, *cim = s->orb_c + 2 * m * K;
     for (int k = 0; k < K; k++) {
+        /* a short-crested sea: each component at its own heading beta + theta_k (Simulator._setup_orbital) */
+        double cb = d->heading_k ? cos(d->heading_k[k]) : cb0, sb = d->heading_k ? sin(d->heading_k[k]) : sb0;
         double kk = d->wavenumber[k];
         double amp = MB_G * kk / s->omega[k];
         s->orb_u[k] = amp * d->gamma[k] * cb;
@@ -437,9 +454,9 @@ MBSim *mb_sim_new_setup(const MBParams *p, const MBSimSetup *d, MBError *err)
 {
     if (check_waves_settings(p, err) != MB_OK)
         return NULL;
-    if (d->n_strips < 1 || d->n_strips > MB_MAX_STRIPS || d->n_waves < 0 || d->n_waves > 5000) {
-        fail(err, "mb_sim_new_setup: %d strips, %d wave components (allowed 1..%d, 0..5000)", d->n_strips,
-             d->n_waves, MB_MAX_STRIPS);
+    if (d->n_strips < 1 || d->n_strips > MB_MAX_STRIPS || d->n_waves < 0 || d->n_waves > MB_MAX_WAVES) {
+        fail(err, "mb_sim_new_setup: %d strips, %d wave components (allowed 1..%d, 0..%d)", d->n_strips,
+             d->n_waves, MB_MAX_STRIPS, MB_MAX_WAVES);
         return NULL;
     }
     int elastic = p->cable == MB_CABLE_ELASTIC, external = p->cable == MB_CABLE_EXTERNAL;
@@ -630,8 +647,10 @@ MBSim *mb_sim_new_setup(const MBParams *p, const MBSimSetup *d, MBError *err)
     return s;
 }
 
-/* WaveField.components with the portable generator (mb_rng.h) */
-static int components(const MBParams *p, double *omega, double *amp, double *phase)
+/* WaveField.components and .directions with the portable generator (mb_rng.h): per direction d (0-based) of the
+ * spreading, draws 2 n d + 1 .. 2 n d + n jitter the n frequencies and draws 2 n d + n + 1 .. 2 n (d + 1) give the
+ * phases; the amplitudes carry the direction's weight. dir: the direction index of every component. */
+static int components(const MBParams *p, const MBSea *sea, double *omega, double *amp, double *phase, int *dir)
 {
     if (p->waves_kind == MB_WAVES_NONE)
         return 0;
@@ -639,18 +658,24 @@ static int components(const MBParams *p, double *omega, double *amp, double *pha
         omega[0] = p->omega;
         amp[0] = p->amplitude;
         phase[0] = 0.0;
+        dir[0] = -1; /* the case's heading */
         return 1;
     }
     const int n = p->n_components;
     const uint64_t seed = (uint64_t)p->seed;
     double dw = (p->omega_max - p->omega_min) / n;
-    for (int k = 0; k < n; k++) {
-        omega[k] = p->omega_min + dw * ((double)k + mb_rng_uniform(seed, (uint64_t)k + 1)); /* jitters first */
-        amp[k] = sqrt(2.0 * mb_pm_spectrum(omega[k], p->hs) * dw);                           /* Eq. (13) */
+    for (int d = 0; d < sea->n_directions; d++) {
+        const uint64_t first = (uint64_t)(2 * n) * (uint64_t)d + 1;
+        double *w = omega + n * d, *a = amp + n * d, *ph = phase + n * d;
+        for (int k = 0; k < n; k++) {
+            w[k] = p->omega_min + dw * ((double)k + mb_rng_uniform(seed, first + (uint64_t)k)); /* jitters first */
+            a[k] = sqrt(2.0 * mb_sea_density(sea, w[k], p->hs) * dw * sea->weight[d]); /* Eq. (13) by default */
+            dir[n * d + k] = sea->n_directions > 1 ? d : -1;
+        }
+        for (int k = 0; k < n; k++)
+            ph[k] = (2.0 * MB_PI) * mb_rng_uniform(seed, first + (uint64_t)(n + k)); /* then phases */
     }
-    for (int k = 0; k < n; k++)
-        phase[k] = (2.0 * MB_PI) * mb_rng_uniform(seed, (uint64_t)(n + k) + 1); /* then phases */
-    return n;
+    return n * sea->n_directions;
 }
 
 MBSim *mb_sim_new(const MBParams *p, MBError *err)
@@ -659,22 +684,25 @@ MBSim *mb_sim_new(const MBParams *p, MBError *err)
         return NULL;
     MBCase c;
     MBCoef k;
-    if (mb_case_init(&c, p, err) != MB_OK)
+    MBSea sea;
+    if (mb_case_init(&c, p, err) != MB_OK || mb_sea_init(&sea, p, err) != MB_OK)
         return NULL;
     mb_coefficients(&c, &k);
-    const int nmax = p->waves_kind == MB_WAVES_IRREGULAR ? p->n_components : 1;
-    double *buf = malloc((size_t)nmax * 6 * sizeof(double));
+    const int nmax = p->waves_kind == MB_WAVES_IRREGULAR ? p->n_components * sea.n_directions : 1;
+    double *buf = malloc((size_t)nmax * 7 * sizeof(double));
+    int *dir = malloc((size_t)nmax * sizeof(int));
     double complex *fk = malloc((size_t)nmax * 5 * sizeof(double complex));
-    if (!buf || !fk) {
+    if (!buf || !fk || !dir) {
         free(buf);
         free(fk);
+        free(dir);
         fail(err, "out of memory");
         return NULL;
     }
     double *omega = buf, *amp = buf + nmax, *phase = buf + 2 * nmax, *wk = buf + 3 * nmax, *gam = buf + 4 * nmax,
-           *dlt = buf + 5 * nmax;
+           *dlt = buf + 5 * nmax, *head = buf + 6 * nmax;
     MBSim *s = NULL;
-    int K = components(p, omega, amp, phase);
+    int K = components(p, &sea, omega, amp, phase, dir);
     MBSimSetup d;
     memset(&d, 0, sizeof d);
     for (int i = 0; i < 25; i++) {
@@ -682,13 +710,28 @@ MBSim *mb_sim_new(const MBParams *p, MBError *err)
         d.restoring[i] = k.restoring[i];
         d.damping[i] = 0.0;
     }
-    if (K && mb_excitation(&c, &k, omega, K, fk, err) != MB_OK)
-        goto done;
+    /* the excitation (A14) of each component at its heading beta + theta_k (Simulator: the case turned to
+     * angle(exp(i (beta + theta))) for a direction theta != 0) */
+    for (int i = 0; i < K;) {
+        int j = i;
+        while (j < K && dir[j] == dir[i])
+            j++;
+        MBCoef kd = k;
+        double th = dir[i] < 0 ? 0.0 : sea.theta[dir[i]];
+        if (th != 0.0)
+            kd.heading = atan2(sin(k.heading + th), cos(k.heading + th));
+        if (mb_excitation(&c, &kd, omega + i, j - i, fk + 5 * i, err) != MB_OK)
+            goto done;
+        for (int l = i; l < j; l++)
+            head[l] = k.heading + th;
+        i = j;
+    }
     if (p->damping == MB_DAMPING_LINEAR && p->waves_kind == MB_WAVES_REGULAR && p->cda > 0) {
         if (mb_linear_damping(&c, &k, p->omega, p->cda, d.damping, err) != MB_OK)
             goto done;
     } else if (p->damping == MB_DAMPING_LINEAR && p->waves_kind == MB_WAVES_IRREGULAR) {
-        if (mb_stochastic_damping(&c, &k, p->hs, p->omega_min, p->omega_max, fk, K, d.damping, err) != MB_OK)
+        int rc = mb_stochastic_damping_sea(&c, &k, &sea, p->hs, p->omega_min, p->omega_max, fk, K, d.damping, err);
+        if (rc != MB_OK)
             goto done;
     }
     int orbital = p->orbital_velocity && p->damping == MB_DAMPING_QUADRATIC && K > 0;
@@ -701,6 +744,7 @@ MBSim *mb_sim_new(const MBParams *p, MBError *err)
         d.wavenumber = wk;
         d.gamma = gam;
         d.delta = dlt;
+        d.heading_k = sea.n_directions > 1 && p->waves_kind == MB_WAVES_IRREGULAR ? head : NULL;
     }
     d.body_mass = c.mass;
     d.zg = c.zg;
@@ -728,6 +772,7 @@ MBSim *mb_sim_new(const MBParams *p, MBError *err)
 done:
     free(buf);
     free(fk);
+    free(dir);
     return s;
 }
 

@@ -23,6 +23,9 @@ typedef struct {
 } MBError;
 
 enum { MB_WAVES_NONE = 0, MB_WAVES_REGULAR = 1, MB_WAVES_IRREGULAR = 2 };
+/* the irregular sea's spectrum (model/spectra.py KINDS, without "tabulated") and its spreading */
+enum { MB_SPECTRUM_PM = 0, MB_SPECTRUM_TWO_PARAMETER = 1, MB_SPECTRUM_JONSWAP = 2 };
+enum { MB_SPREADING_NONE = 0, MB_SPREADING_COS2S = 1, MB_SPREADING_COSN = 2 };
 enum { MB_DAMPING_LINEAR = 0, MB_DAMPING_QUADRATIC = 1 };
 enum { MB_CABLE_TAUT = 0, MB_CABLE_ELASTIC = 1, MB_CABLE_EXTERNAL = 2 };
 
@@ -45,10 +48,16 @@ typedef struct {
     double amplitude;         /* m */
     double omega;             /* rad/s */
     double hs;                /* m */
-    int n_components;         /* 1..5000 */
+    int n_components;         /* 1..5000 (per direction; times the directions <= 20000) */
     int64_t seed;             /* seed of the portable generator, [0, 2^63 - 1] (mb_rng.h: "splitmix64 v1") */
     double omega_min;         /* rad/s */
     double omega_max;         /* rad/s */
+    int spectrum;             /* MB_SPECTRUM_* (WaveField.spectrum) */
+    double tp, tz;            /* s, peak and zero-crossing period; 0 = not given (None) */
+    double gamma;             /* 1, JONSWAP peak enhancement */
+    int spreading;            /* MB_SPREADING_* (WaveField.spreading) */
+    double spreading_exponent; /* 1, s of cos-2s or n of cos^n */
+    int n_directions;         /* 1..361 directions of a short-crested sea */
     /* settings.* (TimeDomainSettings) */
     int damping;              /* MB_DAMPING_* */
     double cda;               /* m */

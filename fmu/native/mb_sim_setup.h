@@ -31,6 +31,8 @@ typedef struct {
     const double *omega, *amp, *phase; /* rad/s, m, rad */
     const double *fk;      /* excitation per unit amplitude, K x 5 complex as (re, im) pairs: fk[2 (5k + i)] */
     const double *wavenumber, *gamma, *delta; /* per component (orbital velocity); NULL if not used */
+    const double *heading_k; /* rad, per component heading beta + theta_k of a short-crested sea (orbital velocity);
+                              * NULL: every component at heading */
 } MBSimSetup;
 
 /* the simulator of the parameters p (waves/settings fields; case fields are taken from d) */

@@ -9,7 +9,9 @@
 
 #include "mb_sim.h"
 
-static int run(int cable, int damping, int kind, int orbital, double ea, double ts_lbf)
+/* sea: 0 the default (Eq. 13, long-crested); 1 JONSWAP cos-2s; 2 two-parameter (T_z) cos^n; 3 two-parameter (T_p)
+ * cos-2s of an even number of directions */
+static int run(int cable, int damping, int kind, int orbital, double ea, double ts_lbf, int sea)
 {
     MBParams p;
     mb_params_default(&p);
@@ -22,6 +24,16 @@ static int run(int cable, int damping, int kind, int orbital, double ea, double 
     p.hs = 20.0 * 0.3048;
     p.n_components = 30;
     p.ramp_time = 5.0;
+    if (sea) {
+        p.spectrum = sea == 1 ? MB_SPECTRUM_JONSWAP : MB_SPECTRUM_TWO_PARAMETER;
+        p.tp = sea == 2 ? 0.0 : 9.0;
+        p.tz = sea == 2 ? 6.5 : 0.0;
+        p.gamma = 2.5;
+        p.spreading = sea == 2 ? MB_SPREADING_COSN : MB_SPREADING_COS2S;
+        p.spreading_exponent = sea == 2 ? 4.0 : 10.0;
+        p.n_directions = sea == 3 ? 6 : 5;
+        p.n_components = 12;
+    }
     MBError err;
     MBSim *s = mb_sim_new(&p, &err);
     if (!s) {
@@ -66,8 +78,8 @@ static int run(int cable, int damping, int kind, int orbital, double ea, double 
     bad |= mb_sim_step(s, 0.1, &u, &err) != MB_ERROR;
     u.current_speed = 0.0;
     bad |= mb_sim_step(s, 1e9, &u, &err) != MB_ERROR;
-    printf("cable %d damping %d kind %d orbital %d: pitch %.6g tension %.6g slack %d snaps %d %s\n", cable, damping,
-           kind, orbital, y.pitch, y.tension, y.slack_count, y.snap_count, bad ? "BAD" : "ok");
+    printf("sea %d cable %d damping %d kind %d orbital %d: pitch %.6g tension %.6g slack %d snaps %d %s\n", sea,
+           cable, damping, kind, orbital, y.pitch, y.tension, y.slack_count, y.snap_count, bad ? "BAD" : "ok");
     free(buf);
     mb_sim_free(s);
     return bad;
@@ -84,6 +96,14 @@ int main(void)
     for (int cable = 0; cable < 3; cable++)
         for (int damping = 0; damping < 2; damping++)
             for (int kind = 0; kind < 3; kind++)
-                bad |= run(cable, damping, kind, damping == 1 && kind != 0, cable == 1 ? 1e5 : 3e6, 20.0);
+                bad |= run(cable, damping, kind, damping == 1 && kind != 0, cable == 1 ? 1e5 : 3e6, 20.0, 0);
+    /* the seas of issue 11: the stochastic linearisation over directions, per-component headings */
+    bad |= run(MB_CABLE_TAUT, MB_DAMPING_LINEAR, MB_WAVES_IRREGULAR, 0, 3e6, 20.0, 1);
+    bad |= run(MB_CABLE_ELASTIC, MB_DAMPING_QUADRATIC, MB_WAVES_IRREGULAR, 1, 1e5, 20.0, 2);
+    bad |= run(MB_CABLE_EXTERNAL, MB_DAMPING_LINEAR, MB_WAVES_IRREGULAR, 0, 3e6, 20.0, 3);
+    bad |= run(MB_CABLE_TAUT, MB_DAMPING_QUADRATIC, MB_WAVES_IRREGULAR, 1, 3e6, 60.0, 1);
+    p.spectrum = MB_SPECTRUM_TWO_PARAMETER; /* neither T_p nor T_z: refused */
+    p.max_step = 0.05;
+    bad |= mb_sim_new(&p, &err) != NULL;
     return bad;
 }
