@@ -22,10 +22,13 @@ import dataclasses
 import hashlib
 import logging
 import os
+import struct
 import tempfile
 import zipfile
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+
+import numpy as np
 
 from moored_body import MooredBodyError
 
@@ -73,6 +76,48 @@ def _atomic_zip(target: Path, files: dict[str, bytes]) -> None:
         raise
 
 
+#: the resource file of a case file's hull (read by model_body.c at instantiation, parsed by mb_hull_parse)
+HULL_RESOURCE = "resources/hull.txt"
+
+
+def _bits(v: float) -> str:
+    return struct.pack(">d", float(v)).hex()
+
+
+def hull_resource(case) -> str | None:
+    """The text of ``resources/hull.txt`` for ``case`` (a :class:`~moored_body.model.body.Case`): its hull's strip
+    quadrature ``hull.nodes()`` (s, w, R), length, largest radius and the radius of gyration ``k_G`` of
+    ``I_G = m k_G^2`` (``Body.gyration_radius``, else Scheme A's), every double as the 16 hexadecimal digits of
+    its bits (exact on every platform); None for the built-in Scheme A hull and radius of gyration (the C model's
+    own, ``mb_data.h``).  The C set-up (``mb_hydro.c`` ``mb_case_init``) computes the volume, centre of buoyancy,
+    added masses, drag integrals and excitation from these nodes as the library does."""
+    from moored_body import scheme_a_hull
+    from moored_body.model.body import GYRATION_RADIUS_A
+
+    body = case.body
+    if body.hull == scheme_a_hull() and body.gyration_radius is None:
+        return None
+    s, w, r = (np.asarray(a, dtype=float) for a in body.hull.nodes())
+    if s.size > MAX_HULL_NODES:
+        raise FmuBuildError(f"--case: hull: allowed at most {MAX_HULL_NODES} quadrature nodes (20 pieces of 24 "
+                            f"Gauss points) in the FMU's C model. Got: {s.size} nodes")
+    k = GYRATION_RADIUS_A if body.gyration_radius is None else body.gyration_radius
+    lines = ["moored-body hull 1",
+             f"# {type(body.hull).__name__}: the strip quadrature of hull.nodes(), SI; each double as the bits of its "
+             "IEEE 754 value (hexadecimal), the decimal value after #",
+             f"length {_bits(body.hull.length)} # {body.hull.length!r} m",
+             f"radius {_bits(body.hull.radius)} # {body.hull.radius!r} m",
+             f"gyration_radius {_bits(k)} # {k!r} m",
+             f"nodes {s.size} # s (m from the nose), w (m), R (m)"]
+    lines += [f"{_bits(a)} {_bits(b)} {_bits(c)} # {a!r} {b!r} {c!r}" for a, b, c in zip(s, w, r)]
+    lines.append("end")
+    return "\n".join(lines) + "\n"
+
+
+#: mb_sim.h MB_MAX_NODES
+MAX_HULL_NODES = 480
+
+
 def _check_data_header() -> None:
     """The hull and constants of the C model (fmu/native/mb_data.h, written by fmu/native_data.py from the library)
     must be what the library gives now: written at build time into the build's sources, refused if stale."""
@@ -87,13 +132,31 @@ def _check_data_header() -> None:
 class _Sources:
     """The generated include folder and the source list of one model (a context manager)."""
 
-    def __init__(self, model: str, *, allow_stub: bool, start_values: Mapping[str, object] | None = None) -> None:
+    def __init__(self, model: str, *, allow_stub: bool, start_values: Mapping[str, object] | None = None,
+                 case_file=None) -> None:
         if model not in MODELS:
             raise FmuBuildError(f"model: allowed one of {', '.join(MODELS)}. Got: {model!r}")
+        if case_file is not None and model != "body":
+            raise FmuBuildError(f"--case: allowed for the body FMU only. Got: a case file for {model!r}")
         self.model = model
         identifier, description, variables_fn, experiment = MODELS[model]
         self.identifier, self.description, self.experiment = identifier, description, experiment
-        self.variables = variables_fn()
+        self.resources: dict[str, bytes] = {}
+        if case_file is None:
+            self.variables = variables_fn()
+        else:  # the case file's start values and hull ranges; its hull in the resources
+            case = case_file.case
+            self.variables = variables_fn(case)
+            hull = hull_resource(case)
+            if hull is not None:
+                self.resources[HULL_RESOURCE] = hull.encode()
+            name = case_file.name or Path(case_file.path).name
+            from moored_body import scheme_a
+
+            if case != scheme_a():  # the Scheme A file (the default case exactly) gives the default FMU
+                self.description = (f"Submerged body moored by a single cable in waves and current: the case file "
+                                    f"{name!r} ({'its own hull' if hull else 'the Scheme A hull'}). Surge, sway, "
+                                    "heave, pitch, yaw and cable tension. SI units.")
         if start_values:
             by_name = {v.name: v for v in self.variables}
             for name in start_values:
@@ -110,10 +173,15 @@ class _Sources:
         digest = hashlib.sha256()
         for s in self.sources:
             digest.update(s.read_bytes())
+        for name in sorted(self.resources):
+            digest.update(name.encode() + b"\0" + self.resources[name])
         self.token = token(identifier, self.variables, digest.digest())
         self._tmp = tempfile.TemporaryDirectory(prefix="mb_gen_")
         self.gen = Path(self._tmp.name)
-        (self.gen / f"mb_vars_{model}.inc").write_text(c_table(self.variables, self.structs, self.token))
+        table = c_table(self.variables, self.structs, self.token)
+        if HULL_RESOURCE in self.resources:  # model_body.c: refuse an instance without its hull
+            table += "\n#define MB_RESOURCE_HULL 1 /* the hull is resources/hull.txt */\n"
+        (self.gen / f"mb_vars_{model}.inc").write_text(table)
 
     def __enter__(self) -> _Sources:
         return self
@@ -131,7 +199,7 @@ class _Sources:
 def build_model_fmu(model: str, fmi_version: int, dest: str | os.PathLike, *,
                     platforms: Sequence[cc.Platform] = cc.PLATFORMS, filename: str | None = None,
                     allow_stub: bool = False, stats: cc.BuildStats | None = None,
-                    start_values: Mapping[str, object] | None = None) -> Path:
+                    start_values: Mapping[str, object] | None = None, case_file=None) -> Path:
     """Build the FMI ``fmi_version`` (2 or 3) Co-Simulation FMU of ``model`` into the folder ``dest``.
 
     Parameters
@@ -143,6 +211,9 @@ def build_model_fmu(model: str, fmi_version: int, dest: str | os.PathLike, *,
     allow_stub : build the body against the test stub if ``mb_sim.c`` is missing (tests of the FMI layer only)
     start_values : other start values (name -> value; Enumerations by item name), e.g. for hosts that cannot set
         Enumeration variables (libcosim 0.10 ignores FMI 2.0 Enumerations): a variant FMU with its own token
+    case_file : a :class:`~moored_body.model.casefile.CaseFile` (body only): its case starts the case parameters
+        (and bounds their ranges), and a hull other than Scheme A's (or a radius of gyration) goes into
+        ``resources/hull.txt`` (:func:`hull_resource`); the Scheme A file gives the default FMU byte for byte
     """
     if fmi_version not in (2, 3):
         raise FmuBuildError(f"fmi_version: allowed 2 or 3. Got: {fmi_version!r}")
@@ -150,7 +221,7 @@ def build_model_fmu(model: str, fmi_version: int, dest: str | os.PathLike, *,
     if dest.exists() and not dest.is_dir():
         raise FmuBuildError(f"-o: allowed a directory. Got: {dest} (a file)")
     try:
-        with (_Sources(model, allow_stub=allow_stub, start_values=start_values) as src,
+        with (_Sources(model, allow_stub=allow_stub, start_values=start_values, case_file=case_file) as src,
               tempfile.TemporaryDirectory(prefix="mb_bin_") as tmp):
             jobs = {}
             for p in platforms:
@@ -167,6 +238,7 @@ def build_model_fmu(model: str, fmi_version: int, dest: str | os.PathLike, *,
             xml = (fmi2_xml if fmi_version == 2 else fmi3_xml)(src.identifier, src.description, src.variables,
                                                                 src.token, _version(), src.experiment)
             files["modelDescription.xml"] = xml
+            files.update(src.resources)
             files["documentation/index.html"] = index_html(src.identifier, src.description, src.variables,
                                                            f"{fmi_version}.0")
             name = filename or f"{src.identifier}{'' if fmi_version == 2 else '3'}.fmu"
@@ -179,10 +251,11 @@ def build_model_fmu(model: str, fmi_version: int, dest: str | os.PathLike, *,
 
 
 def build_fmus(dest: str | os.PathLike = ".", *, platforms: Sequence[cc.Platform] = cc.PLATFORMS,
-               allow_stub: bool = False, stats: cc.BuildStats | None = None) -> dict[str, Path]:
-    """``MooredBody.fmu`` (FMI 2.0) and ``MooredBody3.fmu`` (FMI 3.0) in ``dest``: {"fmi2": path, "fmi3": path}."""
-    return {f"fmi{v}": build_model_fmu("body", v, dest, platforms=platforms, allow_stub=allow_stub, stats=stats)
-            for v in (2, 3)}
+               allow_stub: bool = False, stats: cc.BuildStats | None = None, case_file=None) -> dict[str, Path]:
+    """``MooredBody.fmu`` (FMI 2.0) and ``MooredBody3.fmu`` (FMI 3.0) in ``dest``: {"fmi2": path, "fmi3": path};
+    ``case_file``: the case file's FMUs (:func:`build_model_fmu`)."""
+    return {f"fmi{v}": build_model_fmu("body", v, dest, platforms=platforms, allow_stub=allow_stub, stats=stats,
+                                       case_file=case_file) for v in (2, 3)}
 
 
 def build_fmu(dest: str | os.PathLike = ".", **kwargs) -> Path:
@@ -225,5 +298,6 @@ def build_c_program(source: str | os.PathLike, dest: str | os.PathLike, *, name:
 
 build_host_library = cc.build_host_library
 
-__all__ = ["FmuBuildError", "build_c_program", "build_example", "build_fmu", "build_fmus", "build_host_library",
+__all__ = ["FmuBuildError", "HULL_RESOURCE", "hull_resource",
+           "build_c_program", "build_example", "build_fmu", "build_fmus", "build_host_library",
            "build_model_fmu", "build_tidal_current_fmu"]

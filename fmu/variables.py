@@ -173,11 +173,17 @@ def _sea_variable(name: str, field: str, start, description: str, *, optional: b
                  p.lo, p.hi, lo_open=p.lo_open and not optional, hi_open=p.hi_open)
 
 
-def body_variables() -> tuple[Variable, ...]:
-    """The moored body's variables (FMI contract of MooredBody.fmu), start values from the library."""
+def body_variables(case=None) -> tuple[Variable, ...]:
+    """The moored body's variables (FMI contract of MooredBody.fmu), start values from the library.
+
+    ``case``: the :class:`~moored_body.model.body.Case` whose values start the case parameters and whose hull
+    bounds their ranges (``static_tension < B``, ``|zg| < R0``, ``|attachment_offset| <= L/2``); default the
+    report's nominal case (``scheme_a()``).  A case file's ``inertia_cg`` starts ``case.inertia_cg``; its
+    ``gyration_radius`` goes with the hull into the FMU's resources (:func:`moored_body.fmu.build.hull_resource`).
+    """
     from moored_body import TimeDomainSettings, WaveField, scheme_a
 
-    case = scheme_a()
+    case = scheme_a() if case is None else case
     b = case.body
     w, s = WaveField(), TimeDomainSettings()
     P = "parameter"

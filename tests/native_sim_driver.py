@@ -61,7 +61,15 @@ class MBParams(C.Structure):
         ("gamma", D), ("spreading", C.c_int), ("spreading_exponent", D), ("n_directions", C.c_int),
         ("damping", C.c_int), ("cda", D),
         ("cable", C.c_int), ("axial_stiffness", D), ("orbital_velocity", C.c_int), ("ramp_time", D),
-        ("max_step", D)]
+        ("max_step", D), ("hull", C.c_void_p)]
+
+
+MAX_NODES = 480  # mb_sim.h MB_MAX_NODES
+
+
+class MBHull(C.Structure):
+    _fields_ = [("length", D), ("radius", D), ("gyration_radius", D), ("n_nodes", C.c_int),
+                ("s", D * MAX_NODES), ("w", D * MAX_NODES), ("r", D * MAX_NODES)]
 
 
 class MBInputs(C.Structure):
@@ -131,13 +139,29 @@ class Lib:
         d.mb_params_check.argtypes = [C.POINTER(MBParams), C.POINTER(MBError)]
         d.mb_rng_uniform.restype = D
         d.mb_rng_uniform.argtypes = [C.c_uint64, C.c_uint64]
+        d.mb_hull_parse.argtypes = [C.c_char_p, C.c_char_p, C.POINTER(MBHull), C.POINTER(MBError)]
         d.mb_rng_bits.restype = C.c_uint64
         d.mb_rng_bits.argtypes = [C.c_uint64, C.c_uint64]
 
+    def hull(self, text: str, where: str = "hull.txt") -> MBHull:
+        """The C model's MBHull of a resources/hull.txt text (mb_hull_parse); ValueError with its refusal."""
+        h, err = MBHull(), MBError()
+        if self.dll.mb_hull_parse(text.encode(), where.encode(), C.byref(h), C.byref(err)) != 0:
+            raise ValueError(err.message.decode())
+        return h
+
     def params(self, case, waves, settings) -> MBParams:
-        """MBParams of a Python (case, waves, settings), as the FMU sets them."""
+        """MBParams of a Python (case, waves, settings), as the FMU sets them; a case file's hull (other than
+        Scheme A's) goes through the FMU's resource text (fmu.build.hull_resource) and mb_hull_parse, as in the FMU."""
         p = MBParams()
         self.dll.mb_params_default(C.byref(p))
+        from moored_body.fmu.build import hull_resource
+
+        text = hull_resource(case)
+        if text is not None:
+            self._hulls = getattr(self, "_hulls", [])
+            self._hulls.append(self.hull(text))  # kept alive with the library
+            p.hull = C.cast(C.pointer(self._hulls[-1]), C.c_void_p)
         b, m = case.body, case.mooring
         p.depth, p.cable_length, p.submergence = m.depth, m.cable_length, m.submergence
         p.static_tension, p.snap_tension, p.heading = b.static_tension, m.snap_tension, case.heading

@@ -409,6 +409,82 @@ def test_native_rejects_bad_seas(lib):
         assert msg.startswith(what + ": allowed") and REFUSAL_RE.match(msg), (change, msg)
 
 
+# -- a case file's hull (issue 11, part 2) -----------------------------------------------------------------
+#: the cylinder with hemispherical ends of tests/test_casefile.py (a ProfileHull: ellipsoid, cylinder, ellipsoid),
+#: on a finite mooring (the elastic and external cables need one) and in deep water
+CYLINDER = {
+    "units": "si", "heading": 2.6,
+    "hull": {"length": 4.0, "radius": 0.3, "nose": {"shape": "ellipsoid", "length": 0.3},
+             "tail": {"shape": "ellipsoid", "length": 0.3}},
+    "body": {"static_tension": 500.0, "zg": -0.05, "cg_from_nose": 2.02, "gyration_radius": 1.1},
+    "mooring": {"depth": 40.0, "cable_length": 8.0},
+}
+
+
+def _cylinder(**mooring):
+    from moored_body.model.casefile import case_from_dict
+
+    d = {**CYLINDER, "mooring": mooring or CYLINDER["mooring"]}
+    return case_from_dict(d).case
+
+
+def test_hull_resource_reaches_the_c_model_bit_for_bit(lib):
+    from moored_body.fmu.build import hull_resource
+
+    case = _cylinder()
+    h = lib.hull(hull_resource(case))
+    s, w, r = case.body.hull.nodes()
+    assert h.n_nodes == s.size == 72
+    for name, a in (("s", s), ("w", w), ("r", r)):
+        np.testing.assert_array_equal(np.array(getattr(h, name)[:s.size]), a, err_msg=name)
+    assert (h.length, h.radius, h.gyration_radius) == (case.body.hull.length, case.body.hull.radius, 1.1)
+    assert hull_resource(scheme_a()) is None  # the built-in hull: no resource
+    text = hull_resource(case)
+    for bad, what in ((text.replace("moored-body hull 1", "moored-body hull 2"), "header"),
+                      (text.replace("end\n", ""), "'end'"), (text.replace("nodes 72", "nodes 73"), "a node"),
+                      (text.replace("nodes 72", "nodes 999"), "nodes 999"),
+                      ("\n".join(text.splitlines()[:9]), "a node")):
+        with pytest.raises(ValueError, match=what) as exc:
+            lib.hull(bad, "resources/hull.txt")
+        assert str(exc.value).startswith("resources/hull.txt: allowed a hull table"), str(exc.value)
+
+
+CYLINDER_RUNS = [
+    (WaveField(kind="regular", omega=0.9, amplitude=0.4), TimeDomainSettings()),
+    (WaveField(kind="regular", omega=1.1, amplitude=0.3), TimeDomainSettings(damping="linear", cda=0.3)),
+    (WaveField(kind="irregular", n_components=40, seed=7, hs=2.0), TimeDomainSettings(damping="linear")),
+    (WaveField(kind="irregular", spectrum="jonswap", tp=8.0, spreading="cos-2s", n_directions=5, n_components=30,
+               seed=7, hs=2.0), TimeDomainSettings(orbital_velocity=True, ramp_time=10.0)),
+    (WaveField(kind="irregular", n_components=40, seed=3, hs=1.5), TimeDomainSettings(cable="elastic",
+                                                                                      axial_stiffness=2e6)),
+    (WaveField(kind="regular", omega=0.7, amplitude=0.5), TimeDomainSettings(cable="external")),
+]
+
+
+@pytest.mark.parametrize("idx", range(len(CYLINDER_RUNS) + 1))
+def test_native_model_matches_simulator_for_a_case_file_hull(lib, idx):
+    """The C set-up (mb_case_init from the hull's nodes, coefficients, excitation, damping) and stepping for the
+    cylinder with hemispherical ends against the Python simulator, with current and an external force: 1e-8 of
+    the range as above (measured about 1e-12).  The last run: deep water, taut cable."""
+    if idx == len(CYLINDER_RUNS):
+        case = _cylinder(depth="inf", cable_length="inf", submergence=30.0)
+        waves, settings = WaveField(kind="irregular", n_components=40, seed=11, hs=2.5), TimeDomainSettings()
+    else:
+        case = _cylinder()
+        waves, settings = CYLINDER_RUNS[idx]
+    prog = {"dt": 0.1, "n": 300, "speed": 0.3, "direction": 1.0, "vary": True, "force": np.array(
+        [5.0, -3.0, 2.0, 1.0, 0.5]), "stiff": True, "slack_case": False}
+    py = Simulator(case, waves, settings)
+    stepping = nd.NativeSim(lib, case, waves, settings, ref=py)
+    full = nd.NativeSim(lib, case, waves, settings)
+    ref, got_s, got_f = _run([py, stepping, full], case, settings, prog)
+    assert np.all(np.isfinite(ref)) and np.ptp(ref[:, OUTPUT_KEYS.index("pitch")]) > 0
+    for name, got in (("stepping", got_s), ("full", got_f)):
+        ratio, key, rel = _deviation(ref, got, case)
+        assert ratio <= 1.0, (f"cylinder run {idx} ({waves.kind}, {settings.cable}, {settings.damping}): {name} C "
+                              f"model's {key} deviates {rel:.3g} of its range (allowed {REL:g}, floor {FLOOR:g})")
+
+
 # -- state --------------------------------------------------------------------------------------------
 @pytest.mark.parametrize("cable", ["taut", "elastic", "external"])
 def test_state_save_restore_bit_for_bit(lib, cable):
@@ -595,7 +671,7 @@ def test_model_paths_clean_under_ubsan_and_memcheck():
     exe = _build_check(["-fsanitize=undefined", "-fsanitize-trap=undefined"], "mb_sim_check_ubsan")
     r = subprocess.run([str(exe)], capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stdout + r.stderr
-    assert r.stdout.count(" ok") == 22 and "BAD" not in r.stdout, r.stdout
+    assert r.stdout.count(" ok") == 23 and "BAD" not in r.stdout, r.stdout
     if shutil.which("valgrind") is None:
         pytest.skip("valgrind not installed")
     exe = _build_check(["-target", "x86_64-linux-gnu"] if platform.machine() == "x86_64" else [], "mb_sim_check")

@@ -40,7 +40,7 @@ from moored_body.time_domain.damping import linear_damping, stochastic_damping  
 NATIVE = Path(native_data.__file__).resolve().parent / "native"
 SOURCES = (NATIVE / "mb_hydro.c", NATIVE / "tests" / "mb_hydro_shim.c")
 RTOL = 1e-12
-MAX_NODES = 72
+MAX_NODES = 480  # mb_sim.h MB_MAX_NODES
 
 #: the shim's parameter order (MBParams' case.* fields)
 FIELDS = ("depth", "cable_length", "submergence", "static_tension", "snap_tension", "heading", "zg",

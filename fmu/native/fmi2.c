@@ -54,7 +54,6 @@ fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nC
 fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
                               fmi2String fmuResourceLocation, const fmi2CallbackFunctions *functions,
                               fmi2Boolean visible, fmi2Boolean loggingOn) {
-    (void)fmuResourceLocation;
     (void)visible;
     const MBModel *md = mb_model();
     const char *name = instanceName ? instanceName : "";
@@ -80,6 +79,21 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     if (!inst) {
         free(g);
         if (log) log(env, name, fmi2Fatal, "logStatusFatal", "fmi2Instantiate: out of memory");
+        return NULL;
+    }
+    /* the resources folder: fmuResourceLocation is a file: URI (FMI 2.0, 2.1.2); anything else is no folder */
+    size_t n = fmuResourceLocation ? strlen(fmuResourceLocation) + 1 : 1;
+    char *dir = malloc(n);
+    if (!dir) {
+        mbi_free(inst);
+        if (log) log(env, name, fmi2Fatal, "logStatusFatal", "fmi2Instantiate: out of memory");
+        return NULL;
+    }
+    int have = mbi_uri_to_path(fmuResourceLocation, dir, n);
+    MBIStatus st = mbi_load_resources(inst, "fmi2Instantiate", have ? dir : NULL);
+    free(dir);
+    if (st != MBI_OK) {
+        mbi_free(inst);
         return NULL;
     }
     return inst;

@@ -79,7 +79,7 @@ fmi3Instance fmi3InstantiateCoSimulation(fmi3String instanceName, fmi3String ins
                                          fmi3InstanceEnvironment instanceEnvironment,
                                          fmi3LogMessageCallback logMessage,
                                          fmi3IntermediateUpdateCallback intermediateUpdate) {
-    (void)resourcePath; (void)visible; (void)earlyReturnAllowed; (void)requiredIntermediateVariables;
+    (void)visible; (void)earlyReturnAllowed; (void)requiredIntermediateVariables;
     (void)intermediateUpdate;
     const MBModel *md = mb_model();
     if (!instantiationToken || strcmp(instantiationToken, md->token) != 0) {
@@ -104,6 +104,11 @@ fmi3Instance fmi3InstantiateCoSimulation(fmi3String instanceName, fmi3String ins
     if (!inst) {
         free(g);
         if (logMessage) logMessage(instanceEnvironment, fmi3Fatal, "logStatusFatal", "out of memory");
+        return NULL;
+    }
+    /* resourcePath: the resources folder as a native path (FMI 3.0, 2.3.1), NULL if the FMU has none */
+    if (mbi_load_resources(inst, "fmi3InstantiateCoSimulation", resourcePath) != MBI_OK) {
+        mbi_free(inst);
         return NULL;
     }
     return inst;

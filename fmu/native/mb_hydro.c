@@ -9,6 +9,7 @@
 #include "mb_hydro.h"
 
 #include <float.h>
+#include <stdint.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -297,14 +298,153 @@ static void hull_nodes(MBCase *c)
 /* ---------------------------------------------------------------------------------------------------------
  * body.py: Body, Mooring, Case (in the order scheme_a(**changes) builds and checks them)
  */
+/* ---------------------------------------------------------------------------------------------------------
+ * a case file's hull (resources/hull.txt of the FMU, fmu/build.py hull_resource):
+ *     moored-body hull 1
+ *     length <bits>            overall length L (m)
+ *     radius <bits>            largest section radius R0 (m)
+ *     gyration_radius <bits>   k_G (m)
+ *     nodes <n>                then n lines "<s> <w> <r>" (m): ProfileHull.nodes() / HullProfile.nodes()
+ *     end
+ * every number a double as the 16 hexadecimal digits of its IEEE 754 bits (exact on every platform, no strtod);
+ * '#' starts a comment (the decimal values are written there for the reader).
+ */
+typedef struct {
+    const char *at;
+    int line;
+} Reader;
+
+/* the next non-empty line without its comment into buf; 0 at the end of the text */
+static int next_line(Reader *rd, char *buf, size_t n)
+{
+    while (*rd->at) {
+        const char *e = rd->at;
+        while (*e && *e != '\n') {
+            e++;
+        }
+        size_t len = (size_t)(e - rd->at), k = 0;
+        rd->line++;
+        for (size_t i = 0; i < len && rd->at[i] != '#' && k + 1 < n; i++) {
+            if (rd->at[i] != '\r') {
+                buf[k++] = rd->at[i];
+            }
+        }
+        while (k > 0 && (buf[k - 1] == ' ' || buf[k - 1] == '\t')) {
+            k--;
+        }
+        buf[k] = '\0';
+        rd->at = *e ? e + 1 : e;
+        size_t lead = 0;
+        while (buf[lead] == ' ' || buf[lead] == '\t') {
+            lead++;
+        }
+        if (buf[lead]) {
+            memmove(buf, buf + lead, k - lead + 1);
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* 16 hexadecimal digits of a double's bits at *p (advanced past them and the following blanks); 0 if malformed */
+static int read_bits(const char **p, double *v)
+{
+    uint64_t u = 0;
+    const char *c = *p;
+    for (int i = 0; i < 16; i++, c++) {
+        int d = (*c >= '0' && *c <= '9') ? *c - '0' : (*c >= 'a' && *c <= 'f') ? *c - 'a' + 10
+                                                   : (*c >= 'A' && *c <= 'F') ? *c - 'A' + 10 : -1;
+        if (d < 0) {
+            return 0;
+        }
+        u = (u << 4) | (uint64_t)d;
+    }
+    if (*c && *c != ' ' && *c != '\t') {
+        return 0;
+    }
+    while (*c == ' ' || *c == '\t') {
+        c++;
+    }
+    memcpy(v, &u, sizeof *v);
+    *p = c;
+    return isfinite(*v);
+}
+
+static int hull_bad(MBError *err, const char *where, int line, const char *what)
+{
+    return fail(err, "%s: allowed a hull table written by moored-body fmu build --case (format 1). Got: line %d: %s",
+                where, line, what);
+}
+
+int mb_hull_parse(const char *text, const char *where, MBHull *h, MBError *err)
+{
+    char buf[256];
+    Reader rd = {text ? text : "", 0};
+    memset(h, 0, sizeof *h);
+    if (!next_line(&rd, buf, sizeof buf) || strcmp(buf, "moored-body hull 1") != 0) {
+        return hull_bad(err, where, rd.line, "not the header 'moored-body hull 1'");
+    }
+    static const char *const keys[3] = {"length", "radius", "gyration_radius"};
+    double *vals[3] = {&h->length, &h->radius, &h->gyration_radius};
+    for (int k = 0; k < 3; k++) {
+        size_t kl = strlen(keys[k]);
+        const char *q = buf + kl + 1;
+        if (!next_line(&rd, buf, sizeof buf) || strncmp(buf, keys[k], kl) != 0 || buf[kl] != ' ' ||
+            !read_bits(&q, vals[k]) || *q || !(*vals[k] > 0)) {
+            char what[96];
+            snprintf(what, sizeof what, "no positive '%s <16 hex digits>'", keys[k]);
+            return hull_bad(err, where, rd.line, what);
+        }
+    }
+    if (!next_line(&rd, buf, sizeof buf) || strncmp(buf, "nodes ", 6) != 0) {
+        return hull_bad(err, where, rd.line, "no 'nodes <n>'");
+    }
+    char *end = NULL;
+    long n = strtol(buf + 6, &end, 10);
+    if (!end || *end || n < 1 || n > MB_MAX_NODES) {
+        char what[96];
+        snprintf(what, sizeof what, "nodes %s (allowed 1 to %d quadrature nodes)", buf + 6, MB_MAX_NODES);
+        return hull_bad(err, where, rd.line, what);
+    }
+    h->n_nodes = (int)n;
+    for (int i = 0; i < h->n_nodes; i++) {
+        const char *q = buf;
+        if (!next_line(&rd, buf, sizeof buf) || !read_bits(&q, &h->s[i]) || !read_bits(&q, &h->w[i]) ||
+            !read_bits(&q, &h->r[i]) || *q || h->s[i] < 0 || h->s[i] > h->length || !(h->w[i] > 0) ||
+            h->r[i] < 0 || h->r[i] > h->radius) {
+            return hull_bad(err, where, rd.line, "a node not '<s> <w> <r>' with 0 <= s <= length, w > 0, "
+                            "0 <= r <= radius");
+        }
+    }
+    if (!next_line(&rd, buf, sizeof buf) || strcmp(buf, "end") != 0 || next_line(&rd, buf, sizeof buf)) {
+        return hull_bad(err, where, rd.line, "not 'end' after the nodes (the table is cut or too long)");
+    }
+    return MB_OK;
+}
+
 int mb_case_init(MBCase *c, const MBParams *p, MBError *err)
 {
     memset(c, 0, sizeof *c);
-    c->length = MB_HULL_LENGTH;
-    c->radius = MB_HULL_RADIUS;
-    c->tail_length = MB_HULL_TAIL_LENGTH;
-    c->tail_radius = MB_HULL_TAIL_RADIUS;
-    hull_nodes(c);
+    if (p->hull) { /* a case file's hull: its strip quadrature as the Python computed it */
+        const MBHull *h = p->hull;
+        if (h->n_nodes < 1 || h->n_nodes > MB_MAX_NODES) {
+            return fail(err, "hull: allowed 1 to %d quadrature nodes. Got: %d", MB_MAX_NODES, h->n_nodes);
+        }
+        c->length = h->length;
+        c->radius = h->radius;
+        c->gyration_radius = h->gyration_radius;
+        c->n_nodes = h->n_nodes;
+        memcpy(c->s, h->s, sizeof(double) * (size_t)h->n_nodes);
+        memcpy(c->w, h->w, sizeof(double) * (size_t)h->n_nodes);
+        memcpy(c->r, h->r, sizeof(double) * (size_t)h->n_nodes);
+    } else {
+        c->length = MB_HULL_LENGTH;
+        c->radius = MB_HULL_RADIUS;
+        c->tail_length = MB_HULL_TAIL_LENGTH;
+        c->tail_radius = MB_HULL_TAIL_RADIUS;
+        c->gyration_radius = MB_GYRATION_RADIUS_A;
+        hull_nodes(c);
+    }
     int n = c->n_nodes;
     double tmp[MB_MAX_NODES];
     for (int i = 0; i < n; i++) {
@@ -349,7 +489,7 @@ int mb_case_init(MBCase *c, const MBParams *p, MBError *err)
     if (p->inertia_cg != 0.0) {
         c->i_cg = p->inertia_cg;
     } else { /* Body.i_cg: proportional to the mass (Table 1, uniform mass distribution) */
-        c->i_cg = c->mass * MB_GYRATION_RADIUS_A * MB_GYRATION_RADIUS_A;
+        c->i_cg = c->mass * c->gyration_radius * c->gyration_radius;
     }
     c->i_y = c->i_cg + c->mass * (c->x_g * c->x_g + c->zg * c->zg);
     c->i_z = c->i_cg + c->mass * (c->x_g * c->x_g);

@@ -117,6 +117,7 @@ static void defaults(MBInstance *inst) {
     memset(inst->y, 0, md->outputs_size);
     md->params_default(inst->p);
     md->inputs_default(inst->u);
+    if (inst->res && md->resources_attach) md->resources_attach(inst->p, inst->res);
     for (size_t i = 0; i < md->n_vars; i++) { /* parameters and inputs start from the model description */
         const MBVar *v = &md->vars[i];
         if (v->store == MB_ST_INPUT || v->store == MB_ST_PARAM)
@@ -148,9 +149,54 @@ MBInstance *mbi_new(const MBModel *model, const char *name, MBILogger logger, vo
     return inst;
 }
 
+MBIStatus mbi_load_resources(MBInstance *inst, const char *fn, const char *dir) {
+    const MBModel *md = inst->model;
+    MBError err;
+    err.message[0] = 0;
+    if (!md->resources_load) return MBI_OK;
+    void *res = NULL;
+    int rc = md->resources_load(dir, &res, &err);
+    if (rc == MB_NOMEM) return fatal(inst, fn);
+    if (rc != MB_OK) return mbi_error(inst, "%s: %s", fn, err.message);
+    if (res) {
+        if (inst->res && md->resources_free) md->resources_free(inst->res);
+        inst->res = res;
+        if (md->resources_attach) md->resources_attach(inst->p, res);
+    }
+    return MBI_OK;
+}
+
+static int hex_digit(char c) {
+    return (c >= '0' && c <= '9') ? c - '0' : (c >= 'a' && c <= 'f') ? c - 'a' + 10 : (c >= 'A' && c <= 'F') ? c - 'A' + 10 : -1;
+}
+
+int mbi_uri_to_path(const char *uri, char *out, size_t n) {
+    /* file:///C:/x (Windows), file:///x, file:/x, file://localhost/x */
+    if (!uri || strncmp(uri, "file:", 5) != 0 || n == 0) return 0;
+    const char *p = uri + 5;
+    if (strncmp(p, "///", 3) == 0) p += 2;
+    else if (strncmp(p, "//localhost/", 12) == 0) p += 11;
+    else if (strncmp(p, "//", 2) == 0) return 0; /* another host */
+    /* "/C:/..." is a Windows drive path: drop the slash before the drive letter */
+    if (p[0] == '/' && ((p[1] >= 'A' && p[1] <= 'Z') || (p[1] >= 'a' && p[1] <= 'z')) && p[2] == ':') p++;
+    size_t k = 0;
+    for (; *p; p++) {
+        char c = *p;
+        if (c == '%' && hex_digit(p[1]) >= 0 && hex_digit(p[2]) >= 0) {
+            c = (char)(hex_digit(p[1]) * 16 + hex_digit(p[2]));
+            p += 2;
+        }
+        if (k + 1 >= n) return 0;
+        out[k++] = c;
+    }
+    out[k] = 0;
+    return 1;
+}
+
 void mbi_free(MBInstance *inst) {
     if (!inst) return;
     destroy_model(inst);
+    if (inst->res && inst->model->resources_free) inst->model->resources_free(inst->res);
     free(inst->name);
     free(inst->p);
     free(inst->u);

@@ -43,6 +43,7 @@ typedef struct MBInstance {
     void *m;               /* the model, NULL until built */
     int m_stale;           /* the parameters changed since m was built (initialization mode only) */
     int y_valid;           /* y holds the outputs of the current state and inputs */
+    void *res;             /* the model's resources (MBModel.resources_load), NULL if none */
 } MBInstance;
 
 /* the FMU state (FMI 2 fmi2FMUstate, FMI 3 fmi3FMUState): the serialized bytes */
@@ -54,6 +55,11 @@ typedef struct MBIState {
 
 MBInstance *mbi_new(const MBModel *model, const char *name, MBILogger logger, void *glue, int logging_on);
 void mbi_free(MBInstance *inst);
+/* read the model's resources from the folder dir (NULL: the host gave none; the model decides whether it needs
+ * them); fn names the FMI call in messages. MBI_OK, MBI_ERROR or MBI_FATAL (logged). */
+MBIStatus mbi_load_resources(MBInstance *inst, const char *fn, const char *dir);
+/* the native path of an FMI 2.0 fmuResourceLocation (a file: URI, percent-decoded); 0 if it is not a file URI */
+int mbi_uri_to_path(const char *uri, char *out, size_t n);
 void mbi_log(const MBInstance *inst, MBIStatus status, const char *category, const char *fmt, ...)
 #if defined(__GNUC__) || defined(__clang__)
     __attribute__((format(printf, 4, 5)))

@@ -9,7 +9,7 @@
 #ifndef MB_LOADS_H
 #define MB_LOADS_H
 
-#define MB_MAX_STRIPS 72
+#define MB_MAX_STRIPS 480 /* = MB_MAX_NODES of mb_sim.h: 20 pieces of 24 Gauss points */
 
 typedef struct {
     int n;                     /* strip nodes */

@@ -61,6 +61,14 @@ typedef struct MBModel {
     size_t (*state_size)(const void *model);
     int (*state_save)(const void *model, void *buf, size_t n);
     int (*state_load)(void *model, const void *buf, size_t n, MBError *err);
+    /* optional (NULL if the model has none): resources of the FMU, read once at instantiation.
+     * resources_load: dir is the FMU's resources folder (a native path, with or without the final separator);
+     * *res = NULL when there is nothing for the model there; MB_OK, MB_ERROR (err filled) or MB_NOMEM.
+     * resources_attach: after every reset of the parameters to their defaults, hand res to them (res not NULL).
+     * resources_free: at the end of the instance. */
+    int (*resources_load)(const char *dir, void **res, MBError *err);
+    void (*resources_attach)(void *p, const void *res);
+    void (*resources_free)(void *res);
 } MBModel;
 
 const MBModel *mb_model(void);

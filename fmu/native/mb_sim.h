@@ -29,7 +29,18 @@ enum { MB_SPREADING_NONE = 0, MB_SPREADING_COS2S = 1, MB_SPREADING_COSN = 2 };
 enum { MB_DAMPING_LINEAR = 0, MB_DAMPING_QUADRATIC = 1 };
 enum { MB_CABLE_TAUT = 0, MB_CABLE_ELASTIC = 1, MB_CABLE_EXTERNAL = 2 };
 
-/* Parameters: the FMU's parameters (fmu/moored_body_slave.py tables), SI. */
+/* The strip quadrature of a case file's hull (geometry.ProfileHull / HullProfile .nodes(): 24 Gauss points per
+ * piece), read from the FMU's resources (resources/hull.txt, written by fmu/build.py hull_resource). SI. */
+#define MB_MAX_NODES 480
+typedef struct {
+    double length;          /* m, overall length L */
+    double radius;          /* m, largest section radius R0 (the keel depth of the attachment) */
+    double gyration_radius; /* m, k_G of I_G = m k_G^2 when case.inertia_cg = 0 (Body.gyration_radius) */
+    int n_nodes;            /* 1 .. MB_MAX_NODES */
+    double s[MB_MAX_NODES], w[MB_MAX_NODES], r[MB_MAX_NODES]; /* m: distance aft of the nose, weight, radius */
+} MBHull;
+
+/* Parameters: the FMU's parameters (fmu/variables.py body_variables), SI. */
 typedef struct {
     /* case.* (Case.replace fields; Scheme A defaults from moored_body.body.scheme_a) */
     double depth;             /* m, INFINITY for deep water */
@@ -66,6 +77,9 @@ typedef struct {
     int orbital_velocity;     /* bool */
     double ramp_time;         /* s */
     double max_step;          /* s */
+    /* the hull: NULL = the built-in Scheme A hull (mb_data.h); else a case file's, owned by the caller (the FMU
+     * instance: read from its resources at instantiation) and unchanged while a model built from it lives */
+    const MBHull *hull;
 } MBParams;
 
 /* Inputs, held over a communication step. */
@@ -105,6 +119,8 @@ typedef struct {
 typedef struct MBSim MBSim; /* opaque; defined in mb_sim.c */
 
 void mb_params_default(MBParams *p);                 /* Scheme A nominal case, WaveField(), TimeDomainSettings() */
+/* the hull table of the FMU's resources (text, see mb_hydro.c); MB_ERROR with the refusal (where names the file) */
+int mb_hull_parse(const char *text, const char *where, MBHull *hull, MBError *err);
 int mb_params_check(const MBParams *p, MBError *err); /* every range check of Case/WaveField/TimeDomainSettings */
 MBSim *mb_sim_new(const MBParams *p, MBError *err);  /* NULL with err filled (MB_ERROR) or NULL with "out of memory" */
 void mb_sim_free(MBSim *s);

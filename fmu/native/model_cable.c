@@ -122,6 +122,7 @@ static const MBModel MODEL = {
     sizeof(CableParams), sizeof(CableInputs), sizeof(CableOutputs), 3600.0,
     params_default, inputs_default, NULL, create, destroy, cable_time, step, outputs, state_size, state_save,
     state_load,
+    NULL, NULL, NULL, /* no resources */
 };
 
 const MBModel *mb_model(void) { return &MODEL; }

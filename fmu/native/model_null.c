@@ -48,6 +48,7 @@ static const MBModel MODEL = {
     "NullModel", MB_TOKEN, MB_VARS, sizeof MB_VARS / sizeof MB_VARS[0],
     sizeof(NullParams), sizeof(NullInputs), sizeof(NullOutputs), 3600.0,
     params_default, inputs_default, NULL, create, destroy, null_time, step, outputs, state_size, state_save, state_load,
+    NULL, NULL, NULL, /* no resources */
 };
 
 const MBModel *mb_model(void) { return &MODEL; }

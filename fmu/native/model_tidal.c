@@ -81,6 +81,7 @@ static const MBModel MODEL = {
     "TidalCurrent", MB_TOKEN, MB_VARS, sizeof MB_VARS / sizeof MB_VARS[0],
     sizeof(TideParams), sizeof(TideInputs), sizeof(TideOutputs), 3600.0,
     params_default, inputs_default, NULL, create, destroy, tide_time, step, outputs, state_size, state_save, state_load,
+    NULL, NULL, NULL, /* no resources */
 };
 
 const MBModel *mb_model(void) { return &MODEL; }

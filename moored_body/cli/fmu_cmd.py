@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from ..model.units import ANGLE, FORCE, LENGTH, SPEED
-from .common import CliError, add_units_option, emit_json, parse_float
+from .common import CliError, add_units_option, case_file_from_args, emit_json, parse_float
 
 #: what the example observes (simulator -> variables)
 _OBSERVE = {"body": ["current.speed", "current.direction", "motion.surge", "motion.sway", "motion.pitch", "motion.yaw",
@@ -39,8 +39,15 @@ def _output_dir(value: str) -> Path:
 def _build(args) -> int:
     build, _, _ = _fmu_package()
     out = _output_dir(args.output)
+    case_file = case_file_from_args(args)
+    if case_file is not None and args.example:
+        raise CliError(f"--case {args.case}: allowed without --example (the example system is Scheme A's). "
+                       "Got: --example too")
     try:
-        if args.example:
+        if case_file is not None:
+            fmus = build.build_fmus(out, case_file=case_file)
+            written = {"fmu": str(fmus["fmi2"]), "fmu3": str(fmus["fmi3"])}
+        elif args.example:
             structure = build.build_example(out)
             written = {"fmu": str(out / "MooredBody.fmu"), "fmu3": str(out / "MooredBody3.fmu"),
                        "tidal_current_fmu": str(out / "TidalCurrent.fmu"), "system_structure": str(structure)}
@@ -99,6 +106,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     b.add_argument("-o", "--output", default=".", help="output directory (default: current directory)")
     b.add_argument("--example", action="store_true",
                    help="also write TidalCurrent.fmu and the example OspSystemStructure.xml beside it")
+    b.add_argument("--case", metavar="FILE", help="a case file (TOML): the FMUs' start values from it, a hull other "
+                   "than Scheme A's in their resources (resources/hull.txt)")
     b.add_argument("--json", action="store_true", help="write the paths as one JSON object")
     b.set_defaults(func=_build)
     e = fsub.add_parser("example", help="build the body and tidal current FMUs into -o, run the OSP system "

@@ -85,6 +85,73 @@ static int run(int cable, int damping, int kind, int orbital, double ea, double 
     return bad;
 }
 
+/* a case file's hull: the table text through mb_hull_parse (good and damaged), then a model built on it */
+static unsigned long long bits(double v)
+{
+    unsigned long long u;
+    memcpy(&u, &v, sizeof u);
+    return u;
+}
+
+static int hull_run(void)
+{
+    enum { N = 48 };
+    size_t cap = 200 + (size_t)N * 60;
+    char *text = malloc(cap);
+    MBHull *h = malloc(sizeof *h);
+    if (!text || !h) {
+        free(text);
+        free(h);
+        return 1;
+    }
+    size_t k = (size_t)snprintf(text, cap, "moored-body hull 1\n# a cylinder of 4 m, R 0.3 m\nlength %016llx\n"
+                                "radius %016llx\ngyration_radius %016llx # 1.1\nnodes %d\n", bits(4.0), bits(0.3),
+                                bits(1.1), N);
+    for (int i = 0; i < N; i++)
+        k += (size_t)snprintf(text + k, cap - k, "%016llx %016llx %016llx\n", bits((i + 0.5) * 4.0 / N),
+                              bits(4.0 / N), bits(0.3));
+    snprintf(text + k, cap - k, "end\n");
+    MBError err;
+    int bad = mb_hull_parse(text, "hull.txt", h, &err) != MB_OK || h->n_nodes != N || h->r[7] != 0.3;
+    text[k - 2] = 'x'; /* a damaged last node */
+    bad |= mb_hull_parse(text, "hull.txt", h, &err) != MB_ERROR || !strstr(err.message, "hull.txt: allowed");
+    bad |= mb_hull_parse("moored-body hull 1\nlength 1\n", "hull.txt", h, &err) != MB_ERROR;
+    bad |= mb_hull_parse("", "hull.txt", h, &err) != MB_ERROR;
+    text[k - 2] = '0';
+    bad |= mb_hull_parse(text, "hull.txt", h, &err) != MB_OK;
+    MBParams p;
+    mb_params_default(&p);
+    p.hull = h;
+    p.static_tension = 500.0;
+    p.zg = -0.05;
+    p.attachment_offset = 0.1;
+    p.depth = 40.0;
+    p.cable_length = 8.0;
+    p.waves_kind = MB_WAVES_IRREGULAR;
+    p.n_components = 20;
+    p.spreading = MB_SPREADING_COSN;
+    p.n_directions = 3;
+    p.orbital_velocity = 1;
+    MBSim *s = mb_sim_new(&p, &err);
+    if (!s) {
+        printf("hull: new failed: %s\n", err.message);
+        bad = 1;
+    } else {
+        MBInputs u;
+        memset(&u, 0, sizeof u);
+        u.current_speed = 0.2;
+        MBOutputs y;
+        for (int i = 0; i < 100 && !bad; i++)
+            bad |= mb_sim_step(s, 0.1, &u, &err) != MB_OK;
+        mb_sim_outputs(s, NULL, &y);
+        printf("hull: pitch %.6g tension %.6g %s\n", y.pitch, y.tension, bad ? "BAD" : "ok");
+        mb_sim_free(s);
+    }
+    free(text);
+    free(h);
+    return bad;
+}
+
 int main(void)
 {
     int bad = 0;
@@ -105,5 +172,6 @@ int main(void)
     p.spectrum = MB_SPECTRUM_TWO_PARAMETER; /* neither T_p nor T_z: refused */
     p.max_step = 0.05;
     bad |= mb_sim_new(&p, &err) != NULL;
+    bad |= hull_run();
     return bad;
 }

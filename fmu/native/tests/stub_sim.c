@@ -111,3 +111,10 @@ int mb_sim_state_load(MBSim *s, const void *buf, size_t n, MBError *err) {
     memcpy(s->v, d + 6, sizeof s->v);
     return MB_OK;
 }
+
+int mb_hull_parse(const char *text, const char *where, MBHull *hull, MBError *err) {
+    (void)text;
+    (void)hull;
+    snprintf(err->message, sizeof err->message, "%s: allowed a hull table. Got: the stub model (no hulls)", where);
+    return MB_ERROR;
+}
