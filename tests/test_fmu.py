@@ -391,12 +391,13 @@ def test_calls_out_of_order_are_errors(unzipped, name):
     three = name.endswith("3.fmu")
     inst = Instance(md, d, initialize=False)
     assert inst.status_of(inst.step, 0.05) == 3  # before initialization
-    assert "not allowed in instantiated" in inst.messages()
+    assert "doStep: allowed in step mode. Got: a call in instantiated" in inst.messages()
     inst.reset()
     inst.init({})
     inst.step(0.05)
     assert inst.status_of(inst.set, {"case.depth": 50.0}) == 3  # a fixed parameter after initialization
-    assert "fixed parameter" in inst.messages()
+    assert "case.depth: allowed 36.576 m, its value (a fixed parameter" in inst.messages(), inst.messages()
+    assert "Got: 50.0 m" in inst.messages()
     inst.reset()
     inst.init({})
     assert inst.status_of(inst.fmu.doStep, 1.0, 0.05) == 3  # not the current communication point
@@ -406,13 +407,69 @@ def test_calls_out_of_order_are_errors(unzipped, name):
     inst.step(0.05)
     inst.fmu.terminate()
     assert inst.status_of(inst.step, 0.05) == 3  # after terminate (the pythonfmu FMU returned OK)
-    assert "not allowed in terminated" in inst.messages()
+    assert "doStep: allowed in step mode. Got: a call in terminated" in inst.messages()
     if three:
         assert inst.status_of(inst.fmu.enterInitializationMode) == 3  # twice
     inst.reset()
     inst.init({})
     inst.step(0.05)
     inst.close()
+
+
+@pytest.mark.parametrize("name", BOTH)
+def test_every_refusal_is_one_line_in_the_one_format(unzipped, name):
+    """Issue 12: every refusal of the FMU (parameters one by one and in combination, inputs, step sizes, call order,
+    value references, types, states) is one line ``<call>: <name>: allowed <range> <unit>. Got: <value> <unit>``
+    (moored_body.model.errors.refusal, REFUSAL_RE), passed to the host's logger with the Error status."""
+    from moored_body.model.errors import REFUSAL_RE
+
+    md, d = unzipped(name)
+    three = name.endswith("3.fmu")
+    inst = Instance(md, d, initialize=False)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    got: list[tuple[str, str]] = []
+
+    def refused(what, call, *args):
+        inst.log.clear()
+        assert inst.status_of(call, *args) == 3, what
+        errors = [m for status, m in inst.log if status == 3]
+        assert errors, f"{what}: no Error message in the log"
+        got.extend((what, m) for m in errors)
+        inst.reset()
+
+    def initialized():
+        inst.init({})
+        return inst
+
+    refused("step before initialization", inst.step, 0.05)
+    refused("waves.gamma out of range", inst.set, {"waves.gamma": 0.5})
+    refused("unit 1 not shown", inst.set, {"waves.spreading_exponent": 0.0})
+    refused("waves.n_directions", inst.set, {"waves.n_directions": 0})
+    refused("two-parameter without a period", inst.init, {"waves.kind": 2, "waves.spectrum": 1})
+    refused("JONSWAP without tp", inst.init, {"waves.kind": 2, "waves.spectrum": 2})
+    refused("too many components", inst.init, {"waves.kind": 2, "waves.spreading": 1, "waves.n_directions": 9,
+                                                "waves.n_components": 5000})
+    refused("cable longer than the depth", inst.init, {"case.cable_length": 40.0})
+    initialized().step(0.05)
+    refused("fixed parameter", inst.set, {"case.depth": 50.0})
+    initialized().set({"current.speed": 30.0})
+    refused("bad input", inst.step, 0.05)
+    refused("bad step size", initialized().step, -1.0)
+    refused("not the communication point", initialized().fmu.doStep, 1.0, 0.05)
+    if three:
+        refused("bad value reference", inst.fmu.setFloat64, [99999], [1.0])
+        refused("wrong type", inst.fmu.setInt32, [vr["case.depth"]], [1])
+        refused("bad state bytes", inst.fmu.deserializeFMUState, b"not a state" * 20)
+    else:
+        refused("bad value reference", inst.fmu.setReal, [99999], [1.0])
+        refused("wrong type", inst.fmu.setInteger, [vr["case.depth"]], [1])
+        refused("bad state bytes", inst.fmu.deSerializeFMUstate, b"not a state" * 20)
+    inst.fmu.freeInstance()
+    for what, m in got:
+        assert "\n" not in m and REFUSAL_RE.match(m), f"{what}: {m!r}"
+    text = "\n".join(m for _w, m in got)
+    assert "waves.spreading_exponent: allowed (0, 100]. Got: 0.0" in text and "] 1." not in text, text
+    assert "waves.tp/waves.tz: allowed exactly one of" in text and "invalid parameters" not in text, text
 
 
 @pytest.mark.parametrize("name", BOTH)

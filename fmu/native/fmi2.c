@@ -60,13 +60,14 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     fmi2CallbackLogger log = functions ? functions->logger : NULL;
     void *env = functions ? functions->componentEnvironment : NULL;
     if (fmuType != fmi2CoSimulation) {
-        if (log) log(env, name, fmi2Error, "logStatusError", "fmi2Instantiate: %s supports Co-Simulation only",
-                     md->identifier);
+        if (log) log(env, name, fmi2Error, "logStatusError", "fmi2Instantiate: fmuType: allowed fmi2CoSimulation "
+                     "(%s supports Co-Simulation only). Got: fmi2ModelExchange", md->identifier);
         return NULL;
     }
     if (!fmuGUID || strcmp(fmuGUID, md->token) != 0) {
-        if (log) log(env, name, fmi2Error, "logStatusError", "fmi2Instantiate: GUID %s is not this FMU's %s",
-                     fmuGUID ? fmuGUID : "(null)", md->token);
+        if (log) log(env, name, fmi2Error, "logStatusError", "fmi2Instantiate: fmuGUID: allowed %s (this FMU's). "
+                     "Got: %s",
+                     md->token, fmuGUID ? fmuGUID : "NULL");
         return NULL;
     }
     Glue *g = calloc(1, sizeof *g);
@@ -119,7 +120,8 @@ fmi2Status fmi2Reset(fmi2Component c) { CHECK_C; return S(mbi_reset(INST)); }
 /* ---- get / set ------------------------------------------------------------------------------------------- */
 #define LOOP(call) \
     CHECK_C; \
-    if (nvr && (!vr || !value)) return S(mbi_error(INST, "%s: NULL array", __func__)); \
+    if (nvr && (!vr || !value)) \
+        return S(mbi_error(INST, "%s: vr, value: allowed arrays (not NULL) for nvr = %zu. Got: NULL", __func__, nvr)); \
     for (size_t i = 0; i < nvr; i++) { MBIStatus st = (call); if (st != MBI_OK) return S(st); } \
     return fmi2OK
 
@@ -163,8 +165,10 @@ fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t
 
 static MBIStatus no_string(MBInstance *inst, const char *fn, unsigned vr) {
     const MBVar *v = mbi_var(inst, vr);
-    if (!v) return mbi_error(inst, "%s: no variable has value reference %u", fn, vr);
-    return mbi_error(inst, "%s: %s is not a String variable (this FMU has none)", fn, v->name);
+    if (!v) return mbi_error(inst, "%s: valueReference: allowed a value reference of this FMU's model description. "
+                             "Got: %u", fn, vr);
+    return mbi_error(inst, "%s: %s: allowed a String variable (this FMU has none). Got: a variable of another type",
+                     fn, v->name);
 }
 
 fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2String value[]) {
@@ -178,7 +182,7 @@ fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t 
 /* ---- FMU state ------------------------------------------------------------------------------------------- */
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *state) {
     CHECK_C;
-    if (!state) return S(mbi_error(INST, "fmi2GetFMUstate: NULL state pointer"));
+    if (!state) return S(mbi_error(INST, "fmi2GetFMUstate: FMUstate: allowed a pointer (not NULL). Got: NULL"));
     MBIState *s = *state;
     MBIStatus st = mbi_get_state(INST, &s);
     if (st == MBI_OK) *state = s;
@@ -198,7 +202,8 @@ fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *state) {
 
 fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate state, size_t *size) {
     CHECK_C;
-    if (!state || !size) return S(mbi_error(INST, "fmi2SerializedFMUstateSize: NULL state or size"));
+    if (!state || !size)
+        return S(mbi_error(INST, "fmi2SerializedFMUstateSize: FMUstate, size: allowed pointers (not NULL). Got: NULL"));
     *size = ((const MBIState *)state)->n;
     return fmi2OK;
 }
@@ -206,7 +211,9 @@ fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate state, size_
 fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate state, fmi2Byte serializedState[], size_t size) {
     CHECK_C;
     const MBIState *s = state;
-    if (!s || !serializedState) return S(mbi_error(INST, "fmi2SerializeFMUstate: NULL state or buffer"));
+    if (!s || !serializedState)
+        return S(mbi_error(INST, "fmi2SerializeFMUstate: FMUstate, serializedState: allowed pointers (not NULL). "
+                           "Got: NULL"));
     if (size < s->n)
         return S(mbi_error(INST, "fmi2SerializeFMUstate: size: allowed >= %zu bytes. Got: %zu bytes", s->n, size));
     memcpy(serializedState, s->data, s->n);
@@ -216,7 +223,7 @@ fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate state, fmi2Byte s
 fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[], size_t size,
                                    fmi2FMUstate *state) {
     CHECK_C;
-    if (!state) return S(mbi_error(INST, "fmi2DeSerializeFMUstate: NULL state pointer"));
+    if (!state) return S(mbi_error(INST, "fmi2DeSerializeFMUstate: FMUstate: allowed a pointer (not NULL). Got: NULL"));
     MBIState *s = NULL;
     MBIStatus st = mbi_deserialize(INST, serializedState, size, &s);
     if (st == MBI_OK) *state = s;

@@ -54,7 +54,8 @@ fmi3Instance fmi3InstantiateModelExchange(fmi3String instanceName, fmi3String in
                                           fmi3LogMessageCallback logMessage) {
     (void)instanceName; (void)instantiationToken; (void)resourcePath; (void)visible; (void)loggingOn;
     if (logMessage) logMessage(instanceEnvironment, fmi3Error, "logStatusError",
-                               "fmi3InstantiateModelExchange: this FMU supports Co-Simulation only");
+                               "fmi3InstantiateModelExchange: interface: allowed Co-Simulation (this FMU supports "
+                               "Co-Simulation only). Got: Model Exchange");
     return NULL;
 }
 
@@ -67,7 +68,8 @@ fmi3Instance fmi3InstantiateScheduledExecution(fmi3String instanceName, fmi3Stri
     (void)instanceName; (void)instantiationToken; (void)resourcePath; (void)visible; (void)loggingOn;
     (void)clockUpdate; (void)lockPreemption; (void)unlockPreemption;
     if (logMessage) logMessage(instanceEnvironment, fmi3Error, "logStatusError",
-                               "fmi3InstantiateScheduledExecution: this FMU supports Co-Simulation only");
+                               "fmi3InstantiateScheduledExecution: interface: allowed Co-Simulation (this FMU "
+                               "supports Co-Simulation only). Got: Scheduled Execution");
     return NULL;
 }
 
@@ -84,13 +86,15 @@ fmi3Instance fmi3InstantiateCoSimulation(fmi3String instanceName, fmi3String ins
     const MBModel *md = mb_model();
     if (!instantiationToken || strcmp(instantiationToken, md->token) != 0) {
         if (logMessage) logMessage(instanceEnvironment, fmi3Error, "logStatusError",
-                                   "fmi3InstantiateCoSimulation: instantiationToken is not this FMU's");
+                                   "fmi3InstantiateCoSimulation: instantiationToken: allowed this FMU's token (its "
+                                   "model description's). Got: another token");
         return NULL;
     }
     if (eventModeUsed || nRequiredIntermediateVariables) {
         if (logMessage) logMessage(instanceEnvironment, fmi3Error, "logStatusError",
-                                   "fmi3InstantiateCoSimulation: event mode and intermediate variables are not "
-                                   "supported (hasEventMode is false)");
+                                   "fmi3InstantiateCoSimulation: eventModeUsed, requiredIntermediateVariables: "
+                                   "allowed false and none (hasEventMode is false). Got: event mode or intermediate "
+                                   "variables");
         return NULL;
     }
     Glue *g = calloc(1, sizeof *g);
@@ -134,14 +138,17 @@ fmi3Status fmi3Reset(fmi3Instance instance) { CHECK_I; return S(mbi_reset(INST))
     if (nValues != nValueReferences) \
         return S(mbi_error(INST, "%s: nValues: allowed %zu (one value per scalar variable). Got: %zu", fn, \
                            nValueReferences, nValues)); \
-    if (nValueReferences && (!valueReferences || !values)) return S(mbi_error(INST, "%s: NULL array", fn)); \
+    if (nValueReferences && (!valueReferences || !values)) \
+        return S(mbi_error(INST, "%s: valueReferences, values: allowed arrays (not NULL) for %zu values. Got: NULL", \
+                           fn, nValueReferences)); \
     for (size_t i = 0; i < nValueReferences; i++) { MBIStatus st = (call); if (st != MBI_OK) return S(st); } \
     return fmi3OK
 
 static MBIStatus none_of_type(MBInstance *inst, const char *fn, unsigned vr) {
     const MBVar *v = mbi_var(inst, vr);
-    if (!v) return mbi_error(inst, "%s: no variable has value reference %u", fn, vr);
-    return mbi_error(inst, "%s: %s is not of this type", fn, v->name);
+    if (!v) return mbi_error(inst, "%s: valueReference: allowed a value reference of this FMU's model description. "
+                             "Got: %u", fn, vr);
+    return mbi_error(inst, "%s: %s: allowed the calls of its own type. Got: %s", fn, v->name, fn);
 }
 
 #define NONE_GET(T, CT) \
@@ -268,7 +275,7 @@ fmi3Status fmi3GetVariableDependencies(fmi3Instance instance, fmi3ValueReference
 /* ---- FMU state ------------------------------------------------------------------------------------------- */
 fmi3Status fmi3GetFMUState(fmi3Instance instance, fmi3FMUState *FMUState) {
     CHECK_I;
-    if (!FMUState) return S(mbi_error(INST, "fmi3GetFMUState: NULL state pointer"));
+    if (!FMUState) return S(mbi_error(INST, "fmi3GetFMUState: FMUState: allowed a pointer (not NULL). Got: NULL"));
     MBIState *s = *FMUState;
     MBIStatus st = mbi_get_state(INST, &s);
     if (st == MBI_OK) *FMUState = s;
@@ -291,7 +298,8 @@ fmi3Status fmi3FreeFMUState(fmi3Instance instance, fmi3FMUState *FMUState) {
 
 fmi3Status fmi3SerializedFMUStateSize(fmi3Instance instance, fmi3FMUState FMUState, size_t *size) {
     CHECK_I;
-    if (!FMUState || !size) return S(mbi_error(INST, "fmi3SerializedFMUStateSize: NULL state or size"));
+    if (!FMUState || !size)
+        return S(mbi_error(INST, "fmi3SerializedFMUStateSize: FMUState, size: allowed pointers (not NULL). Got: NULL"));
     *size = ((const MBIState *)FMUState)->n;
     return fmi3OK;
 }
@@ -300,7 +308,9 @@ fmi3Status fmi3SerializeFMUState(fmi3Instance instance, fmi3FMUState FMUState, f
                                  size_t size) {
     CHECK_I;
     const MBIState *s = FMUState;
-    if (!s || !serializedState) return S(mbi_error(INST, "fmi3SerializeFMUState: NULL state or buffer"));
+    if (!s || !serializedState)
+        return S(mbi_error(INST, "fmi3SerializeFMUState: FMUState, serializedState: allowed pointers (not NULL). "
+                           "Got: NULL"));
     if (size < s->n)
         return S(mbi_error(INST, "fmi3SerializeFMUState: size: allowed >= %zu bytes. Got: %zu bytes", s->n, size));
     memcpy(serializedState, s->data, s->n);
@@ -310,7 +320,8 @@ fmi3Status fmi3SerializeFMUState(fmi3Instance instance, fmi3FMUState FMUState, f
 fmi3Status fmi3DeserializeFMUState(fmi3Instance instance, const fmi3Byte serializedState[], size_t size,
                                    fmi3FMUState *FMUState) {
     CHECK_I;
-    if (!FMUState) return S(mbi_error(INST, "fmi3DeserializeFMUState: NULL state pointer"));
+    if (!FMUState)
+        return S(mbi_error(INST, "fmi3DeserializeFMUState: FMUState: allowed a pointer (not NULL). Got: NULL"));
     MBIState *s = NULL;
     MBIStatus st = mbi_deserialize(INST, serializedState, size, &s);
     if (st == MBI_OK) *FMUState = s;

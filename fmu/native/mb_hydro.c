@@ -106,7 +106,7 @@ static double trapezoid(const double *y, const double *x, int n, double *tmp)
 }
 
 /* Python's repr of a float (shortest round-trip digits; fixed notation for 1e-4 <= |v| < 1e16) */
-static void py_repr(double v, char *out, size_t size)
+void mb_repr(double v, char *out, size_t size)
 {
     if (isnan(v)) {
         snprintf(out, size, "nan");
@@ -215,7 +215,7 @@ static int fail(MBError *err, const char *fmt, ...)
 static int param_error(MBError *err, const char *name, double value, const char *allowed, const char *unit)
 {
     char val[48];
-    py_repr(value, val, sizeof val);
+    mb_repr(value, val, sizeof val);
     int show = unit && unit[0] && strcmp(unit, "1") != 0;
     return fail(err, "%s: allowed %s%s%s. Got: %s%s%s", name, allowed, show ? " " : "", show ? unit : "", val,
                 show ? " " : "", show ? unit : "");
@@ -808,8 +808,8 @@ int mb_sea_init(MBSea *sea, const MBParams *p, MBError *err)
     if (p->spectrum == MB_SPECTRUM_TWO_PARAMETER) { /* spectra._peak_omega */
         if ((p->tp > 0) == (p->tz > 0)) {
             char a[40], b[40];
-            py_repr(p->tp, a, sizeof a);
-            py_repr(p->tz, b, sizeof b);
+            mb_repr(p->tp, a, sizeof a);
+            mb_repr(p->tz, b, sizeof b);
             return fail(err, "waves.tp/waves.tz: allowed exactly one of the peak period waves.tp and the "
                         "zero-crossing period waves.tz positive (the other 0: not given) s. Got: %s s and %s s", a, b);
         }

@@ -52,8 +52,14 @@ MBIStatus mbi_allowed(MBInstance *inst, const char *fn, unsigned modes) {
     if (modes & MBI_M(inst->mode)) return MBI_OK;
     if (inst->mode == MBI_FATALMODE) return MBI_FATAL;
     MBIMode was = inst->mode;
-    mbi_error(inst, "%s: not allowed in %s%s", fn, MODE_NAMES[was],
-              was == MBI_ERRORED ? "" : " (calls out of order)");
+    char allowed[160];
+    size_t k = 0;
+    allowed[0] = 0;
+    for (int m = MBI_INSTANTIATED; m <= MBI_ERRORED; m++) /* the modes of the call, as text */
+        if ((modes & MBI_M(m)) && k < sizeof allowed)
+            k += (size_t)snprintf(allowed + k, sizeof allowed - k, "%s%s", k ? " or " : "", MODE_NAMES[m]);
+    mbi_error(inst, "%s: allowed in %s. Got: a call in %s%s", fn, k ? allowed : "no mode", MODE_NAMES[was],
+              was == MBI_ERRORED ? " (an earlier call failed: call reset)" : " (calls out of order)");
     return MBI_ERROR;
 }
 
@@ -167,7 +173,9 @@ MBIStatus mbi_load_resources(MBInstance *inst, const char *fn, const char *dir) 
 }
 
 static int hex_digit(char c) {
-    return (c >= '0' && c <= '9') ? c - '0' : (c >= 'a' && c <= 'f') ? c - 'a' + 10 : (c >= 'A' && c <= 'F') ? c - 'A' + 10 : -1;
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    return (c >= 'A' && c <= 'F') ? c - 'A' + 10 : -1;
 }
 
 int mbi_uri_to_path(const char *uri, char *out, size_t n) {
@@ -257,25 +265,34 @@ static int in_range(const MBVar *v, double x) {
     return 1;
 }
 
+/* the unit as moored_body.model.errors.refusal shows it: none for "" and "1" */
+static const char *shown_unit(const MBVar *v) { return strcmp(v->unit, "1") == 0 ? "" : v->unit; }
+
 static MBIStatus range_error(MBInstance *inst, const char *fn, const MBVar *v, const char *got) {
-    const char *sp = v->unit[0] ? " " : "";
-    return mbi_error(inst, "%s: %s: allowed %s%s%s. Got: %s%s%s", fn, v->name, v->allowed, sp, v->unit, got, sp,
-                     v->unit);
+    const char *u = shown_unit(v), *sp = u[0] ? " " : "";
+    return mbi_error(inst, "%s: %s: allowed %s%s%s. Got: %s%s%s", fn, v->name, v->allowed, sp, u, got, sp, u);
 }
 
 static const char *const TYPE_NAMES[] = {"Real", "Integer", "Boolean", "Enumeration"};
+
+static MBIStatus no_variable(MBInstance *inst, const char *fn, unsigned vr) {
+    return mbi_error(inst, "%s: valueReference: allowed a value reference of this FMU's model description. Got: %u",
+                     fn, vr);
+}
+
+static MBIStatus wrong_type(MBInstance *inst, const char *fn, const MBVar *v) {
+    return mbi_error(inst, "%s: %s: allowed the calls of its type, %s. Got: %s", fn, v->name, TYPE_NAMES[v->type],
+                     fn);
+}
 
 /* common checks of a setter: returns the variable, or NULL after logging an error */
 static const MBVar *setter_var(MBInstance *inst, const char *fn, unsigned vr, int type_ok, MBIStatus *st) {
     const MBVar *v = mbi_var(inst, vr);
     *st = MBI_OK;
-    if (!v) { *st = mbi_error(inst, "%s: no variable has value reference %u", fn, vr); return NULL; }
-    if (!type_ok) {
-        *st = mbi_error(inst, "%s: %s is of type %s", fn, v->name, TYPE_NAMES[v->type]);
-        return NULL;
-    }
+    if (!v) { *st = no_variable(inst, fn, vr); return NULL; }
+    if (!type_ok) { *st = wrong_type(inst, fn, v); return NULL; }
     if (v->store == MB_ST_OUTPUT || v->store == MB_ST_TIME) {
-        *st = mbi_error(inst, "%s: %s is an output (cannot be set)", fn, v->name);
+        *st = mbi_error(inst, "%s: %s: allowed to be read only (an output). Got: a set call", fn, v->name);
         return NULL;
     }
     unsigned modes = v->store == MB_ST_PARAM
@@ -292,8 +309,13 @@ static MBIStatus store(MBInstance *inst, const char *fn, const MBVar *v, double 
         int same = v->ctype == MB_CT_DOUBLE ? (memcmp(&old, &x, sizeof x) == 0) : (read_int(v, at) == i);
         if (inst->mode == MBI_STEP || inst->mode == MBI_TERMINATED) {
             if (same) return MBI_OK;
-            return mbi_error(inst, "%s: %s is a fixed parameter: it cannot change after initialization "
-                             "(it is %.17g; call reset to change it)", fn, v->name, old);
+            char was[40];
+            if (v->ctype == MB_CT_DOUBLE) fmt_double(was, sizeof was, old);
+            else snprintf(was, sizeof was, "%lld", (long long)read_int(v, at));
+            const char *u = shown_unit(v), *sp = u[0] ? " " : "";
+            return mbi_error(inst, "%s: %s: allowed %s%s%s, its value (a fixed parameter: it cannot change after "
+                             "initialization; call reset to change it). Got: %s%s%s", fn, v->name, was, sp, u, got, sp,
+                             u);
         }
         if (!in_range(v, x)) return range_error(inst, fn, v, got);
         if (!same) {
@@ -354,12 +376,12 @@ static MBIStatus build_model(MBInstance *inst, const char *fn) {
             return range_error(inst, fn, v, got);
         }
     }
-    if (md->check && md->check(inst->p, &err) != MB_OK)
-        return mbi_error(inst, "%s: invalid parameters: %s", fn, err.message);
+    /* the model's messages are refusals of its parameters (name: allowed ... Got: ...) */
+    if (md->check && md->check(inst->p, &err) != MB_OK) return mbi_error(inst, "%s: %s", fn, err.message);
     void *m = NULL;
     int rc = md->create(inst->p, &m, &err);
     if (rc == MB_NOMEM) return fatal(inst, fn);
-    if (rc != MB_OK || !m) return mbi_error(inst, "%s: could not build the model: %s", fn, err.message);
+    if (rc != MB_OK || !m) return mbi_error(inst, "%s: %s", fn, err.message);
     inst->m = m;
     inst->m_stale = 0;
     inst->y_valid = 0;
@@ -383,11 +405,12 @@ static const MBVar *getter_var(MBInstance *inst, const char *fn, unsigned vr, in
     const MBVar *v = mbi_var(inst, vr);
     *st = MBI_OK;
     if (inst->mode == MBI_FATALMODE) { *st = MBI_FATAL; return NULL; }
-    if (!v) { *st = mbi_error(inst, "%s: no variable has value reference %u", fn, vr); return NULL; }
-    if (!type_ok) { *st = mbi_error(inst, "%s: %s is of type %s", fn, v->name, TYPE_NAMES[v->type]); return NULL; }
+    if (!v) { *st = no_variable(inst, fn, vr); return NULL; }
+    if (!type_ok) { *st = wrong_type(inst, fn, v); return NULL; }
     if (v->store == MB_ST_OUTPUT) {
         if (inst->mode == MBI_INSTANTIATED) {
-            *st = mbi_error(inst, "%s: %s: outputs are available from initialization mode on", fn, v->name);
+            *st = mbi_error(inst, "%s: %s: allowed from initialization mode on (an output). Got: a call in "
+                            "instantiated", fn, v->name);
             return NULL;
         }
         if ((*st = outputs(inst, fn)) != MBI_OK) return NULL;
@@ -473,10 +496,11 @@ MBIStatus mbi_do_step(MBInstance *inst, double t, double h, double *t_end) {
         if (v->store != MB_ST_INPUT) continue;
         double x = read_num(v, member(inst, v));
         if (!in_range(v, x)) {
-            const char *sp = v->unit[0] ? " " : "";
+            const char *u = shown_unit(v), *sp = u[0] ? " " : "";
             fmt_double(a, sizeof a, x);
-            return mbi_error(inst, "doStep: input %s: allowed %s%s%s. Got: %s%s%s (step from t = %.17g s refused, "
-                             "state unchanged)", v->name, v->allowed, sp, v->unit, a, sp, v->unit, now);
+            fmt_double(b, sizeof b, now);
+            return mbi_error(inst, "doStep: %s: allowed %s%s%s. Got: %s%s%s (an input; the step from t = %s s is "
+                             "refused, the state unchanged)", v->name, v->allowed, sp, u, a, sp, u, b);
         }
     }
     MBError err;
@@ -484,8 +508,8 @@ MBIStatus mbi_do_step(MBInstance *inst, double t, double h, double *t_end) {
     if (md->step(inst->m, h, inst->u, &err) != MB_OK) {
         fmt_double(a, sizeof a, now);
         fmt_double(c, sizeof c, now + h);
-        return mbi_error(inst, "doStep: the step from t = %s s to %s s failed: %s (state left at t = %s s)", a, c,
-                         err.message, a);
+        return mbi_error(inst, "doStep: %s (the step from t = %s s to %s s failed; the state left at t = %s s)",
+                         err.message, a, c, a);
     }
     inst->y_valid = 0;
     if (t_end) *t_end = mbi_time(inst);
@@ -569,7 +593,7 @@ MBIStatus mbi_get_state(MBInstance *inst, MBIState **state) {
     }
     if (nm && md->state_save(inst->m, at, nm) != MB_OK) {
         if (!*state) { free(s->data); free(s); }
-        return mbi_error(inst, "getFMUState: the model could not save its state");
+        return mbi_error(inst, "getFMUState: state: allowed a model that saves its state. Got: a failed save");
     }
     at += nm;
     put64(at, fnv1a(d, (size_t)(at - d)));
@@ -602,7 +626,8 @@ MBIStatus mbi_set_state(MBInstance *inst, const MBIState *state) {
     MBIStatus st = mbi_allowed(inst, "setFMUState", ~MBI_M(MBI_FATALMODE));
     if (st != MBI_OK) return st;
     const char *why = state ? check_bytes(inst, state->data, state->n) : "NULL state";
-    if (why) return mbi_error(inst, "setFMUState: %s", why);
+    if (why) return mbi_error(inst, "setFMUState: FMUState: allowed a state of this FMU (" STATE_MAGIC
+                              " version 1). Got: %s", why);
     const unsigned char *d = state->data;
     void *p = calloc(1, md->params_size ? md->params_size : 1);
     void *u = calloc(1, md->inputs_size ? md->inputs_size : 1);
@@ -629,7 +654,7 @@ MBIStatus mbi_set_state(MBInstance *inst, const MBIState *state) {
             if (rc == MB_NOMEM) { free(p); free(u); return fatal(inst, "setFMUState"); }
             if (rc != MB_OK) {
                 free(p); free(u);
-                return mbi_error(inst, "setFMUState: could not build the model of the saved parameters: %s", err.message);
+                return mbi_error(inst, "setFMUState: %s (the saved parameters)", err.message);
             }
         }
         if (md->state_load(m ? m : inst->m, at, (size_t)nm, &err) != MB_OK) {
@@ -662,7 +687,8 @@ MBIStatus mbi_deserialize(MBInstance *inst, const void *bytes, size_t n, MBIStat
     MBIStatus st = mbi_allowed(inst, "deserializeFMUState", ~MBI_M(MBI_FATALMODE));
     if (st != MBI_OK) return st;
     const char *why = check_bytes(inst, bytes, n);
-    if (why) return mbi_error(inst, "deserializeFMUState: %s", why);
+    if (why) return mbi_error(inst, "deserializeFMUState: serializedState: allowed a state of this FMU ("
+                              STATE_MAGIC " version 1). Got: %s", why);
     MBIState *s = calloc(1, sizeof *s);
     unsigned char *d = malloc(n);
     if (!s || !d) { free(s); free(d); return fatal(inst, "deserializeFMUState"); }

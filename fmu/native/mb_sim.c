@@ -96,12 +96,20 @@ static int fail(MBError *err, const char *fmt, ...)
     return MB_ERROR;
 }
 
-/* errors.ParameterError text: "name: allowed <allowed> unit. Got: value unit" */
+/* errors.ParameterError text: "name: allowed <allowed> unit. Got: value unit" (the value as Python's repr) */
 static int bad(MBError *err, const char *name, double v, const char *allowed, const char *unit)
 {
     int show = unit && unit[0] && strcmp(unit, "1") != 0;
-    return fail(err, "%s: allowed %s%s%s. Got: %.17g%s%s", name, allowed, show ? " " : "", show ? unit : "", v,
+    char got[48];
+    mb_repr(v, got, sizeof got);
+    return fail(err, "%s: allowed %s%s%s. Got: %s%s%s", name, allowed, show ? " " : "", show ? unit : "", got,
                 show ? " " : "", show ? unit : "");
+}
+
+/* the same for an integer (Enumeration, Integer, Boolean parameters) */
+static int bad_int(MBError *err, const char *name, long long v, const char *allowed)
+{
+    return fail(err, "%s: allowed %s. Got: %lld", name, allowed, v);
 }
 
 /* -- parameters ----------------------------------------------------------------------------------------------- */
@@ -147,7 +155,7 @@ void mb_params_default(MBParams *p)
 static int check_waves_settings(const MBParams *p, MBError *err)
 {
     if (p->waves_kind < MB_WAVES_NONE || p->waves_kind > MB_WAVES_IRREGULAR)
-        return bad(err, "waves.kind", p->waves_kind, "one of none (0), regular (1), irregular (2)", "");
+        return bad_int(err, "waves.kind", p->waves_kind, "one of none (0), regular (1), irregular (2)");
     if (!(p->amplitude >= 0.0) || isinf(p->amplitude))
         return bad(err, "waves.amplitude", p->amplitude, "[0, inf)", "m");
     if (!(p->omega > 0.0) || isinf(p->omega))
@@ -155,7 +163,7 @@ static int check_waves_settings(const MBParams *p, MBError *err)
     if (!(p->hs > 0.0) || isinf(p->hs))
         return bad(err, "waves.hs", p->hs, "(0, inf)", "m");
     if (p->n_components < 1 || p->n_components > 5000)
-        return bad(err, "waves.n_components", p->n_components, "an integer in [1, 5000]", "");
+        return bad_int(err, "waves.n_components", p->n_components, "an integer in [1, 5000]");
     if (p->seed < 0)
         return fail(err, "waves.seed: allowed an integer in [0, 9223372036854775807]. Got: %lld",
                     (long long)p->seed);
@@ -173,15 +181,15 @@ static int check_waves_settings(const MBParams *p, MBError *err)
         return fail(err, "waves.n_components: allowed waves.n_components x waves.n_directions <= %d for a "
                     "short-crested sea. Got: %d (x %d directions)", MB_MAX_WAVES, p->n_components, sea.n_directions);
     if (p->damping != MB_DAMPING_LINEAR && p->damping != MB_DAMPING_QUADRATIC)
-        return bad(err, "settings.damping", p->damping, "one of linear (0), quadratic (1)", "");
+        return bad_int(err, "settings.damping", p->damping, "one of linear (0), quadratic (1)");
     if (p->cable < MB_CABLE_TAUT || p->cable > MB_CABLE_EXTERNAL)
-        return bad(err, "settings.cable", p->cable, "one of taut (0), elastic (1), external (2)", "");
+        return bad_int(err, "settings.cable", p->cable, "one of taut (0), elastic (1), external (2)");
     if (!(p->cda >= 0.0 && p->cda <= 100.0))
         return bad(err, "settings.cda", p->cda, "[0, 100]", "m");
     if (!(p->axial_stiffness > 0.0) || isinf(p->axial_stiffness))
         return bad(err, "settings.axial_stiffness", p->axial_stiffness, "(0, inf)", "N");
     if (p->orbital_velocity != 0 && p->orbital_velocity != 1)
-        return bad(err, "settings.orbital_velocity", p->orbital_velocity, "0 or 1", "");
+        return bad_int(err, "settings.orbital_velocity", p->orbital_velocity, "0 or 1");
     if (!(p->ramp_time >= 0.0) || isinf(p->ramp_time))
         return bad(err, "settings.ramp_time", p->ramp_time, "[0, inf)", "s");
     if (!(p->max_step > 0.0 && p->max_step <= 10.0))
@@ -726,11 +734,19 @@ MBSim *mb_sim_new(const MBParams *p, MBError *err)
             head[l] = k.heading + th;
         i = j;
     }
-    if (p->damping == MB_DAMPING_LINEAR && p->waves_kind == MB_WAVES_REGULAR && p->cda > 0) {
-        if (mb_linear_damping(&c, &k, p->omega, p->cda, d.damping, err) != MB_OK)
-            goto done;
-    } else if (p->damping == MB_DAMPING_LINEAR && p->waves_kind == MB_WAVES_IRREGULAR) {
-        int rc = mb_stochastic_damping_sea(&c, &k, &sea, p->hs, p->omega_min, p->omega_max, fk, K, d.damping, err);
+    int lin_regular = p->damping == MB_DAMPING_LINEAR && p->waves_kind == MB_WAVES_REGULAR && p->cda > 0;
+    int lin_irregular = p->damping == MB_DAMPING_LINEAR && p->waves_kind == MB_WAVES_IRREGULAR;
+    if (lin_regular || lin_irregular) {
+        int rc = lin_regular
+                     ? mb_linear_damping(&c, &k, p->omega, p->cda, d.damping, err)
+                     : mb_stochastic_damping_sea(&c, &k, &sea, p->hs, p->omega_min, p->omega_max, fk, K, d.damping,
+                                                 err);
+        if (rc == MB_ERROR && strstr(err->message, "did not converge")) { /* the refusal of the choice it makes */
+            char why[sizeof err->message];
+            snprintf(why, sizeof why, "%s", err->message);
+            fail(err, "settings.damping: allowed quadratic, or linear where the equivalent linearisation converges. "
+                 "Got: linear (%s)", why);
+        }
         if (rc != MB_OK)
             goto done;
     }
@@ -1167,9 +1183,14 @@ int mb_sim_step(MBSim *s, double dt, const MBInputs *u, MBError *err)
             max_step = lim;
     }
     double n_d = ceil(dt / max_step - 1e-9);
-    if (n_d > MB_MAX_SUBSTEPS)
-        return fail(err, "dt: %.17g s is %.0f internal sub-steps of %.17g s (settings.max_step, or the cable's "
-                    "limit); allowed at most %.0f per step", dt, n_d, max_step, MB_MAX_SUBSTEPS);
+    if (n_d > MB_MAX_SUBSTEPS) {
+        char a[48], b[48], c[48];
+        mb_repr(dt, a, sizeof a);
+        mb_repr(max_step, b, sizeof b);
+        mb_repr(MB_MAX_SUBSTEPS * max_step, c, sizeof c);
+        return fail(err, "dt: allowed (0, %s] s (at most %.0f internal sub-steps of %s s: settings.max_step or the "
+                    "cable's limit). Got: %s s", c, MB_MAX_SUBSTEPS, b, a);
+    }
     double nw[11] = {u->current_speed, u->current_direction, u->external_force[0], u->external_force[1],
                      u->external_force[2], u->external_force[3], u->external_force[4], 0.0, 0.0, 0.0, 0.0};
     if (s->external) { /* the cable inputs are used by the external cable only */
@@ -1231,8 +1252,12 @@ int mb_sim_step(MBSim *s, double dt, const MBInputs *u, MBError *err)
     memcpy(s->f_end, fe0, sizeof fe0);
     s->f_valid = fv0;
     memcpy(s->pn, pn0, sizeof pn0);
-    return fail(err, "the state became non-finite at t=%g s (step dt=%g s): the motion diverged (an input or "
-                "parameter outside the model's range); the state is left as it was before the step", t0, dt);
+    char a[48], b[48];
+    mb_repr(t0, a, sizeof a);
+    mb_repr(dt, b, sizeof b);
+    return fail(err, "state: allowed a finite motion. Got: a non-finite state in the step from t = %s s of dt = %s s "
+                "(the motion diverged: an input or parameter outside the model's range; the state is left as it was "
+                "before the step)", a, b);
 }
 
 /* -- outputs and state --------------------------------------------------------------------------------------- */
