@@ -116,6 +116,26 @@ def hull_resource(case) -> str | None:
 
 #: mb_sim.h MB_MAX_NODES
 MAX_HULL_NODES = 480
+#: the resource file of a tabulated spectrum (mb_spectrum_parse) and mb_sim.h MB_MAX_TABLE
+SPECTRUM_RESOURCE = "resources/spectrum.txt"
+MAX_TABLE = 4096
+
+
+def spectrum_resource(table) -> str:
+    """The text of ``resources/spectrum.txt`` for a :class:`~moored_body.model.spectra.Tabulated` spectrum: its
+    points ``omega`` (rad/s) and ``values`` (m^2 s/rad) as the bits of the doubles (the C model interpolates and
+    scales them to ``waves.hs`` as ``Tabulated.density``)."""
+    w, v = np.asarray(table.omega, dtype=float), np.asarray(table.values, dtype=float)
+    if w.size > MAX_TABLE:
+        raise FmuBuildError(f"--spectrum-file {table.source}: allowed at most {MAX_TABLE} points in the FMU's C "
+                            f"model. Got: {w.size} points")
+    lines = ["moored-body spectrum 1",
+             f"# {table.source}: S(omega) of spectra.Tabulated, SI; each double as the bits of its IEEE 754 value "
+             f"(hexadecimal), the decimal value after #; its own height 4 sqrt(m0) = {table.hs!r} m",
+             f"points {w.size} # omega (rad/s), S (m2 s/rad)"]
+    lines += [f"{_bits(a)} {_bits(b)} # {a!r} {b!r}" for a, b in zip(w, v)]
+    lines.append("end")
+    return "\n".join(lines) + "\n"
 
 
 def _check_data_header() -> None:
@@ -133,11 +153,13 @@ class _Sources:
     """The generated include folder and the source list of one model (a context manager)."""
 
     def __init__(self, model: str, *, allow_stub: bool, start_values: Mapping[str, object] | None = None,
-                 case_file=None) -> None:
+                 case_file=None, spectrum_file=None) -> None:
         if model not in MODELS:
             raise FmuBuildError(f"model: allowed one of {', '.join(MODELS)}. Got: {model!r}")
         if case_file is not None and model != "body":
             raise FmuBuildError(f"--case: allowed for the body FMU only. Got: a case file for {model!r}")
+        if spectrum_file is not None and model != "body":
+            raise FmuBuildError(f"--spectrum-file: allowed for the body FMU only. Got: a spectrum for {model!r}")
         self.model = model
         identifier, description, variables_fn, experiment = MODELS[model]
         self.identifier, self.description, self.experiment = identifier, description, experiment
@@ -157,6 +179,17 @@ class _Sources:
                 self.description = (f"Submerged body moored by a single cable in waves and current: the case file "
                                     f"{name!r} ({'its own hull' if hull else 'the Scheme A hull'}). Surge, sway, "
                                     "heave, pitch, yaw and cable tension. SI units.")
+        if spectrum_file is not None:  # the table in the resources; the FMU starts in its irregular sea
+            from moored_body.model.errors import ParameterError
+            from moored_body.model.spectra import read_spectrum_csv
+
+            try:
+                table = read_spectrum_csv(spectrum_file)
+            except ParameterError as exc:
+                raise FmuBuildError(f"--spectrum-file {spectrum_file}: {exc}") from None
+            self.resources[SPECTRUM_RESOURCE] = spectrum_resource(table).encode()
+            start_values = {"waves.kind": "irregular", "waves.spectrum": "tabulated", "waves.hs": table.hs,
+                            **(start_values or {})}
         if start_values:
             by_name = {v.name: v for v in self.variables}
             for name in start_values:
@@ -181,6 +214,8 @@ class _Sources:
         table = c_table(self.variables, self.structs, self.token)
         if HULL_RESOURCE in self.resources:  # model_body.c: refuse an instance without its hull
             table += "\n#define MB_RESOURCE_HULL 1 /* the hull is resources/hull.txt */\n"
+        if SPECTRUM_RESOURCE in self.resources:
+            table += "\n#define MB_RESOURCE_SPECTRUM 1 /* the tabulated spectrum is resources/spectrum.txt */\n"
         (self.gen / f"mb_vars_{model}.inc").write_text(table)
 
     def __enter__(self) -> _Sources:
@@ -199,7 +234,8 @@ class _Sources:
 def build_model_fmu(model: str, fmi_version: int, dest: str | os.PathLike, *,
                     platforms: Sequence[cc.Platform] = cc.PLATFORMS, filename: str | None = None,
                     allow_stub: bool = False, stats: cc.BuildStats | None = None,
-                    start_values: Mapping[str, object] | None = None, case_file=None) -> Path:
+                    start_values: Mapping[str, object] | None = None, case_file=None,
+                    spectrum_file: str | os.PathLike | None = None) -> Path:
     """Build the FMI ``fmi_version`` (2 or 3) Co-Simulation FMU of ``model`` into the folder ``dest``.
 
     Parameters
@@ -214,6 +250,9 @@ def build_model_fmu(model: str, fmi_version: int, dest: str | os.PathLike, *,
     case_file : a :class:`~moored_body.model.casefile.CaseFile` (body only): its case starts the case parameters
         (and bounds their ranges), and a hull other than Scheme A's (or a radius of gyration) goes into
         ``resources/hull.txt`` (:func:`hull_resource`); the Scheme A file gives the default FMU byte for byte
+    spectrum_file : a spectrum CSV (:func:`moored_body.model.spectra.read_spectrum_csv`, body only): its table in
+        ``resources/spectrum.txt`` (:func:`spectrum_resource`) for ``waves.spectrum = tabulated``, which the FMU
+        starts in (``waves.kind = irregular``, ``waves.hs`` the table's own height ``4 sqrt(m0)``)
     """
     if fmi_version not in (2, 3):
         raise FmuBuildError(f"fmi_version: allowed 2 or 3. Got: {fmi_version!r}")
@@ -221,7 +260,8 @@ def build_model_fmu(model: str, fmi_version: int, dest: str | os.PathLike, *,
     if dest.exists() and not dest.is_dir():
         raise FmuBuildError(f"-o: allowed a directory. Got: {dest} (a file)")
     try:
-        with (_Sources(model, allow_stub=allow_stub, start_values=start_values, case_file=case_file) as src,
+        with (_Sources(model, allow_stub=allow_stub, start_values=start_values, case_file=case_file,
+                       spectrum_file=spectrum_file) as src,
               tempfile.TemporaryDirectory(prefix="mb_bin_") as tmp):
             jobs = {}
             for p in platforms:
@@ -251,11 +291,12 @@ def build_model_fmu(model: str, fmi_version: int, dest: str | os.PathLike, *,
 
 
 def build_fmus(dest: str | os.PathLike = ".", *, platforms: Sequence[cc.Platform] = cc.PLATFORMS,
-               allow_stub: bool = False, stats: cc.BuildStats | None = None, case_file=None) -> dict[str, Path]:
+               allow_stub: bool = False, stats: cc.BuildStats | None = None, case_file=None,
+               spectrum_file=None) -> dict[str, Path]:
     """``MooredBody.fmu`` (FMI 2.0) and ``MooredBody3.fmu`` (FMI 3.0) in ``dest``: {"fmi2": path, "fmi3": path};
-    ``case_file``: the case file's FMUs (:func:`build_model_fmu`)."""
+    ``case_file``, ``spectrum_file``: see :func:`build_model_fmu`."""
     return {f"fmi{v}": build_model_fmu("body", v, dest, platforms=platforms, allow_stub=allow_stub, stats=stats,
-                                       case_file=case_file) for v in (2, 3)}
+                                       case_file=case_file, spectrum_file=spectrum_file) for v in (2, 3)}
 
 
 def build_fmu(dest: str | os.PathLike = ".", **kwargs) -> Path:
@@ -298,6 +339,6 @@ def build_c_program(source: str | os.PathLike, dest: str | os.PathLike, *, name:
 
 build_host_library = cc.build_host_library
 
-__all__ = ["FmuBuildError", "HULL_RESOURCE", "hull_resource",
+__all__ = ["FmuBuildError", "HULL_RESOURCE", "SPECTRUM_RESOURCE", "hull_resource", "spectrum_resource",
            "build_c_program", "build_example", "build_fmu", "build_fmus", "build_host_library",
            "build_model_fmu", "build_tidal_current_fmu"]

@@ -37,7 +37,9 @@ ENUMERATIONS: dict[str, tuple[str, tuple[tuple[str, str], ...]]] = {
                  (("pm", "Pierson-Moskowitz of the report, Eq. (13), from waves.hs alone"),
                   ("two-parameter", "two-parameter Pierson-Moskowitz (Bretschneider, ITTC) of waves.hs and waves.tp "
                                     "or waves.tz, m0 = Hs^2/16"),
-                  ("jonswap", "JONSWAP of waves.hs, waves.tp and waves.gamma, renormalised to m0 = Hs^2/16"))),
+                  ("jonswap", "JONSWAP of waves.hs, waves.tp and waves.gamma, renormalised to m0 = Hs^2/16"),
+                  ("tabulated", "the table of the FMU's resources/spectrum.txt (moored-body fmu build "
+                                "--spectrum-file), linear between its points, scaled to waves.hs"))),
     "Spreading": ("directional spreading of the irregular sea about case.heading (WaveField.spreading)",
                   (("none", "long-crested"),
                    ("cos-2s", "cos-2s (Longuet-Higgins), s = waves.spreading_exponent, over (-pi, pi]"),
@@ -203,7 +205,8 @@ def body_variables(case=None) -> tuple[Variable, ...]:
               0.0, lo_open=True),
         _real("waves.omega_max", P, "omega_max", "rad/s", None, "upper end of the irregular-sea band", w.omega_max,
               0.0, lo_open=True),
-        _enum("waves.spectrum", "spectrum", "Spectrum", w.spectrum, "pm (Eq. 13) | two-parameter | jonswap"),
+        _enum("waves.spectrum", "spectrum", "Spectrum", w.spectrum,
+              "pm (Eq. 13) | two-parameter | jonswap | tabulated (an FMU built with a spectrum file)"),
         _sea_variable("tp", "tp", w.tp, "peak period T_p of the two-parameter or JONSWAP spectrum; 0 = not given "
                       "(two-parameter: give waves.tp or waves.tz)", optional=True),
         _sea_variable("tz", "tz", w.tz, "zero-crossing period T_z of the two-parameter spectrum, (4/(5 pi))^(1/4) "

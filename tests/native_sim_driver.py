@@ -61,10 +61,17 @@ class MBParams(C.Structure):
         ("gamma", D), ("spreading", C.c_int), ("spreading_exponent", D), ("n_directions", C.c_int),
         ("damping", C.c_int), ("cda", D),
         ("cable", C.c_int), ("axial_stiffness", D), ("orbital_velocity", C.c_int), ("ramp_time", D),
-        ("max_step", D), ("hull", C.c_void_p)]
+        ("max_step", D), ("hull", C.c_void_p), ("spectrum_table", C.c_void_p)]
 
 
 MAX_NODES = 480  # mb_sim.h MB_MAX_NODES
+
+
+MAX_TABLE = 4096  # mb_sim.h MB_MAX_TABLE
+
+
+class MBTable(C.Structure):
+    _fields_ = [("n", C.c_int), ("omega", D * MAX_TABLE), ("value", D * MAX_TABLE)]
 
 
 class MBHull(C.Structure):
@@ -114,7 +121,7 @@ class MBSimSetup(C.Structure):
 KINDS = {"none": 0, "regular": 1, "irregular": 2}
 DAMPINGS = {"linear": 0, "quadratic": 1}
 CABLES = {"taut": 0, "elastic": 1, "external": 2}
-SPECTRA = {"pm": 0, "two-parameter": 1, "jonswap": 2}
+SPECTRA = {"pm": 0, "two-parameter": 1, "jonswap": 2, "tabulated": 3}
 SPREADINGS = {"none": 0, "cos-2s": 1, "cos-n": 2}
 
 
@@ -140,6 +147,7 @@ class Lib:
         d.mb_rng_uniform.restype = D
         d.mb_rng_uniform.argtypes = [C.c_uint64, C.c_uint64]
         d.mb_hull_parse.argtypes = [C.c_char_p, C.c_char_p, C.POINTER(MBHull), C.POINTER(MBError)]
+        d.mb_spectrum_parse.argtypes = [C.c_char_p, C.c_char_p, C.POINTER(MBTable), C.POINTER(MBError)]
         d.mb_rng_bits.restype = C.c_uint64
         d.mb_rng_bits.argtypes = [C.c_uint64, C.c_uint64]
 
@@ -149,6 +157,13 @@ class Lib:
         if self.dll.mb_hull_parse(text.encode(), where.encode(), C.byref(h), C.byref(err)) != 0:
             raise ValueError(err.message.decode())
         return h
+
+    def table(self, text: str, where: str = "spectrum.txt") -> MBTable:
+        """The C model's MBTable of a resources/spectrum.txt text (mb_spectrum_parse); ValueError with its refusal."""
+        t, err = MBTable(), MBError()
+        if self.dll.mb_spectrum_parse(text.encode(), where.encode(), C.byref(t), C.byref(err)) != 0:
+            raise ValueError(err.message.decode())
+        return t
 
     def params(self, case, waves, settings) -> MBParams:
         """MBParams of a Python (case, waves, settings), as the FMU sets them; a case file's hull (other than
@@ -162,6 +177,12 @@ class Lib:
             self._hulls = getattr(self, "_hulls", [])
             self._hulls.append(self.hull(text))  # kept alive with the library
             p.hull = C.cast(C.pointer(self._hulls[-1]), C.c_void_p)
+        if waves.spectrum == "tabulated":  # the table through the FMU's resource text and mb_spectrum_parse
+            from moored_body.fmu.build import spectrum_resource
+
+            self._tables = getattr(self, "_tables", [])
+            self._tables.append(self.table(spectrum_resource(waves.spectrum_model())))
+            p.spectrum_table = C.cast(C.pointer(self._tables[-1]), C.c_void_p)
         b, m = case.body, case.mooring
         p.depth, p.cable_length, p.submergence = m.depth, m.cable_length, m.submergence
         p.static_tension, p.snap_tension, p.heading = b.static_tension, m.snap_tension, case.heading

@@ -447,6 +447,7 @@ def test_every_refusal_is_one_line_in_the_one_format(unzipped, name):
     refused("waves.n_directions", inst.set, {"waves.n_directions": 0})
     refused("two-parameter without a period", inst.init, {"waves.kind": 2, "waves.spectrum": 1})
     refused("JONSWAP without tp", inst.init, {"waves.kind": 2, "waves.spectrum": 2})
+    refused("tabulated without a table", inst.init, {"waves.kind": 2, "waves.spectrum": 3})
     refused("too many components", inst.init, {"waves.kind": 2, "waves.spreading": 1, "waves.n_directions": 9,
                                                 "waves.n_components": 5000})
     refused("cable longer than the depth", inst.init, {"case.cable_length": 40.0})

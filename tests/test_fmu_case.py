@@ -215,3 +215,56 @@ def test_hull_resource_is_only_for_a_new_hull_or_gyration_radius():
     assert build.hull_resource(load_case(scheme_a_path()).case) is None
     text = build.hull_resource(scheme_a(gyration_radius=1.5))
     assert text is not None and f"gyration_radius {np.float64(1.5).tobytes()[::-1].hex()}" in text, text[:300]
+
+
+# -- a tabulated spectrum: moored-body fmu build --spectrum-file CSV ---------------------------------------------
+SPECTRUM_CSV = "# a buoy's S(f)\nf,S\n" + "\n".join(
+    f"{f!r},{s!r}" for f, s in ((0.03, 0.0), (0.06, 0.4), (0.08, 2.5), (0.1, 3.1), (0.12, 1.9), (0.15, 0.9),
+                                (0.2, 0.3), (0.3, 0.05), (0.4, 0.0))) + "\n"
+
+
+@pytest.fixture(scope="module")
+def tabulated(tmp_path_factory):
+    d = tmp_path_factory.mktemp("tab")
+    csv = d / "buoy.csv"
+    csv.write_text(SPECTRUM_CSV)
+    out = {}
+    for v in (2, 3):
+        fmu = build.build_model_fmu("body", v, d, platforms=[cc.HOST], spectrum_file=csv)
+        out[v] = (fmu, read_model_description(str(fmu)), extract(str(fmu), unzipdir=str(d / f"x{v}")))
+    return csv, out
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_tabulated_spectrum_fmu_equals_the_library(tabulated, version):
+    """The FMU starts in the table's irregular sea (waves.hs its own 4 sqrt(m0)); against the Simulator with the
+    same CSV (spectra.read_spectrum_csv): 1e-8 of the range; and in a short-crested variant."""
+    from moored_body import scheme_a
+    from moored_body.model.spectra import read_spectrum_csv
+
+    csv, fmus = tabulated
+    fmu, md, d = fmus[version]
+    var = {x.name: x for x in md.modelVariables}
+    hs = read_spectrum_csv(csv).hs
+    assert float(var["waves.hs"].start) == hs and build.SPECTRUM_RESOURCE in zipfile.ZipFile(fmu).namelist()
+    names = ["motion.surge", "motion.pitch", "cable.tension", "wave.elevation", "motion.sway"]
+    keys = ["surge", "pitch", "tension", "wave_elevation", "sway"]
+    for params, extra in (({}, {}), ({"waves.spreading": 2, "waves.n_directions": 4, "settings.damping": 0},
+                                     {"spreading": "cos-n", "n_directions": 4})):
+        inst = Instance(md, d, params=params)
+        sim = Simulator(scheme_a(), WaveField(kind="irregular", spectrum="tabulated", spectrum_file=str(csv), hs=hs,
+                                              **extra),
+                        TimeDomainSettings(damping="linear" if params else "quadratic"))
+        got, want = _drive(inst, sim, 200, 0.1, names, keys)
+        inst.close()
+        worst = np.abs(got - want).max(axis=0) / np.maximum(np.ptp(want, axis=0), 1e-12)
+        assert np.all(worst <= 1e-8), (params, dict(zip(names, worst.tolist())))
+
+
+def test_bad_spectrum_files_are_refused_at_build(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr(build, "build_fmus", _host_only(build.build_fmus))
+    bad = tmp_path / "bad.csv"
+    bad.write_text("f,S\n0.1,1.0\n0.05,2.0\n0.2,1.0\n")
+    assert main(["fmu", "build", "-o", str(tmp_path / "o"), "--spectrum-file", str(bad)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()[-1]
+    assert "--spectrum-file" in err and "strictly increasing" in err and REFUSAL_RE.match(err.split(": ", 1)[1]), err

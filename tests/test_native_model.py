@@ -409,6 +409,64 @@ def test_native_rejects_bad_seas(lib):
         assert msg.startswith(what + ": allowed") and REFUSAL_RE.match(msg), (change, msg)
 
 
+# -- a tabulated spectrum (spectra.Tabulated; the FMU's resources/spectrum.txt) ------------------------------------
+def _spectrum_csv(path, *, in_f: bool) -> str:
+    """A wave buoy's table: a JONSWAP (Tp 9 s, gamma 2, Hs 2 m) sampled at 60 irregular points, as S(f) or S(omega)."""
+    from moored_body.model.spectra import Jonswap
+
+    w = np.sort(np.random.default_rng(5).uniform(0.15, 2.5, 60))
+    s = Jonswap(tp=9.0, gamma=2.0).density(w, 2.0)
+    rows = ["f,S"] + [f"{float(a) / (2 * np.pi)!r},{float(b) * 2 * np.pi!r}" for a, b in zip(w, s)] if in_f else \
+        ["omega,S"] + [f"{float(a)!r},{float(b)!r}" for a, b in zip(w, s)]
+    path.write_text("# test table\n" + "\n".join(rows) + "\n")
+    return str(path)
+
+
+@pytest.mark.parametrize("run", ["f-quadratic", "omega-linear-short-crested", "f-elastic-orbital"])
+def test_native_model_matches_simulator_in_a_tabulated_sea(lib, tmp_path, run):
+    """The table through the FMU's resource text (mb_spectrum_parse), interpolated and scaled to waves.hs as
+    Tabulated.density (np.interp), in the components and the stochastic linearisation: 1e-8 of the range."""
+    path = _spectrum_csv(tmp_path / "s.csv", in_f=run.startswith("f"))
+    short = "short" in run
+    waves = WaveField(kind="irregular", spectrum="tabulated", spectrum_file=path, hs=3.0, n_components=40, seed=4,
+                      spreading="cos-2s" if short else "none", n_directions=5, spreading_exponent=6.0)
+    settings = TimeDomainSettings(damping="linear" if "linear" in run else "quadratic",
+                                  cable="elastic" if "elastic" in run else "taut", orbital_velocity="orbital" in run)
+    case = scheme_a(heading=2.5)
+    prog = {"dt": 0.1, "n": 300, "speed": 0.2, "direction": 1.0, "vary": False, "force": None, "stiff": True,
+            "slack_case": False}
+    py = Simulator(case, waves, settings)
+    stepping = nd.NativeSim(lib, case, waves, settings, ref=py)
+    full = nd.NativeSim(lib, case, waves, settings)
+    ref, got_s, got_f = _run([py, stepping, full], case, settings, prog)
+    assert np.ptp(ref[:, OUTPUT_KEYS.index("wave_elevation")]) > 0
+    for name, got in (("stepping", got_s), ("full", got_f)):
+        ratio, key, rel = _deviation(ref, got, case)
+        assert ratio <= 1.0, f"{run}: {name} C model's {key} deviates {rel:.3g} of its range (allowed {REL:g})"
+
+
+def test_spectrum_resource_and_its_refusals(lib, tmp_path):
+    from moored_body.fmu.build import spectrum_resource
+
+    from moored_body.model.spectra import read_spectrum_csv
+
+    table = read_spectrum_csv(_spectrum_csv(tmp_path / "s.csv", in_f=True))
+    t = lib.table(spectrum_resource(table))
+    assert t.n == len(table.omega)
+    np.testing.assert_array_equal(np.array(t.omega[:t.n]), table.omega)
+    np.testing.assert_array_equal(np.array(t.value[:t.n]), table.values)
+    text = spectrum_resource(table)
+    for bad in (text.replace("spectrum 1", "spectrum 9"), text.replace("points 60", "points 61"),
+                text.replace("points 60", "points 2"), "\n".join(text.splitlines()[:10])):
+        with pytest.raises(ValueError, match="spectrum.txt: allowed a spectrum table"):
+            lib.table(bad)
+    p = lib.params(scheme_a(), WaveField(kind="irregular"), TimeDomainSettings())
+    p.spectrum = 3  # tabulated without a table
+    err = nd.MBError()
+    assert lib.dll.mb_params_check(C.byref(p), C.byref(err)) != 0
+    assert err.message.decode().startswith("waves.spectrum: allowed pm (0), two-parameter (1) or jonswap (2)")
+
+
 # -- a case file's hull (issue 11, part 2) -----------------------------------------------------------------
 #: the cylinder with hemispherical ends of tests/test_casefile.py (a ProfileHull: ellipsoid, cylinder, ellipsoid),
 #: on a finite mooring (the elastic and external cables need one) and in deep water
@@ -671,7 +729,7 @@ def test_model_paths_clean_under_ubsan_and_memcheck():
     exe = _build_check(["-fsanitize=undefined", "-fsanitize-trap=undefined"], "mb_sim_check_ubsan")
     r = subprocess.run([str(exe)], capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stdout + r.stderr
-    assert r.stdout.count(" ok") == 23 and "BAD" not in r.stdout, r.stdout
+    assert r.stdout.count(" ok") == 24 and "BAD" not in r.stdout, r.stdout
     if shutil.which("valgrind") is None:
         pytest.skip("valgrind not installed")
     exe = _build_check(["-target", "x86_64-linux-gnu"] if platform.machine() == "x86_64" else [], "mb_sim_check")

@@ -422,6 +422,58 @@ int mb_hull_parse(const char *text, const char *where, MBHull *h, MBError *err)
     return MB_OK;
 }
 
+/* resources/spectrum.txt (fmu/build.py spectrum_resource):
+ *     moored-body spectrum 1
+ *     points <n>               then n lines "<omega> <S>": rad/s, m^2 s/rad (spectra.Tabulated.omega, .values)
+ *     end
+ * in the bits of the doubles as the hull table; checked as spectra.Tabulated (3 or more points, omega finite,
+ * >= 0 and strictly increasing, S finite and >= 0, m0 > 0). */
+static int table_bad(MBError *err, const char *where, int line, const char *what)
+{
+    return fail(err, "%s: allowed a spectrum table written by moored-body fmu build --spectrum-file (format 1). "
+                "Got: line %d: %s", where, line, what);
+}
+
+int mb_spectrum_parse(const char *text, const char *where, MBTable *t, MBError *err)
+{
+    char buf[256];
+    Reader rd = {text ? text : "", 0};
+    t->n = 0;
+    if (!next_line(&rd, buf, sizeof buf) || strcmp(buf, "moored-body spectrum 1") != 0) {
+        return table_bad(err, where, rd.line, "not the header 'moored-body spectrum 1'");
+    }
+    if (!next_line(&rd, buf, sizeof buf) || strncmp(buf, "points ", 7) != 0) {
+        return table_bad(err, where, rd.line, "no 'points <n>'");
+    }
+    char *end = NULL;
+    long n = strtol(buf + 7, &end, 10);
+    if (!end || *end || n < 3 || n > MB_MAX_TABLE) {
+        char what[96];
+        snprintf(what, sizeof what, "points %s (allowed 3 to %d)", buf + 7, MB_MAX_TABLE);
+        return table_bad(err, where, rd.line, what);
+    }
+    double m0 = 0.0;
+    for (int i = 0; i < (int)n; i++) {
+        const char *q = buf;
+        if (!next_line(&rd, buf, sizeof buf) || !read_bits(&q, &t->omega[i]) || !read_bits(&q, &t->value[i]) || *q ||
+            t->omega[i] < 0 || (i > 0 && !(t->omega[i] > t->omega[i - 1])) || t->value[i] < 0) {
+            return table_bad(err, where, rd.line, "a point not '<omega> <S>' with omega >= 0 strictly increasing, "
+                             "S >= 0");
+        }
+        if (i > 0) {
+            m0 += (t->omega[i] - t->omega[i - 1]) * (t->value[i] + t->value[i - 1]);
+        }
+    }
+    if (!next_line(&rd, buf, sizeof buf) || strcmp(buf, "end") != 0 || next_line(&rd, buf, sizeof buf)) {
+        return table_bad(err, where, rd.line, "not 'end' after the points (the table is cut or too long)");
+    }
+    if (!(m0 > 0)) {
+        return table_bad(err, where, rd.line, "a table without energy (m0 = 0)");
+    }
+    t->n = (int)n;
+    return MB_OK;
+}
+
 int mb_case_init(MBCase *c, const MBParams *p, MBError *err)
 {
     memset(c, 0, sizeof *c);
@@ -791,8 +843,13 @@ static void spreading_directions(MBSea *sea, int kind, double exponent, int n)
 int mb_sea_init(MBSea *sea, const MBParams *p, MBError *err)
 {
     memset(sea, 0, sizeof *sea);
-    if (p->spectrum < MB_SPECTRUM_PM || p->spectrum > MB_SPECTRUM_JONSWAP) {
-        return fail(err, "waves.spectrum: allowed one of pm (0), two-parameter (1), jonswap (2). Got: %d", p->spectrum);
+    if (p->spectrum < MB_SPECTRUM_PM || p->spectrum > MB_SPECTRUM_TABULATED) {
+        return fail(err, "waves.spectrum: allowed one of pm (0), two-parameter (1), jonswap (2), tabulated (3). "
+                    "Got: %d", p->spectrum);
+    }
+    if (p->spectrum == MB_SPECTRUM_TABULATED && !p->spectrum_table) {
+        return fail(err, "waves.spectrum: allowed pm (0), two-parameter (1) or jonswap (2) in an FMU without a "
+                    "spectrum table (build it with moored-body fmu build --spectrum-file). Got: tabulated (3)");
     }
     if (p->spreading < MB_SPREADING_NONE || p->spreading > MB_SPREADING_COSN) {
         return fail(err, "waves.spreading: allowed one of none (0), cos-2s (1), cos-n (2). Got: %d", p->spreading);
@@ -823,6 +880,17 @@ int mb_sea_init(MBSea *sea, const MBParams *p, MBError *err)
         }
         sea->omega_p = 2 * MB_PI / p->tp;
         sea->norm = jonswap_normalisation(sea->omega_p, p->gamma);
+    } else if (p->spectrum == MB_SPECTRUM_TABULATED) { /* Tabulated.m0, .hs: trapezoidal, exact for the interpolant */
+        const MBTable *t = p->spectrum_table;
+        double *tmp = malloc(sizeof(double) * (size_t)(t->n > 1 ? t->n : 1));
+        if (!tmp) {
+            fail(err, "out of memory");
+            return MB_NOMEM;
+        }
+        double m0 = trapezoid(t->value, t->omega, t->n, tmp);
+        free(tmp);
+        sea->table = t;
+        sea->table_hs = 4.0 * sqrt(m0);
     }
     if (check_range(err, "waves.spreading_exponent", p->spreading_exponent, 0.0, 100.0, "1", LO_OPEN)) {
         return MB_ERROR;
@@ -834,8 +902,45 @@ int mb_sea_init(MBSea *sea, const MBParams *p, MBError *err)
     return MB_OK;
 }
 
+/* np.interp(x, xp, fp, left=0, right=0) (numpy's compiled_base.c arr_interp, binary search) */
+static double interp0(double x, const double *xp, const double *fp, int n)
+{
+    if (isnan(x)) {
+        return x;
+    }
+    if (x < xp[0] || x > xp[n - 1]) {
+        return 0.0;
+    }
+    if (x == xp[n - 1]) {
+        return fp[n - 1];
+    }
+    int lo = 0, hi = n - 1; /* xp[lo] <= x < xp[hi] */
+    while (hi - lo > 1) {
+        int mid = lo + (hi - lo) / 2;
+        if (x >= xp[mid]) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    double slope = (fp[lo + 1] - fp[lo]) / (xp[lo + 1] - xp[lo]);
+    double r = slope * (x - xp[lo]) + fp[lo];
+    if (isnan(r)) {
+        r = slope * (x - xp[lo + 1]) + fp[lo + 1];
+        if (isnan(r) && fp[lo] == fp[lo + 1]) {
+            r = fp[lo];
+        }
+    }
+    return r;
+}
+
 double mb_sea_density(const MBSea *sea, double omega, double hs)
 {
+    if (sea->kind == MB_SPECTRUM_TABULATED) { /* Tabulated.density: the table scaled to hs */
+        double s = interp0(omega, sea->table->omega, sea->table->value, sea->table->n);
+        double f = hs / sea->table_hs;
+        return s * (f * f);
+    }
     if (sea->kind == MB_SPECTRUM_TWO_PARAMETER) {
         return 5.0 / 16.0 * (hs * hs) * shape_two_parameter(omega, sea->omega_p);
     }

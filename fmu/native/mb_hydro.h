@@ -114,6 +114,8 @@ typedef struct {
     double omega_p;    /* rad/s, peak frequency (two-parameter, JONSWAP) */
     double gamma;      /* 1, JONSWAP peak enhancement */
     double norm;       /* 1, Jonswap.normalisation (integral of the shape / 1/5) */
+    const MBTable *table; /* tabulated: the table (not owned) */
+    double table_hs;   /* m, tabulated: the table's own height 4 sqrt(m0) (Tabulated.hs) */
     int n_directions;  /* 1 for a long-crested sea */
     double theta[MB_MAX_DIRECTIONS];  /* rad, directions relative to the mean (bin centres) */
     double weight[MB_MAX_DIRECTIONS]; /* 1, their weights (sum 1) */

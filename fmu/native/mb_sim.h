@@ -23,8 +23,8 @@ typedef struct {
 } MBError;
 
 enum { MB_WAVES_NONE = 0, MB_WAVES_REGULAR = 1, MB_WAVES_IRREGULAR = 2 };
-/* the irregular sea's spectrum (model/spectra.py KINDS, without "tabulated") and its spreading */
-enum { MB_SPECTRUM_PM = 0, MB_SPECTRUM_TWO_PARAMETER = 1, MB_SPECTRUM_JONSWAP = 2 };
+/* the irregular sea's spectrum (model/spectra.py KINDS) and its spreading */
+enum { MB_SPECTRUM_PM = 0, MB_SPECTRUM_TWO_PARAMETER = 1, MB_SPECTRUM_JONSWAP = 2, MB_SPECTRUM_TABULATED = 3 };
 enum { MB_SPREADING_NONE = 0, MB_SPREADING_COS2S = 1, MB_SPREADING_COSN = 2 };
 enum { MB_DAMPING_LINEAR = 0, MB_DAMPING_QUADRATIC = 1 };
 enum { MB_CABLE_TAUT = 0, MB_CABLE_ELASTIC = 1, MB_CABLE_EXTERNAL = 2 };
@@ -39,6 +39,15 @@ typedef struct {
     int n_nodes;            /* 1 .. MB_MAX_NODES */
     double s[MB_MAX_NODES], w[MB_MAX_NODES], r[MB_MAX_NODES]; /* m: distance aft of the nose, weight, radius */
 } MBHull;
+
+/* A tabulated spectrum (spectra.Tabulated: S(omega), linear between the points, zero outside), read from the
+ * FMU's resources (resources/spectrum.txt, written by fmu/build.py spectrum_resource). SI. */
+#define MB_MAX_TABLE 4096
+typedef struct {
+    int n;                      /* 3 .. MB_MAX_TABLE points */
+    double omega[MB_MAX_TABLE]; /* rad/s, strictly increasing, >= 0 */
+    double value[MB_MAX_TABLE]; /* m^2 s/rad, >= 0 */
+} MBTable;
 
 /* Parameters: the FMU's parameters (fmu/variables.py body_variables), SI. */
 typedef struct {
@@ -63,7 +72,7 @@ typedef struct {
     int64_t seed;             /* seed of the portable generator, [0, 2^63 - 1] (mb_rng.h: "splitmix64 v1") */
     double omega_min;         /* rad/s */
     double omega_max;         /* rad/s */
-    int spectrum;             /* MB_SPECTRUM_* (WaveField.spectrum) */
+    int spectrum;             /* MB_SPECTRUM_* (WaveField.spectrum; tabulated: spectrum_table) */
     double tp, tz;            /* s, peak and zero-crossing period; 0 = not given (None) */
     double gamma;             /* 1, JONSWAP peak enhancement */
     int spreading;            /* MB_SPREADING_* (WaveField.spreading) */
@@ -80,6 +89,8 @@ typedef struct {
     /* the hull: NULL = the built-in Scheme A hull (mb_data.h); else a case file's, owned by the caller (the FMU
      * instance: read from its resources at instantiation) and unchanged while a model built from it lives */
     const MBHull *hull;
+    /* the tabulated spectrum of waves.spectrum = tabulated: NULL = none (that choice is refused); owned as hull */
+    const MBTable *spectrum_table;
 } MBParams;
 
 /* Inputs, held over a communication step. */
@@ -121,6 +132,8 @@ typedef struct MBSim MBSim; /* opaque; defined in mb_sim.c */
 void mb_params_default(MBParams *p);                 /* Scheme A nominal case, WaveField(), TimeDomainSettings() */
 /* the hull table of the FMU's resources (text, see mb_hydro.c); MB_ERROR with the refusal (where names the file) */
 int mb_hull_parse(const char *text, const char *where, MBHull *hull, MBError *err);
+/* the spectrum table of the FMU's resources (text, see mb_hydro.c), checked as spectra.Tabulated */
+int mb_spectrum_parse(const char *text, const char *where, MBTable *table, MBError *err);
 int mb_params_check(const MBParams *p, MBError *err); /* every range check of Case/WaveField/TimeDomainSettings */
 MBSim *mb_sim_new(const MBParams *p, MBError *err);  /* NULL with err filled (MB_ERROR) or NULL with "out of memory" */
 void mb_sim_free(MBSim *s);

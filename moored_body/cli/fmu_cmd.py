@@ -40,12 +40,14 @@ def _build(args) -> int:
     build, _, _ = _fmu_package()
     out = _output_dir(args.output)
     case_file = case_file_from_args(args)
-    if case_file is not None and args.example:
-        raise CliError(f"--case {args.case}: allowed without --example (the example system is Scheme A's). "
+    spectrum_file = getattr(args, "spectrum_file", None)
+    if (case_file is not None or spectrum_file is not None) and args.example:
+        opt = "--case" if case_file is not None else "--spectrum-file"
+        raise CliError(f"{opt}: allowed without --example (the example system is Scheme A's in its default sea). "
                        "Got: --example too")
     try:
-        if case_file is not None:
-            fmus = build.build_fmus(out, case_file=case_file)
+        if case_file is not None or spectrum_file is not None:
+            fmus = build.build_fmus(out, case_file=case_file, spectrum_file=spectrum_file)
             written = {"fmu": str(fmus["fmi2"]), "fmu3": str(fmus["fmi3"])}
         elif args.example:
             structure = build.build_example(out)
@@ -108,6 +110,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="also write TidalCurrent.fmu and the example OspSystemStructure.xml beside it")
     b.add_argument("--case", metavar="FILE", help="a case file (TOML): the FMUs' start values from it, a hull other "
                    "than Scheme A's in their resources (resources/hull.txt)")
+    b.add_argument("--spectrum-file", metavar="CSV", help="a tabulated spectrum (f or omega, S) for waves.spectrum = "
+                   "tabulated, in the FMUs' resources (resources/spectrum.txt); they start in its irregular sea")
     b.add_argument("--json", action="store_true", help="write the paths as one JSON object")
     b.set_defaults(func=_build)
     e = fsub.add_parser("example", help="build the body and tidal current FMUs into -o, run the OSP system "

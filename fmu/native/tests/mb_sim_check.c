@@ -152,6 +152,49 @@ static int hull_run(void)
     return bad;
 }
 
+/* a tabulated spectrum: the table text through mb_spectrum_parse, then the stochastic linearisation on it */
+static int table_run(void)
+{
+    char text[2048];
+    size_t k = (size_t)snprintf(text, sizeof text, "moored-body spectrum 1\npoints 5\n");
+    const double w[5] = {0.2, 0.45, 0.6, 0.9, 1.8}, v[5] = {0.0, 2.0, 3.5, 0.8, 0.0};
+    for (int i = 0; i < 5; i++)
+        k += (size_t)snprintf(text + k, sizeof text - k, "%016llx %016llx\n", bits(w[i]), bits(v[i]));
+    snprintf(text + k, sizeof text - k, "end\n");
+    MBTable *t = malloc(sizeof *t);
+    if (!t)
+        return 1;
+    MBError err;
+    int bad = mb_spectrum_parse(text, "spectrum.txt", t, &err) != MB_OK || t->n != 5;
+    bad |= mb_spectrum_parse("moored-body spectrum 1\npoints 2\n", "spectrum.txt", t, &err) != MB_ERROR;
+    bad |= mb_spectrum_parse(text, "spectrum.txt", t, &err) != MB_OK;
+    MBParams p;
+    mb_params_default(&p);
+    p.waves_kind = MB_WAVES_IRREGULAR;
+    p.spectrum = MB_SPECTRUM_TABULATED;
+    p.damping = MB_DAMPING_LINEAR;
+    p.n_components = 25;
+    bad |= mb_sim_new(&p, &err) != NULL; /* no table: refused */
+    p.spectrum_table = t;
+    MBSim *s = mb_sim_new(&p, &err);
+    if (!s) {
+        printf("table: new failed: %s\n", err.message);
+        bad = 1;
+    } else {
+        MBInputs u;
+        memset(&u, 0, sizeof u);
+        u.cable_force[2] = -p.static_tension;
+        MBOutputs y;
+        for (int i = 0; i < 100 && !bad; i++)
+            bad |= mb_sim_step(s, 0.1, &u, &err) != MB_OK;
+        mb_sim_outputs(s, NULL, &y);
+        printf("table: pitch %.6g tension %.6g %s\n", y.pitch, y.tension, bad ? "BAD" : "ok");
+        mb_sim_free(s);
+    }
+    free(t);
+    return bad;
+}
+
 int main(void)
 {
     int bad = 0;
@@ -173,5 +216,6 @@ int main(void)
     p.max_step = 0.05;
     bad |= mb_sim_new(&p, &err) != NULL;
     bad |= hull_run();
+    bad |= table_run();
     return bad;
 }
