@@ -57,9 +57,26 @@ class MBParams(C.Structure):
                                  "heading", "zg", "attachment_offset", "drag_coefficient", "surge_drag",
                                  "inertia_cg")] + [
         ("waves_kind", C.c_int), ("amplitude", D), ("omega", D), ("hs", D), ("n_components", C.c_int),
-        ("seed", C.c_int64), ("omega_min", D), ("omega_max", D), ("damping", C.c_int), ("cda", D),
+        ("seed", C.c_int64), ("omega_min", D), ("omega_max", D), ("spectrum", C.c_int), ("tp", D), ("tz", D),
+        ("gamma", D), ("spreading", C.c_int), ("spreading_exponent", D), ("n_directions", C.c_int),
+        ("damping", C.c_int), ("cda", D),
         ("cable", C.c_int), ("axial_stiffness", D), ("orbital_velocity", C.c_int), ("ramp_time", D),
-        ("max_step", D)]
+        ("max_step", D), ("hull", C.c_void_p), ("spectrum_table", C.c_void_p)]
+
+
+MAX_NODES = 480  # mb_sim.h MB_MAX_NODES
+
+
+MAX_TABLE = 4096  # mb_sim.h MB_MAX_TABLE
+
+
+class MBTable(C.Structure):
+    _fields_ = [("n", C.c_int), ("omega", D * MAX_TABLE), ("value", D * MAX_TABLE)]
+
+
+class MBHull(C.Structure):
+    _fields_ = [("length", D), ("radius", D), ("gyration_radius", D), ("n_nodes", C.c_int),
+                ("s", D * MAX_NODES), ("w", D * MAX_NODES), ("r", D * MAX_NODES)]
 
 
 class MBInputs(C.Structure):
@@ -98,12 +115,14 @@ class MBSimSetup(C.Structure):
                          "tension_margin", "cable_length", "inv_hb", "drag_coefficient", "surge_drag",
                          "heading")] + [
         ("n_strips", C.c_int), ("x", P), ("w", P), ("r", P), ("n_waves", C.c_int), ("omega", P), ("amp", P),
-        ("phase", P), ("fk", P), ("wavenumber", P), ("gamma", P), ("delta", P)]
+        ("phase", P), ("fk", P), ("wavenumber", P), ("gamma", P), ("delta", P), ("heading_k", P)]
 
 
 KINDS = {"none": 0, "regular": 1, "irregular": 2}
 DAMPINGS = {"linear": 0, "quadratic": 1}
 CABLES = {"taut": 0, "elastic": 1, "external": 2}
+SPECTRA = {"pm": 0, "two-parameter": 1, "jonswap": 2, "tabulated": 3}
+SPREADINGS = {"none": 0, "cos-2s": 1, "cos-n": 2}
 
 
 class Lib:
@@ -127,13 +146,43 @@ class Lib:
         d.mb_params_check.argtypes = [C.POINTER(MBParams), C.POINTER(MBError)]
         d.mb_rng_uniform.restype = D
         d.mb_rng_uniform.argtypes = [C.c_uint64, C.c_uint64]
+        d.mb_hull_parse.argtypes = [C.c_char_p, C.c_char_p, C.POINTER(MBHull), C.POINTER(MBError)]
+        d.mb_spectrum_parse.argtypes = [C.c_char_p, C.c_char_p, C.POINTER(MBTable), C.POINTER(MBError)]
         d.mb_rng_bits.restype = C.c_uint64
         d.mb_rng_bits.argtypes = [C.c_uint64, C.c_uint64]
 
+    def hull(self, text: str, where: str = "hull.txt") -> MBHull:
+        """The C model's MBHull of a resources/hull.txt text (mb_hull_parse); ValueError with its refusal."""
+        h, err = MBHull(), MBError()
+        if self.dll.mb_hull_parse(text.encode(), where.encode(), C.byref(h), C.byref(err)) != 0:
+            raise ValueError(err.message.decode())
+        return h
+
+    def table(self, text: str, where: str = "spectrum.txt") -> MBTable:
+        """The C model's MBTable of a resources/spectrum.txt text (mb_spectrum_parse); ValueError with its refusal."""
+        t, err = MBTable(), MBError()
+        if self.dll.mb_spectrum_parse(text.encode(), where.encode(), C.byref(t), C.byref(err)) != 0:
+            raise ValueError(err.message.decode())
+        return t
+
     def params(self, case, waves, settings) -> MBParams:
-        """MBParams of a Python (case, waves, settings), as the FMU sets them."""
+        """MBParams of a Python (case, waves, settings), as the FMU sets them; a case file's hull (other than
+        Scheme A's) goes through the FMU's resource text (fmu.build.hull_resource) and mb_hull_parse, as in the FMU."""
         p = MBParams()
         self.dll.mb_params_default(C.byref(p))
+        from moored_body.fmu.build import hull_resource
+
+        text = hull_resource(case)
+        if text is not None:
+            self._hulls = getattr(self, "_hulls", [])
+            self._hulls.append(self.hull(text))  # kept alive with the library
+            p.hull = C.cast(C.pointer(self._hulls[-1]), C.c_void_p)
+        if waves.spectrum == "tabulated":  # the table through the FMU's resource text and mb_spectrum_parse
+            from moored_body.fmu.build import spectrum_resource
+
+            self._tables = getattr(self, "_tables", [])
+            self._tables.append(self.table(spectrum_resource(waves.spectrum_model())))
+            p.spectrum_table = C.cast(C.pointer(self._tables[-1]), C.c_void_p)
         b, m = case.body, case.mooring
         p.depth, p.cable_length, p.submergence = m.depth, m.cable_length, m.submergence
         p.static_tension, p.snap_tension, p.heading = b.static_tension, m.snap_tension, case.heading
@@ -142,6 +191,10 @@ class Lib:
         p.waves_kind, p.amplitude, p.omega, p.hs = KINDS[waves.kind], waves.amplitude, waves.omega, waves.hs
         p.n_components, p.seed = waves.n_components, waves.seed
         p.omega_min, p.omega_max = waves.omega_min, waves.omega_max
+        p.spectrum, p.gamma = SPECTRA[waves.spectrum], waves.gamma
+        p.tp, p.tz = (0.0 if v is None else v for v in (waves.tp, waves.tz))  # 0 = not given
+        p.spreading, p.spreading_exponent = SPREADINGS[waves.spreading], waves.spreading_exponent
+        p.n_directions = waves.n_directions
         p.damping, p.cda, p.cable = DAMPINGS[settings.damping], settings.cda, CABLES[settings.cable]
         p.axial_stiffness, p.orbital_velocity = settings.axial_stiffness, int(settings.orbital_velocity)
         p.ramp_time, p.max_step = settings.ramp_time, settings.max_step
@@ -245,6 +298,10 @@ def _setup_from_python(case, sim: Simulator):
             arr, ptr = _arr(np.broadcast_to(a, om.shape))
             keep.append(arr)
             setattr(s, name, ptr)
+        if not np.all(sim._heading_k == case.heading):  # a short-crested sea: the components' own headings
+            arr, ptr = _arr(sim._heading_k)
+            keep.append(arr)
+            s.heading_k = ptr
     return keep, s
 
 

@@ -26,6 +26,8 @@ The external-cable cases are drawn where the co-simulation with the host's line 
 
 from __future__ import annotations
 
+import ctypes as C
+import dataclasses
 import hashlib
 import math
 import os
@@ -323,6 +325,224 @@ def test_random_cases_cover_the_domain():
     assert sum(p["stiff"] for c, w, s, p in CASES if s.cable == "external") >= 1
 
 
+# -- the seas of issue 11: two-parameter, JONSWAP, short-crested -------------------------------------------
+#: spectrum x spreading, each combination twice (24 cases); spectra.py and wave_field.py in C (mb_hydro.c
+#: mb_sea_*, mb_sim.c components): the same bound as above
+SEA_SPECTRA = ("two-parameter", "jonswap", "pm")
+SEA_SPREADINGS = ("none", "cos-2s", "cos-n", "cos-2s")
+N_SEA_CASES = 24
+
+
+def _sea_cases():
+    rng = np.random.default_rng(20261217)
+    out = []
+    i = 0
+    while len(out) < N_SEA_CASES:
+        j = len(out)
+        case, waves, settings, prog = _draw_case(rng, i)
+        i += 1
+        spectrum, spreading = SEA_SPECTRA[j % 3], SEA_SPREADINGS[j % 4]
+        kw = {"kind": "irregular", "spectrum": spectrum, "spreading": spreading}
+        if spectrum == "jonswap":
+            kw.update(tp=float(rng.uniform(5.0, 15.0)), gamma=float(rng.uniform(1.0, 7.0)))
+        elif spectrum == "two-parameter":  # by the peak or the zero-crossing period
+            kw.update(tp=float(rng.uniform(5.0, 15.0))) if rng.random() < 0.5 else kw.update(
+                tz=float(rng.uniform(4.0, 11.0)))
+        if spreading != "none":
+            kw.update(spreading_exponent=float(rng.uniform(1.0, 15.0) if spreading == "cos-2s" else rng.uniform(
+                0.5, 10.0)), n_directions=int(rng.integers(2, 16)), n_components=int(rng.integers(5, 41)))
+        waves = dataclasses.replace(waves, **kw)
+        try:
+            Simulator(case, waves, settings)
+        except (ConvergenceError, ParameterError):
+            continue
+        out.append((case, waves, settings, prog))
+    return out
+
+
+SEA_CASES = _sea_cases()
+
+
+@pytest.mark.parametrize("idx", range(N_SEA_CASES))
+def test_native_model_matches_simulator_in_design_seas(lib, idx):
+    case, waves, settings, prog = SEA_CASES[idx]
+    py = Simulator(case, waves, settings)
+    stepping = nd.NativeSim(lib, case, waves, settings, ref=py)
+    full = nd.NativeSim(lib, case, waves, settings)
+    ref, got_s, got_f = _run([py, stepping, full], case, settings, prog)
+    assert np.all(np.isfinite(ref)) and np.ptp(ref[:, OUTPUT_KEYS.index("wave_elevation")]) > 0
+    for name, got in (("stepping", got_s), ("full", got_f)):
+        ratio, key, rel = _deviation(ref, got, case)
+        assert ratio <= 1.0, (f"sea case {idx} ({waves.spectrum}, {waves.spreading} x {waves.n_directions}, "
+                              f"{settings.cable}, {settings.damping}, orbital={settings.orbital_velocity}): {name} C "
+                              f"model's {key} deviates {rel:.3g} of its range (allowed {REL:g}, floor {FLOOR:g})")
+
+
+def test_sea_cases_cover_the_new_seas():
+    seen = {(w.spectrum, w.spreading) for _, w, _, _ in SEA_CASES}
+    assert seen == {(a, b) for a in SEA_SPECTRA for b in SEA_SPREADINGS}, seen
+    short = [(w, s) for _, w, s, _ in SEA_CASES if w.spreading != "none"]
+    assert any(s.damping == "linear" for w, s in short)  # the stochastic linearisation over the directions
+    assert any(s.damping == "quadratic" and s.orbital_velocity for w, s in short)  # per-component headings
+    assert any(w.tz is not None for _, w, _, _ in SEA_CASES) and any(
+        w.spectrum == "two-parameter" and w.tp is not None for _, w, _, _ in SEA_CASES)
+
+
+def test_native_rejects_bad_seas(lib):
+    """The C model's own checks (mb_params_check) of the sea, in the library's one refusal format."""
+    from moored_body.model.errors import REFUSAL_RE
+
+    base = lib.params(scheme_a(), WaveField(kind="irregular"), TimeDomainSettings())
+    for change, what in (({"spectrum": 1}, "waves.tp/waves.tz"), ({"spectrum": 1, "tp": 8.0, "tz": 6.0},
+                                                                   "waves.tp/waves.tz"),
+                         ({"spectrum": 2}, "waves.tp"), ({"spectrum": 2, "tp": 8.0, "gamma": 0.5}, "waves.gamma"),
+                         ({"spectrum": 3}, "waves.spectrum"), ({"spreading": 3}, "waves.spreading"),
+                         ({"spreading_exponent": 0.0}, "waves.spreading_exponent"),
+                         ({"n_directions": 362}, "waves.n_directions"), ({"tz": -1.0}, "waves.tz"),
+                         ({"spreading": 1, "n_directions": 5, "n_components": 4001}, "waves.n_components")):
+        p = nd.MBParams.from_buffer_copy(base)
+        for k, v in change.items():
+            setattr(p, k, v)
+        err = nd.MBError()
+        assert lib.dll.mb_params_check(C.byref(p), C.byref(err)) != 0, change
+        msg = err.message.decode()
+        assert msg.startswith(what + ": allowed") and REFUSAL_RE.match(msg), (change, msg)
+
+
+# -- a tabulated spectrum (spectra.Tabulated; the FMU's resources/spectrum.txt) ------------------------------------
+def _spectrum_csv(path, *, in_f: bool) -> str:
+    """A wave buoy's table: a JONSWAP (Tp 9 s, gamma 2, Hs 2 m) sampled at 60 irregular points, as S(f) or S(omega)."""
+    from moored_body.model.spectra import Jonswap
+
+    w = np.sort(np.random.default_rng(5).uniform(0.15, 2.5, 60))
+    s = Jonswap(tp=9.0, gamma=2.0).density(w, 2.0)
+    rows = ["f,S"] + [f"{float(a) / (2 * np.pi)!r},{float(b) * 2 * np.pi!r}" for a, b in zip(w, s)] if in_f else \
+        ["omega,S"] + [f"{float(a)!r},{float(b)!r}" for a, b in zip(w, s)]
+    path.write_text("# test table\n" + "\n".join(rows) + "\n")
+    return str(path)
+
+
+@pytest.mark.parametrize("run", ["f-quadratic", "omega-linear-short-crested", "f-elastic-orbital"])
+def test_native_model_matches_simulator_in_a_tabulated_sea(lib, tmp_path, run):
+    """The table through the FMU's resource text (mb_spectrum_parse), interpolated and scaled to waves.hs as
+    Tabulated.density (np.interp), in the components and the stochastic linearisation: 1e-8 of the range."""
+    path = _spectrum_csv(tmp_path / "s.csv", in_f=run.startswith("f"))
+    short = "short" in run
+    waves = WaveField(kind="irregular", spectrum="tabulated", spectrum_file=path, hs=3.0, n_components=40, seed=4,
+                      spreading="cos-2s" if short else "none", n_directions=5, spreading_exponent=6.0)
+    settings = TimeDomainSettings(damping="linear" if "linear" in run else "quadratic",
+                                  cable="elastic" if "elastic" in run else "taut", orbital_velocity="orbital" in run)
+    case = scheme_a(heading=2.5)
+    prog = {"dt": 0.1, "n": 300, "speed": 0.2, "direction": 1.0, "vary": False, "force": None, "stiff": True,
+            "slack_case": False}
+    py = Simulator(case, waves, settings)
+    stepping = nd.NativeSim(lib, case, waves, settings, ref=py)
+    full = nd.NativeSim(lib, case, waves, settings)
+    ref, got_s, got_f = _run([py, stepping, full], case, settings, prog)
+    assert np.ptp(ref[:, OUTPUT_KEYS.index("wave_elevation")]) > 0
+    for name, got in (("stepping", got_s), ("full", got_f)):
+        ratio, key, rel = _deviation(ref, got, case)
+        assert ratio <= 1.0, f"{run}: {name} C model's {key} deviates {rel:.3g} of its range (allowed {REL:g})"
+
+
+def test_spectrum_resource_and_its_refusals(lib, tmp_path):
+    from moored_body.fmu.build import spectrum_resource
+
+    from moored_body.model.spectra import read_spectrum_csv
+
+    table = read_spectrum_csv(_spectrum_csv(tmp_path / "s.csv", in_f=True))
+    t = lib.table(spectrum_resource(table))
+    assert t.n == len(table.omega)
+    np.testing.assert_array_equal(np.array(t.omega[:t.n]), table.omega)
+    np.testing.assert_array_equal(np.array(t.value[:t.n]), table.values)
+    text = spectrum_resource(table)
+    for bad in (text.replace("spectrum 1", "spectrum 9"), text.replace("points 60", "points 61"),
+                text.replace("points 60", "points 2"), "\n".join(text.splitlines()[:10])):
+        with pytest.raises(ValueError, match="spectrum.txt: allowed a spectrum table"):
+            lib.table(bad)
+    p = lib.params(scheme_a(), WaveField(kind="irregular"), TimeDomainSettings())
+    p.spectrum = 3  # tabulated without a table
+    err = nd.MBError()
+    assert lib.dll.mb_params_check(C.byref(p), C.byref(err)) != 0
+    assert err.message.decode().startswith("waves.spectrum: allowed pm (0), two-parameter (1) or jonswap (2)")
+
+
+# -- a case file's hull (issue 11, part 2) -----------------------------------------------------------------
+#: the cylinder with hemispherical ends of tests/test_casefile.py (a ProfileHull: ellipsoid, cylinder, ellipsoid),
+#: on a finite mooring (the elastic and external cables need one) and in deep water
+CYLINDER = {
+    "units": "si", "heading": 2.6,
+    "hull": {"length": 4.0, "radius": 0.3, "nose": {"shape": "ellipsoid", "length": 0.3},
+             "tail": {"shape": "ellipsoid", "length": 0.3}},
+    "body": {"static_tension": 500.0, "zg": -0.05, "cg_from_nose": 2.02, "gyration_radius": 1.1},
+    "mooring": {"depth": 40.0, "cable_length": 8.0},
+}
+
+
+def _cylinder(**mooring):
+    from moored_body.model.casefile import case_from_dict
+
+    d = {**CYLINDER, "mooring": mooring or CYLINDER["mooring"]}
+    return case_from_dict(d).case
+
+
+def test_hull_resource_reaches_the_c_model_bit_for_bit(lib):
+    from moored_body.fmu.build import hull_resource
+
+    case = _cylinder()
+    h = lib.hull(hull_resource(case))
+    s, w, r = case.body.hull.nodes()
+    assert h.n_nodes == s.size == 72
+    for name, a in (("s", s), ("w", w), ("r", r)):
+        np.testing.assert_array_equal(np.array(getattr(h, name)[:s.size]), a, err_msg=name)
+    assert (h.length, h.radius, h.gyration_radius) == (case.body.hull.length, case.body.hull.radius, 1.1)
+    assert hull_resource(scheme_a()) is None  # the built-in hull: no resource
+    text = hull_resource(case)
+    for bad, what in ((text.replace("moored-body hull 1", "moored-body hull 2"), "header"),
+                      (text.replace("end\n", ""), "'end'"), (text.replace("nodes 72", "nodes 73"), "a node"),
+                      (text.replace("nodes 72", "nodes 999"), "nodes 999"),
+                      ("\n".join(text.splitlines()[:9]), "a node")):
+        with pytest.raises(ValueError, match=what) as exc:
+            lib.hull(bad, "resources/hull.txt")
+        assert str(exc.value).startswith("resources/hull.txt: allowed a hull table"), str(exc.value)
+
+
+CYLINDER_RUNS = [
+    (WaveField(kind="regular", omega=0.9, amplitude=0.4), TimeDomainSettings()),
+    (WaveField(kind="regular", omega=1.1, amplitude=0.3), TimeDomainSettings(damping="linear", cda=0.3)),
+    (WaveField(kind="irregular", n_components=40, seed=7, hs=2.0), TimeDomainSettings(damping="linear")),
+    (WaveField(kind="irregular", spectrum="jonswap", tp=8.0, spreading="cos-2s", n_directions=5, n_components=30,
+               seed=7, hs=2.0), TimeDomainSettings(orbital_velocity=True, ramp_time=10.0)),
+    (WaveField(kind="irregular", n_components=40, seed=3, hs=1.5), TimeDomainSettings(cable="elastic",
+                                                                                      axial_stiffness=2e6)),
+    (WaveField(kind="regular", omega=0.7, amplitude=0.5), TimeDomainSettings(cable="external")),
+]
+
+
+@pytest.mark.parametrize("idx", range(len(CYLINDER_RUNS) + 1))
+def test_native_model_matches_simulator_for_a_case_file_hull(lib, idx):
+    """The C set-up (mb_case_init from the hull's nodes, coefficients, excitation, damping) and stepping for the
+    cylinder with hemispherical ends against the Python simulator, with current and an external force: 1e-8 of
+    the range as above (measured about 1e-12).  The last run: deep water, taut cable."""
+    if idx == len(CYLINDER_RUNS):
+        case = _cylinder(depth="inf", cable_length="inf", submergence=30.0)
+        waves, settings = WaveField(kind="irregular", n_components=40, seed=11, hs=2.5), TimeDomainSettings()
+    else:
+        case = _cylinder()
+        waves, settings = CYLINDER_RUNS[idx]
+    prog = {"dt": 0.1, "n": 300, "speed": 0.3, "direction": 1.0, "vary": True, "force": np.array(
+        [5.0, -3.0, 2.0, 1.0, 0.5]), "stiff": True, "slack_case": False}
+    py = Simulator(case, waves, settings)
+    stepping = nd.NativeSim(lib, case, waves, settings, ref=py)
+    full = nd.NativeSim(lib, case, waves, settings)
+    ref, got_s, got_f = _run([py, stepping, full], case, settings, prog)
+    assert np.all(np.isfinite(ref)) and np.ptp(ref[:, OUTPUT_KEYS.index("pitch")]) > 0
+    for name, got in (("stepping", got_s), ("full", got_f)):
+        ratio, key, rel = _deviation(ref, got, case)
+        assert ratio <= 1.0, (f"cylinder run {idx} ({waves.kind}, {settings.cable}, {settings.damping}): {name} C "
+                              f"model's {key} deviates {rel:.3g} of its range (allowed {REL:g}, floor {FLOOR:g})")
+
+
 # -- state --------------------------------------------------------------------------------------------
 @pytest.mark.parametrize("cable", ["taut", "elastic", "external"])
 def test_state_save_restore_bit_for_bit(lib, cable):
@@ -509,7 +729,7 @@ def test_model_paths_clean_under_ubsan_and_memcheck():
     exe = _build_check(["-fsanitize=undefined", "-fsanitize-trap=undefined"], "mb_sim_check_ubsan")
     r = subprocess.run([str(exe)], capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stdout + r.stderr
-    assert r.stdout.count(" ok") == 18 and "BAD" not in r.stdout, r.stdout
+    assert r.stdout.count(" ok") == 24 and "BAD" not in r.stdout, r.stdout
     if shutil.which("valgrind") is None:
         pytest.skip("valgrind not installed")
     exe = _build_check(["-target", "x86_64-linux-gnu"] if platform.machine() == "x86_64" else [], "mb_sim_check")

@@ -9,6 +9,7 @@
 #include "mb_hydro.h"
 
 #include <float.h>
+#include <stdint.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -105,7 +106,7 @@ static double trapezoid(const double *y, const double *x, int n, double *tmp)
 }
 
 /* Python's repr of a float (shortest round-trip digits; fixed notation for 1e-4 <= |v| < 1e16) */
-static void py_repr(double v, char *out, size_t size)
+void mb_repr(double v, char *out, size_t size)
 {
     if (isnan(v)) {
         snprintf(out, size, "nan");
@@ -214,7 +215,7 @@ static int fail(MBError *err, const char *fmt, ...)
 static int param_error(MBError *err, const char *name, double value, const char *allowed, const char *unit)
 {
     char val[48];
-    py_repr(value, val, sizeof val);
+    mb_repr(value, val, sizeof val);
     int show = unit && unit[0] && strcmp(unit, "1") != 0;
     return fail(err, "%s: allowed %s%s%s. Got: %s%s%s", name, allowed, show ? " " : "", show ? unit : "", val,
                 show ? " " : "", show ? unit : "");
@@ -297,14 +298,205 @@ static void hull_nodes(MBCase *c)
 /* ---------------------------------------------------------------------------------------------------------
  * body.py: Body, Mooring, Case (in the order scheme_a(**changes) builds and checks them)
  */
+/* ---------------------------------------------------------------------------------------------------------
+ * a case file's hull (resources/hull.txt of the FMU, fmu/build.py hull_resource):
+ *     moored-body hull 1
+ *     length <bits>            overall length L (m)
+ *     radius <bits>            largest section radius R0 (m)
+ *     gyration_radius <bits>   k_G (m)
+ *     nodes <n>                then n lines "<s> <w> <r>" (m): ProfileHull.nodes() / HullProfile.nodes()
+ *     end
+ * every number a double as the 16 hexadecimal digits of its IEEE 754 bits (exact on every platform, no strtod);
+ * '#' starts a comment (the decimal values are written there for the reader).
+ */
+typedef struct {
+    const char *at;
+    int line;
+} Reader;
+
+/* the next non-empty line without its comment into buf; 0 at the end of the text */
+static int next_line(Reader *rd, char *buf, size_t n)
+{
+    while (*rd->at) {
+        const char *e = rd->at;
+        while (*e && *e != '\n') {
+            e++;
+        }
+        size_t len = (size_t)(e - rd->at), k = 0;
+        rd->line++;
+        for (size_t i = 0; i < len && rd->at[i] != '#' && k + 1 < n; i++) {
+            if (rd->at[i] != '\r') {
+                buf[k++] = rd->at[i];
+            }
+        }
+        while (k > 0 && (buf[k - 1] == ' ' || buf[k - 1] == '\t')) {
+            k--;
+        }
+        buf[k] = '\0';
+        rd->at = *e ? e + 1 : e;
+        size_t lead = 0;
+        while (buf[lead] == ' ' || buf[lead] == '\t') {
+            lead++;
+        }
+        if (buf[lead]) {
+            memmove(buf, buf + lead, k - lead + 1);
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* 16 hexadecimal digits of a double's bits at *p (advanced past them and the following blanks); 0 if malformed */
+static int read_bits(const char **p, double *v)
+{
+    uint64_t u = 0;
+    const char *c = *p;
+    for (int i = 0; i < 16; i++, c++) {
+        int d = (*c >= '0' && *c <= '9') ? *c - '0' : (*c >= 'a' && *c <= 'f') ? *c - 'a' + 10
+                                                   : (*c >= 'A' && *c <= 'F') ? *c - 'A' + 10 : -1;
+        if (d < 0) {
+            return 0;
+        }
+        u = (u << 4) | (uint64_t)d;
+    }
+    if (*c && *c != ' ' && *c != '\t') {
+        return 0;
+    }
+    while (*c == ' ' || *c == '\t') {
+        c++;
+    }
+    memcpy(v, &u, sizeof *v);
+    *p = c;
+    return isfinite(*v);
+}
+
+static int hull_bad(MBError *err, const char *where, int line, const char *what)
+{
+    return fail(err, "%s: allowed a hull table written by moored-body fmu build --case (format 1). Got: line %d: %s",
+                where, line, what);
+}
+
+int mb_hull_parse(const char *text, const char *where, MBHull *h, MBError *err)
+{
+    char buf[256];
+    Reader rd = {text ? text : "", 0};
+    memset(h, 0, sizeof *h);
+    if (!next_line(&rd, buf, sizeof buf) || strcmp(buf, "moored-body hull 1") != 0) {
+        return hull_bad(err, where, rd.line, "not the header 'moored-body hull 1'");
+    }
+    static const char *const keys[3] = {"length", "radius", "gyration_radius"};
+    double *vals[3] = {&h->length, &h->radius, &h->gyration_radius};
+    for (int k = 0; k < 3; k++) {
+        size_t kl = strlen(keys[k]);
+        const char *q = buf + kl + 1;
+        if (!next_line(&rd, buf, sizeof buf) || strncmp(buf, keys[k], kl) != 0 || buf[kl] != ' ' ||
+            !read_bits(&q, vals[k]) || *q || !(*vals[k] > 0)) {
+            char what[96];
+            snprintf(what, sizeof what, "no positive '%s <16 hex digits>'", keys[k]);
+            return hull_bad(err, where, rd.line, what);
+        }
+    }
+    if (!next_line(&rd, buf, sizeof buf) || strncmp(buf, "nodes ", 6) != 0) {
+        return hull_bad(err, where, rd.line, "no 'nodes <n>'");
+    }
+    char *end = NULL;
+    long n = strtol(buf + 6, &end, 10);
+    if (!end || *end || n < 1 || n > MB_MAX_NODES) {
+        char what[96];
+        snprintf(what, sizeof what, "nodes %s (allowed 1 to %d quadrature nodes)", buf + 6, MB_MAX_NODES);
+        return hull_bad(err, where, rd.line, what);
+    }
+    h->n_nodes = (int)n;
+    for (int i = 0; i < h->n_nodes; i++) {
+        const char *q = buf;
+        if (!next_line(&rd, buf, sizeof buf) || !read_bits(&q, &h->s[i]) || !read_bits(&q, &h->w[i]) ||
+            !read_bits(&q, &h->r[i]) || *q || h->s[i] < 0 || h->s[i] > h->length || !(h->w[i] > 0) ||
+            h->r[i] < 0 || h->r[i] > h->radius) {
+            return hull_bad(err, where, rd.line, "a node not '<s> <w> <r>' with 0 <= s <= length, w > 0, "
+                            "0 <= r <= radius");
+        }
+    }
+    if (!next_line(&rd, buf, sizeof buf) || strcmp(buf, "end") != 0 || next_line(&rd, buf, sizeof buf)) {
+        return hull_bad(err, where, rd.line, "not 'end' after the nodes (the table is cut or too long)");
+    }
+    return MB_OK;
+}
+
+/* resources/spectrum.txt (fmu/build.py spectrum_resource):
+ *     moored-body spectrum 1
+ *     points <n>               then n lines "<omega> <S>": rad/s, m^2 s/rad (spectra.Tabulated.omega, .values)
+ *     end
+ * in the bits of the doubles as the hull table; checked as spectra.Tabulated (3 or more points, omega finite,
+ * >= 0 and strictly increasing, S finite and >= 0, m0 > 0). */
+static int table_bad(MBError *err, const char *where, int line, const char *what)
+{
+    return fail(err, "%s: allowed a spectrum table written by moored-body fmu build --spectrum-file (format 1). "
+                "Got: line %d: %s", where, line, what);
+}
+
+int mb_spectrum_parse(const char *text, const char *where, MBTable *t, MBError *err)
+{
+    char buf[256];
+    Reader rd = {text ? text : "", 0};
+    t->n = 0;
+    if (!next_line(&rd, buf, sizeof buf) || strcmp(buf, "moored-body spectrum 1") != 0) {
+        return table_bad(err, where, rd.line, "not the header 'moored-body spectrum 1'");
+    }
+    if (!next_line(&rd, buf, sizeof buf) || strncmp(buf, "points ", 7) != 0) {
+        return table_bad(err, where, rd.line, "no 'points <n>'");
+    }
+    char *end = NULL;
+    long n = strtol(buf + 7, &end, 10);
+    if (!end || *end || n < 3 || n > MB_MAX_TABLE) {
+        char what[96];
+        snprintf(what, sizeof what, "points %s (allowed 3 to %d)", buf + 7, MB_MAX_TABLE);
+        return table_bad(err, where, rd.line, what);
+    }
+    double m0 = 0.0;
+    for (int i = 0; i < (int)n; i++) {
+        const char *q = buf;
+        if (!next_line(&rd, buf, sizeof buf) || !read_bits(&q, &t->omega[i]) || !read_bits(&q, &t->value[i]) || *q ||
+            t->omega[i] < 0 || (i > 0 && !(t->omega[i] > t->omega[i - 1])) || t->value[i] < 0) {
+            return table_bad(err, where, rd.line, "a point not '<omega> <S>' with omega >= 0 strictly increasing, "
+                             "S >= 0");
+        }
+        if (i > 0) {
+            m0 += (t->omega[i] - t->omega[i - 1]) * (t->value[i] + t->value[i - 1]);
+        }
+    }
+    if (!next_line(&rd, buf, sizeof buf) || strcmp(buf, "end") != 0 || next_line(&rd, buf, sizeof buf)) {
+        return table_bad(err, where, rd.line, "not 'end' after the points (the table is cut or too long)");
+    }
+    if (!(m0 > 0)) {
+        return table_bad(err, where, rd.line, "a table without energy (m0 = 0)");
+    }
+    t->n = (int)n;
+    return MB_OK;
+}
+
 int mb_case_init(MBCase *c, const MBParams *p, MBError *err)
 {
     memset(c, 0, sizeof *c);
-    c->length = MB_HULL_LENGTH;
-    c->radius = MB_HULL_RADIUS;
-    c->tail_length = MB_HULL_TAIL_LENGTH;
-    c->tail_radius = MB_HULL_TAIL_RADIUS;
-    hull_nodes(c);
+    if (p->hull) { /* a case file's hull: its strip quadrature as the Python computed it */
+        const MBHull *h = p->hull;
+        if (h->n_nodes < 1 || h->n_nodes > MB_MAX_NODES) {
+            return fail(err, "hull: allowed 1 to %d quadrature nodes. Got: %d", MB_MAX_NODES, h->n_nodes);
+        }
+        c->length = h->length;
+        c->radius = h->radius;
+        c->gyration_radius = h->gyration_radius;
+        c->n_nodes = h->n_nodes;
+        memcpy(c->s, h->s, sizeof(double) * (size_t)h->n_nodes);
+        memcpy(c->w, h->w, sizeof(double) * (size_t)h->n_nodes);
+        memcpy(c->r, h->r, sizeof(double) * (size_t)h->n_nodes);
+    } else {
+        c->length = MB_HULL_LENGTH;
+        c->radius = MB_HULL_RADIUS;
+        c->tail_length = MB_HULL_TAIL_LENGTH;
+        c->tail_radius = MB_HULL_TAIL_RADIUS;
+        c->gyration_radius = MB_GYRATION_RADIUS_A;
+        hull_nodes(c);
+    }
     int n = c->n_nodes;
     double tmp[MB_MAX_NODES];
     for (int i = 0; i < n; i++) {
@@ -349,7 +541,7 @@ int mb_case_init(MBCase *c, const MBParams *p, MBError *err)
     if (p->inertia_cg != 0.0) {
         c->i_cg = p->inertia_cg;
     } else { /* Body.i_cg: proportional to the mass (Table 1, uniform mass distribution) */
-        c->i_cg = c->mass * MB_GYRATION_RADIUS_A * MB_GYRATION_RADIUS_A;
+        c->i_cg = c->mass * c->gyration_radius * c->gyration_radius;
     }
     c->i_y = c->i_cg + c->mass * (c->x_g * c->x_g + c->zg * c->zg);
     c->i_z = c->i_cg + c->mass * (c->x_g * c->x_g);
@@ -547,6 +739,214 @@ double mb_pm_spectrum(double omega, double hs)
     double b0 = MB_PM_B0_COEFF / (hs * hs);
     double a0 = MB_PM_ALPHA * (MB_G * MB_G);
     return a0 / pow(omega, 5.0) * exp(-b0 / pow(omega, 4.0)); /* Eq. (13) */
+}
+
+/* ---------------------------------------------------------------------------------------------------------
+ * spectra.py: TwoParameter, Jonswap (renormalised), Spreading.directions
+ */
+/* _shape_two_parameter: omega_p^4 / omega^5 exp(-5/4 (omega_p/omega)^4) */
+static double shape_two_parameter(double omega, double omega_p)
+{
+    if (!(omega > 0)) {
+        return 0.0;
+    }
+    double x = omega_p / omega;
+    double x4 = pow(x, 4.0);
+    return x4 / omega * exp(-1.25 * x4);
+}
+
+/* Jonswap._shape: the two-parameter shape times gamma^r */
+static double shape_jonswap(double omega, double omega_p, double gamma)
+{
+    double sigma = omega <= omega_p ? MB_JONSWAP_SIGMA_A : MB_JONSWAP_SIGMA_B;
+    double d = omega - omega_p;
+    double r = exp(-(d * d) / (2 * (sigma * sigma) * (omega_p * omega_p)));
+    return shape_two_parameter(omega, omega_p) * pow(gamma, r);
+}
+
+/* Jonswap.normalisation: Gauss-Legendre (400 points) on 5 pieces of the map omega = omega_p t / (1 - t) */
+static double jonswap_normalisation(double omega_p, double gamma)
+{
+    static const double t[MB_JONSWAP_POINTS] = MB_JONSWAP_GAUSS_T;
+    static const double w[MB_JONSWAP_POINTS] = MB_JONSWAP_GAUSS_W;
+    static const double cuts[6] = {0.0, 0.4, 0.5, 0.62, 0.8, 1.0}; /* the peak sits at t = 0.5 */
+    double tmp[MB_JONSWAP_POINTS];
+    double parts = 0.0;
+    for (int j = 0; j < 5; j++) {
+        double a = cuts[j], b = cuts[j + 1];
+        for (int i = 0; i < MB_JONSWAP_POINTS; i++) {
+            double tt = (t[i] + 1) * (b - a) / 2 + a;
+            double om = omega_p * tt / (1 - tt);
+            double jac = omega_p / ((1 - tt) * (1 - tt));
+            tmp[i] = w[i] * (b - a) / 2 * shape_jonswap(om, omega_p, gamma) * jac;
+        }
+        parts += np_sum(tmp, MB_JONSWAP_POINTS);
+    }
+    return parts / 0.2;
+}
+
+/* Spreading.density at theta (rad from the mean direction); c its normalising constant */
+static double spreading_density(int kind, double exponent, double c, double theta)
+{
+    double th = atan2(sin(theta), cos(theta)); /* np.angle(np.exp(1j theta)): wrapped to (-pi, pi] */
+    if (kind == MB_SPREADING_COS2S) {
+        return c * pow(fabs(cos(th / 2)), 2 * exponent);
+    }
+    return fabs(th) < MB_PI / 2 ? c * pow(fabs(cos(th)), exponent) : 0.0;
+}
+
+/* Spreading.directions: n equal bins over (-w, w), each weight the 32-point Gauss integral of D over its bin,
+ * normalised to sum 1 */
+static void spreading_directions(MBSea *sea, int kind, double exponent, int n)
+{
+    static const double t[MB_SPREADING_POINTS] = MB_SPREADING_GAUSS_T;
+    static const double gw[MB_SPREADING_POINTS] = MB_SPREADING_GAUSS_W;
+    if (kind == MB_SPREADING_NONE || n == 1) {
+        sea->n_directions = 1;
+        sea->theta[0] = 0.0;
+        sea->weight[0] = 1.0;
+        return;
+    }
+    double hw = kind == MB_SPREADING_COS2S ? MB_PI : MB_PI / 2; /* Spreading.half_width */
+    double c;
+    if (kind == MB_SPREADING_COS2S) { /* 2^(2s-1) Gamma(s+1)^2 / (pi Gamma(2s+1)) */
+        double s = exponent;
+        c = exp((2 * s - 1) * log(2.0) + 2 * lgamma(s + 1) - lgamma(2 * s + 1)) / MB_PI;
+    } else { /* Gamma(n/2+1) / (sqrt(pi) Gamma(n/2+1/2)) */
+        double m = exponent;
+        c = exp(lgamma(m / 2 + 1) - lgamma(m / 2 + 0.5)) / sqrt(MB_PI);
+    }
+    double edges[MB_MAX_DIRECTIONS + 1], tmp[MB_SPREADING_POINTS];
+    double step = (hw - -hw) / n; /* np.linspace(-w, w, n + 1) */
+    for (int i = 0; i <= n; i++) {
+        edges[i] = i * step + -hw;
+    }
+    edges[n] = hw;
+    double half = (edges[1] - edges[0]) / 2;
+    for (int d = 0; d < n; d++) {
+        double centre = 0.5 * (edges[d + 1] + edges[d]);
+        sea->theta[d] = centre;
+        for (int i = 0; i < MB_SPREADING_POINTS; i++) {
+            tmp[i] = spreading_density(kind, exponent, c, centre + half * t[i]) * gw[i];
+        }
+        sea->weight[d] = np_sum(tmp, MB_SPREADING_POINTS) * half;
+    }
+    double total = np_sum(sea->weight, n);
+    for (int d = 0; d < n; d++) {
+        sea->weight[d] = sea->weight[d] / total;
+    }
+    sea->n_directions = n;
+}
+
+int mb_sea_init(MBSea *sea, const MBParams *p, MBError *err)
+{
+    memset(sea, 0, sizeof *sea);
+    if (p->spectrum < MB_SPECTRUM_PM || p->spectrum > MB_SPECTRUM_TABULATED) {
+        return fail(err, "waves.spectrum: allowed one of pm (0), two-parameter (1), jonswap (2), tabulated (3). "
+                    "Got: %d", p->spectrum);
+    }
+    if (p->spectrum == MB_SPECTRUM_TABULATED && !p->spectrum_table) {
+        return fail(err, "waves.spectrum: allowed pm (0), two-parameter (1) or jonswap (2) in an FMU without a "
+                    "spectrum table (build it with moored-body fmu build --spectrum-file). Got: tabulated (3)");
+    }
+    if (p->spreading < MB_SPREADING_NONE || p->spreading > MB_SPREADING_COSN) {
+        return fail(err, "waves.spreading: allowed one of none (0), cos-2s (1), cos-n (2). Got: %d", p->spreading);
+    }
+    /* 0 stands for None (not given) */
+    if (check_range(err, "waves.tp", p->tp, 0.0, 0.0, "s", NO_HI) ||
+        check_range(err, "waves.tz", p->tz, 0.0, 0.0, "s", NO_HI)) {
+        return MB_ERROR;
+    }
+    sea->kind = p->spectrum;
+    sea->gamma = p->gamma;
+    sea->norm = 1.0;
+    if (p->spectrum == MB_SPECTRUM_TWO_PARAMETER) { /* spectra._peak_omega */
+        if ((p->tp > 0) == (p->tz > 0)) {
+            char a[40], b[40];
+            mb_repr(p->tp, a, sizeof a);
+            mb_repr(p->tz, b, sizeof b);
+            return fail(err, "waves.tp/waves.tz: allowed exactly one of the peak period waves.tp and the "
+                        "zero-crossing period waves.tz positive (the other 0: not given) s. Got: %s s and %s s", a, b);
+        }
+        sea->omega_p = p->tp > 0 ? 2 * MB_PI / p->tp : 2 * MB_PI * MB_TZ_OVER_TP / p->tz;
+    } else if (p->spectrum == MB_SPECTRUM_JONSWAP) {
+        if (!(p->tp > 0)) {
+            return param_error(err, "waves.tp", p->tp, "a peak period in (0, inf) for the JONSWAP spectrum", "s");
+        }
+        if (check_range(err, "waves.gamma", p->gamma, 1.0, 10.0, "1", 0)) {
+            return MB_ERROR;
+        }
+        sea->omega_p = 2 * MB_PI / p->tp;
+        sea->norm = jonswap_normalisation(sea->omega_p, p->gamma);
+    } else if (p->spectrum == MB_SPECTRUM_TABULATED) { /* Tabulated.m0, .hs: trapezoidal, exact for the interpolant */
+        const MBTable *t = p->spectrum_table;
+        double *tmp = malloc(sizeof(double) * (size_t)(t->n > 1 ? t->n : 1));
+        if (!tmp) {
+            fail(err, "out of memory");
+            return MB_NOMEM;
+        }
+        double m0 = trapezoid(t->value, t->omega, t->n, tmp);
+        free(tmp);
+        sea->table = t;
+        sea->table_hs = 4.0 * sqrt(m0);
+    }
+    if (check_range(err, "waves.spreading_exponent", p->spreading_exponent, 0.0, 100.0, "1", LO_OPEN)) {
+        return MB_ERROR;
+    }
+    if (p->n_directions < 1 || p->n_directions > MB_MAX_DIRECTIONS) {
+        return fail(err, "waves.n_directions: allowed an integer in [1, 361]. Got: %d", p->n_directions);
+    }
+    spreading_directions(sea, p->spreading, p->spreading_exponent, p->n_directions);
+    return MB_OK;
+}
+
+/* np.interp(x, xp, fp, left=0, right=0) (numpy's compiled_base.c arr_interp, binary search) */
+static double interp0(double x, const double *xp, const double *fp, int n)
+{
+    if (isnan(x)) {
+        return x;
+    }
+    if (x < xp[0] || x > xp[n - 1]) {
+        return 0.0;
+    }
+    if (x == xp[n - 1]) {
+        return fp[n - 1];
+    }
+    int lo = 0, hi = n - 1; /* xp[lo] <= x < xp[hi] */
+    while (hi - lo > 1) {
+        int mid = lo + (hi - lo) / 2;
+        if (x >= xp[mid]) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    double slope = (fp[lo + 1] - fp[lo]) / (xp[lo + 1] - xp[lo]);
+    double r = slope * (x - xp[lo]) + fp[lo];
+    if (isnan(r)) {
+        r = slope * (x - xp[lo + 1]) + fp[lo + 1];
+        if (isnan(r) && fp[lo] == fp[lo + 1]) {
+            r = fp[lo];
+        }
+    }
+    return r;
+}
+
+double mb_sea_density(const MBSea *sea, double omega, double hs)
+{
+    if (sea->kind == MB_SPECTRUM_TABULATED) { /* Tabulated.density: the table scaled to hs */
+        double s = interp0(omega, sea->table->omega, sea->table->value, sea->table->n);
+        double f = hs / sea->table_hs;
+        return s * (f * f);
+    }
+    if (sea->kind == MB_SPECTRUM_TWO_PARAMETER) {
+        return 5.0 / 16.0 * (hs * hs) * shape_two_parameter(omega, sea->omega_p);
+    }
+    if (sea->kind == MB_SPECTRUM_JONSWAP) {
+        double sh = omega > 0 ? shape_jonswap(omega, sea->omega_p, sea->gamma) : 0.0;
+        return 5.0 / 16.0 * (hs * hs) * sh / sea->norm;
+    }
+    return mb_pm_spectrum(omega, hs); /* Eq. (13) */
 }
 
 /* ---------------------------------------------------------------------------------------------------------
@@ -831,10 +1231,13 @@ int mb_linear_damping(const MBCase *c, const MBCoef *k, double omega, double cda
  * seaway._stochastic (one case, one sea state) and equivalent_damping.stochastic_damping
  */
 typedef struct {
-    double w[MB_STOCH_POINTS], spec[MB_STOCH_POINTS];
-    double complex f[MB_STOCH_POINTS * 5];
+    double w[MB_STOCH_POINTS];
     Imp z[MB_STOCH_POINTS];
     double y[MB_STOCH_POINTS], tmp[MB_STOCH_POINTS];
+    int nd;                /* directions */
+    double *var;           /* nd: the velocity variance of each direction */
+    double *spec;          /* nd x points: S(omega) times the direction's weight */
+    double complex *f;     /* nd x points x 5: the excitation at the direction's heading */
 } Stoch;
 
 static void stoch_sigmas(const MBCoef *k, Stoch *st, const double sig[4], double out[4])
@@ -844,34 +1247,59 @@ static void stoch_sigmas(const MBCoef *k, Stoch *st, const double sig[4], double
            c6 = MB_GAUSS_LIN * sig[3];
     double b11 = k->x_uu * c1, b55 = kd * c5 * k->g55;
     double b22 = kd * c2 * k->g22, b26 = kd * c6 * k->g26, b62 = kd * c2 * k->g62, b66 = kd * c6 * k->g55;
-    /* omega^2 |x_j|^2 S per frequency, in the y buffer, mode by mode */
+    /* omega^2 |x_j|^2 S w_d per frequency, in the y buffer, mode by mode and direction by direction */
     for (int mode = 0; mode < 4; mode++) {
-        for (int i = 0; i < MB_STOCH_POINTS; i++) {
-            double w = st->w[i];
-            const Imp *z = &st->z[i];
-            const double complex *f = st->f + 5 * i;
-            double complex x;
-            if (mode == 0 || mode == 2) { /* _surge_pitch */
-                double complex z11 = mk(z->z11, -(w * b11)), z55 = mk(z->z55, -(w * b55));
-                double complex det = csub(cmul(z11, z55), mk(z->z15 * z->z15, 0.0));
-                x = mode == 0 ? cdiv(csub(cmul(f[0], z55), rmul(z->z15, f[3])), det)
-                              : cdiv(csub(cmul(z11, f[3]), rmul(z->z15, f[0])), det);
-            } else { /* _sway_yaw */
-                double complex z22 = mk(z->z22, -(w * b22)), z26 = mk(z->z26, -(w * b26)),
-                               z62 = mk(z->z26, -(w * b62)), z66 = mk(z->z66, -(w * b66));
-                double complex det = csub(cmul(z22, z66), cmul(z26, z62));
-                x = mode == 1 ? cdiv(csub(cmul(f[1], z66), cmul(z26, f[4])), det)
-                              : cdiv(csub(cmul(z22, f[4]), cmul(z62, f[1])), det);
+        for (int d = 0; d < st->nd; d++) {
+            const double *spec = st->spec + (size_t)d * MB_STOCH_POINTS;
+            for (int i = 0; i < MB_STOCH_POINTS; i++) {
+                double w = st->w[i];
+                const Imp *z = &st->z[i];
+                const double complex *f = st->f + 5 * ((size_t)d * MB_STOCH_POINTS + (size_t)i);
+                double complex x;
+                if (mode == 0 || mode == 2) { /* _surge_pitch */
+                    double complex z11 = mk(z->z11, -(w * b11)), z55 = mk(z->z55, -(w * b55));
+                    double complex det = csub(cmul(z11, z55), mk(z->z15 * z->z15, 0.0));
+                    x = mode == 0 ? cdiv(csub(cmul(f[0], z55), rmul(z->z15, f[3])), det)
+                                  : cdiv(csub(cmul(z11, f[3]), rmul(z->z15, f[0])), det);
+                } else { /* _sway_yaw */
+                    double complex z22 = mk(z->z22, -(w * b22)), z26 = mk(z->z26, -(w * b26)),
+                                   z62 = mk(z->z26, -(w * b62)), z66 = mk(z->z66, -(w * b66));
+                    double complex det = csub(cmul(z22, z66), cmul(z26, z62));
+                    x = mode == 1 ? cdiv(csub(cmul(f[1], z66), cmul(z26, f[4])), det)
+                                  : cdiv(csub(cmul(z22, f[4]), cmul(z62, f[1])), det);
+                }
+                double ax = cabs_np(x);
+                st->y[i] = (w * w) * (ax * ax) * spec[i];
             }
-            double ax = cabs_np(x);
-            st->y[i] = (w * w) * (ax * ax) * st->spec[i];
+            st->var[d] = trapezoid(st->y, st->w, MB_STOCH_POINTS, st->tmp);
         }
-        out[mode] = sqrt(trapezoid(st->y, st->w, MB_STOCH_POINTS, st->tmp));
+        out[mode] = sqrt(np_sum(st->var, st->nd)); /* summed over the directions */
+    }
+}
+
+static void stoch_free(Stoch *st)
+{
+    if (st) {
+        free(st->var);
+        free(st->spec);
+        free(st->f);
+        free(st);
     }
 }
 
 int mb_stochastic_damping(const MBCase *c, const MBCoef *k, double hs, double omega_min, double omega_max,
                           const double complex *fk, int n, double b[25], MBError *err)
+{
+    MBSea sea;
+    memset(&sea, 0, sizeof sea);
+    sea.kind = MB_SPECTRUM_PM;
+    sea.n_directions = 1;
+    sea.weight[0] = 1.0;
+    return mb_stochastic_damping_sea(c, k, &sea, hs, omega_min, omega_max, fk, n, b, err);
+}
+
+int mb_stochastic_damping_sea(const MBCase *c, const MBCoef *k, const MBSea *sea, double hs, double omega_min,
+                              double omega_max, const double complex *fk, int n, double b[25], MBError *err)
 {
     if (!(hs > 0) || !isfinite(hs)) {
         return param_error(err, "waves.hs", hs, "(0, inf)", "m");
@@ -884,8 +1312,16 @@ int mb_stochastic_damping(const MBCase *c, const MBCoef *k, double hs, double om
         snprintf(allowed, sizeof allowed, "(%g, inf)", omega_min);
         return param_error(err, "waves.omega_max", omega_max, allowed, "rad/s");
     }
-    Stoch *st = malloc(sizeof *st);
-    if (!st) {
+    const int nd = sea->n_directions;
+    Stoch *st = calloc(1, sizeof *st);
+    if (st) {
+        st->nd = nd;
+        st->var = malloc((size_t)nd * sizeof(double));
+        st->spec = malloc((size_t)nd * MB_STOCH_POINTS * sizeof(double));
+        st->f = malloc((size_t)nd * MB_STOCH_POINTS * 5 * sizeof(double complex));
+    }
+    if (!st || !st->var || !st->spec || !st->f) {
+        stoch_free(st);
         fail(err, "out of memory");
         return MB_NOMEM;
     }
@@ -895,13 +1331,23 @@ int mb_stochastic_damping(const MBCase *c, const MBCoef *k, double hs, double om
         st->w[i] = i * step + omega_min;
     }
     st->w[MB_STOCH_POINTS - 1] = omega_max;
-    int rc = mb_excitation(c, k, st->w, MB_STOCH_POINTS, st->f, err);
-    if (rc) {
-        free(st);
-        return rc;
+    for (int d = 0; d < nd; d++) {
+        /* seaway._headings: a short-crested sea turns the case to every direction, wrapped to (-pi, pi] */
+        MBCoef kd = *k;
+        if (nd > 1) {
+            double h = k->heading + sea->theta[d];
+            kd.heading = atan2(sin(h), cos(h));
+        }
+        int rc = mb_excitation(c, &kd, st->w, MB_STOCH_POINTS, st->f + (size_t)d * MB_STOCH_POINTS * 5, err);
+        if (rc) {
+            stoch_free(st);
+            return rc;
+        }
+        for (int i = 0; i < MB_STOCH_POINTS; i++) {
+            st->spec[(size_t)d * MB_STOCH_POINTS + (size_t)i] = mb_sea_density(sea, st->w[i], hs) * sea->weight[d];
+        }
     }
     for (int i = 0; i < MB_STOCH_POINTS; i++) {
-        st->spec[i] = mb_pm_spectrum(st->w[i], hs); /* Eq. (13) */
         st->z[i] = impedances(k, st->w[i]);
     }
     /* start from velocity sigmas of 0.1 (m/s, rad/s); relaxed fixed point sigma <- sqrt(sigma new) */
@@ -926,7 +1372,7 @@ int mb_stochastic_damping(const MBCase *c, const MBCoef *k, double hs, double om
             break;
         }
     }
-    free(st);
+    stoch_free(st);
     if (!conv) {
         return fail(err, "linear damping: the stochastic linearisation of the seaway did not converge "
                          "(waves.hs %g m, %d iterations)", hs, MB_STOCH_MAX_ITER);

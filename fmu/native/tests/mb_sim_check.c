@@ -9,7 +9,9 @@
 
 #include "mb_sim.h"
 
-static int run(int cable, int damping, int kind, int orbital, double ea, double ts_lbf)
+/* sea: 0 the default (Eq. 13, long-crested); 1 JONSWAP cos-2s; 2 two-parameter (T_z) cos^n; 3 two-parameter (T_p)
+ * cos-2s of an even number of directions */
+static int run(int cable, int damping, int kind, int orbital, double ea, double ts_lbf, int sea)
 {
     MBParams p;
     mb_params_default(&p);
@@ -22,6 +24,16 @@ static int run(int cable, int damping, int kind, int orbital, double ea, double 
     p.hs = 20.0 * 0.3048;
     p.n_components = 30;
     p.ramp_time = 5.0;
+    if (sea) {
+        p.spectrum = sea == 1 ? MB_SPECTRUM_JONSWAP : MB_SPECTRUM_TWO_PARAMETER;
+        p.tp = sea == 2 ? 0.0 : 9.0;
+        p.tz = sea == 2 ? 6.5 : 0.0;
+        p.gamma = 2.5;
+        p.spreading = sea == 2 ? MB_SPREADING_COSN : MB_SPREADING_COS2S;
+        p.spreading_exponent = sea == 2 ? 4.0 : 10.0;
+        p.n_directions = sea == 3 ? 6 : 5;
+        p.n_components = 12;
+    }
     MBError err;
     MBSim *s = mb_sim_new(&p, &err);
     if (!s) {
@@ -66,10 +78,120 @@ static int run(int cable, int damping, int kind, int orbital, double ea, double 
     bad |= mb_sim_step(s, 0.1, &u, &err) != MB_ERROR;
     u.current_speed = 0.0;
     bad |= mb_sim_step(s, 1e9, &u, &err) != MB_ERROR;
-    printf("cable %d damping %d kind %d orbital %d: pitch %.6g tension %.6g slack %d snaps %d %s\n", cable, damping,
-           kind, orbital, y.pitch, y.tension, y.slack_count, y.snap_count, bad ? "BAD" : "ok");
+    printf("sea %d cable %d damping %d kind %d orbital %d: pitch %.6g tension %.6g slack %d snaps %d %s\n", sea,
+           cable, damping, kind, orbital, y.pitch, y.tension, y.slack_count, y.snap_count, bad ? "BAD" : "ok");
     free(buf);
     mb_sim_free(s);
+    return bad;
+}
+
+/* a case file's hull: the table text through mb_hull_parse (good and damaged), then a model built on it */
+static unsigned long long bits(double v)
+{
+    unsigned long long u;
+    memcpy(&u, &v, sizeof u);
+    return u;
+}
+
+static int hull_run(void)
+{
+    enum { N = 48 };
+    size_t cap = 200 + (size_t)N * 60;
+    char *text = malloc(cap);
+    MBHull *h = malloc(sizeof *h);
+    if (!text || !h) {
+        free(text);
+        free(h);
+        return 1;
+    }
+    size_t k = (size_t)snprintf(text, cap, "moored-body hull 1\n# a cylinder of 4 m, R 0.3 m\nlength %016llx\n"
+                                "radius %016llx\ngyration_radius %016llx # 1.1\nnodes %d\n", bits(4.0), bits(0.3),
+                                bits(1.1), N);
+    for (int i = 0; i < N; i++)
+        k += (size_t)snprintf(text + k, cap - k, "%016llx %016llx %016llx\n", bits((i + 0.5) * 4.0 / N),
+                              bits(4.0 / N), bits(0.3));
+    snprintf(text + k, cap - k, "end\n");
+    MBError err;
+    int bad = mb_hull_parse(text, "hull.txt", h, &err) != MB_OK || h->n_nodes != N || h->r[7] != 0.3;
+    text[k - 2] = 'x'; /* a damaged last node */
+    bad |= mb_hull_parse(text, "hull.txt", h, &err) != MB_ERROR || !strstr(err.message, "hull.txt: allowed");
+    bad |= mb_hull_parse("moored-body hull 1\nlength 1\n", "hull.txt", h, &err) != MB_ERROR;
+    bad |= mb_hull_parse("", "hull.txt", h, &err) != MB_ERROR;
+    text[k - 2] = '0';
+    bad |= mb_hull_parse(text, "hull.txt", h, &err) != MB_OK;
+    MBParams p;
+    mb_params_default(&p);
+    p.hull = h;
+    p.static_tension = 500.0;
+    p.zg = -0.05;
+    p.attachment_offset = 0.1;
+    p.depth = 40.0;
+    p.cable_length = 8.0;
+    p.waves_kind = MB_WAVES_IRREGULAR;
+    p.n_components = 20;
+    p.spreading = MB_SPREADING_COSN;
+    p.n_directions = 3;
+    p.orbital_velocity = 1;
+    MBSim *s = mb_sim_new(&p, &err);
+    if (!s) {
+        printf("hull: new failed: %s\n", err.message);
+        bad = 1;
+    } else {
+        MBInputs u;
+        memset(&u, 0, sizeof u);
+        u.current_speed = 0.2;
+        MBOutputs y;
+        for (int i = 0; i < 100 && !bad; i++)
+            bad |= mb_sim_step(s, 0.1, &u, &err) != MB_OK;
+        mb_sim_outputs(s, NULL, &y);
+        printf("hull: pitch %.6g tension %.6g %s\n", y.pitch, y.tension, bad ? "BAD" : "ok");
+        mb_sim_free(s);
+    }
+    free(text);
+    free(h);
+    return bad;
+}
+
+/* a tabulated spectrum: the table text through mb_spectrum_parse, then the stochastic linearisation on it */
+static int table_run(void)
+{
+    char text[2048];
+    size_t k = (size_t)snprintf(text, sizeof text, "moored-body spectrum 1\npoints 5\n");
+    const double w[5] = {0.2, 0.45, 0.6, 0.9, 1.8}, v[5] = {0.0, 2.0, 3.5, 0.8, 0.0};
+    for (int i = 0; i < 5; i++)
+        k += (size_t)snprintf(text + k, sizeof text - k, "%016llx %016llx\n", bits(w[i]), bits(v[i]));
+    snprintf(text + k, sizeof text - k, "end\n");
+    MBTable *t = malloc(sizeof *t);
+    if (!t)
+        return 1;
+    MBError err;
+    int bad = mb_spectrum_parse(text, "spectrum.txt", t, &err) != MB_OK || t->n != 5;
+    bad |= mb_spectrum_parse("moored-body spectrum 1\npoints 2\n", "spectrum.txt", t, &err) != MB_ERROR;
+    bad |= mb_spectrum_parse(text, "spectrum.txt", t, &err) != MB_OK;
+    MBParams p;
+    mb_params_default(&p);
+    p.waves_kind = MB_WAVES_IRREGULAR;
+    p.spectrum = MB_SPECTRUM_TABULATED;
+    p.damping = MB_DAMPING_LINEAR;
+    p.n_components = 25;
+    bad |= mb_sim_new(&p, &err) != NULL; /* no table: refused */
+    p.spectrum_table = t;
+    MBSim *s = mb_sim_new(&p, &err);
+    if (!s) {
+        printf("table: new failed: %s\n", err.message);
+        bad = 1;
+    } else {
+        MBInputs u;
+        memset(&u, 0, sizeof u);
+        u.cable_force[2] = -p.static_tension;
+        MBOutputs y;
+        for (int i = 0; i < 100 && !bad; i++)
+            bad |= mb_sim_step(s, 0.1, &u, &err) != MB_OK;
+        mb_sim_outputs(s, NULL, &y);
+        printf("table: pitch %.6g tension %.6g %s\n", y.pitch, y.tension, bad ? "BAD" : "ok");
+        mb_sim_free(s);
+    }
+    free(t);
     return bad;
 }
 
@@ -84,6 +206,16 @@ int main(void)
     for (int cable = 0; cable < 3; cable++)
         for (int damping = 0; damping < 2; damping++)
             for (int kind = 0; kind < 3; kind++)
-                bad |= run(cable, damping, kind, damping == 1 && kind != 0, cable == 1 ? 1e5 : 3e6, 20.0);
+                bad |= run(cable, damping, kind, damping == 1 && kind != 0, cable == 1 ? 1e5 : 3e6, 20.0, 0);
+    /* the seas of issue 11: the stochastic linearisation over directions, per-component headings */
+    bad |= run(MB_CABLE_TAUT, MB_DAMPING_LINEAR, MB_WAVES_IRREGULAR, 0, 3e6, 20.0, 1);
+    bad |= run(MB_CABLE_ELASTIC, MB_DAMPING_QUADRATIC, MB_WAVES_IRREGULAR, 1, 1e5, 20.0, 2);
+    bad |= run(MB_CABLE_EXTERNAL, MB_DAMPING_LINEAR, MB_WAVES_IRREGULAR, 0, 3e6, 20.0, 3);
+    bad |= run(MB_CABLE_TAUT, MB_DAMPING_QUADRATIC, MB_WAVES_IRREGULAR, 1, 3e6, 60.0, 1);
+    p.spectrum = MB_SPECTRUM_TWO_PARAMETER; /* neither T_p nor T_z: refused */
+    p.max_step = 0.05;
+    bad |= mb_sim_new(&p, &err) != NULL;
+    bad |= hull_run();
+    bad |= table_run();
     return bad;
 }
