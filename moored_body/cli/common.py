@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from ..current.estimate import CurrentCoefficients, current_coefficients
 from ..model.body import Case, scheme_a
 from ..model.casefile import CaseFile, current_source, load_case
 from ..model.errors import MooredBodyError, NonFiniteResultError, ParameterError, refusal
@@ -246,17 +247,16 @@ def case_file_from_args(args: argparse.Namespace) -> CaseFile | None:
         raise CliError(f"--case {path}: {exc}") from None
 
 
-def require_current_coefficients(args: argparse.Namespace, case: Case) -> str:
-    """Where the current loads of ``case`` come from (``current_source``), or a CLI refusal naming what is missing."""
+def require_current_coefficients(args: argparse.Namespace, case: Case) -> CurrentCoefficients:
+    """The current-load coefficients of ``case`` (Tables 4 and 5, the case file's own, or the slender-body
+    estimate: ``current_source``), or a CLI refusal naming what is missing."""
+    cf = case_file_from_args(args)
     try:
-        source = current_source(case_file_from_args(args), case)
+        source = current_source(cf, case)
     except ParameterError as exc:
         raise CliError(f"--case {getattr(args, 'case', None)}: {exc}") from None
-    if source != "report":  # the estimate is not yet carried through statics and stability: refuse, never Table 4/5
-        raise CliError(f"--case {args.case}: current.coefficients: allowed 'report' (Tables 4 and 5, Scheme A's "
-                       f"hull) in this version; the slender-body estimate is not yet used by the current and "
-                       f"stability analyses. Got: {source!r}")
-    return source
+    return current_coefficients(case, source, static=None if cf is None else cf.current_static,
+                                derivatives=None if cf is None else cf.current_derivatives)
 
 
 def case_from_args(args: argparse.Namespace) -> Case:

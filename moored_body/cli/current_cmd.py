@@ -49,8 +49,37 @@ _DESCRIPTION = (__doc__ or "").replace("``", "")
 #: U^2 -> 0 and overflow (the zero-current body is the limit, stable by the restoring moment)
 MIN_STABILITY_SPEED = 1e-3
 
-_SOURCE_HELP = ("mass properties in the stability equations: 'table' (Table 5's m', I', x'_G, the report's set) or "
-                "'case' (the case's own)")
+_SOURCE_HELP = ("mass properties in the stability equations: 'table' (Table 5's m', I', x'_G, the report's set; "
+                "the default with Tables 4 and 5) or 'case' (the case's own; the default, and the only choice, with "
+                "a case file's own or estimated current coefficients)")
+
+
+def _mass_source(args, coefficients) -> str:
+    """``--mass-properties`` (default ``table`` with Tables 4 and 5, else ``case``); ``table`` (Table 5's m', I',
+    x'_G: Scheme A's) is refused with derivatives that are not Table 5's."""
+    mp = args.mass_properties
+    if mp is None:
+        return "table" if coefficients.derivatives_source == "report" else "case"
+    if mp == "table" and coefficients.derivatives_source != "report":
+        raise CliError(refusal("--mass-properties", mp, "'case' with current coefficients that are not the "
+                               "report's (Table 5's m', I', x'_G are Scheme A's)",
+                               detail=f"current coefficients: {coefficients.source}"))
+    return mp
+
+
+def _coefficients_text(c) -> str:
+    """One line naming the current-load coefficients, the estimate flagged."""
+    words = {"report": "Tables 4 and 5 (the report's, from model tests)", "given": "given in the case file",
+             "estimate": "ESTIMATE (slender-body theory to Hopkins' separation station plus Allen-Perkins viscous "
+                         "crossflow; not measured: docs/theory.md#case-files)"}
+    if c.static_source == c.derivatives_source:
+        return f"Current-load coefficients: {words[c.source]}"
+    return (f"Current-load coefficients: static (Table 4 style) {words[c.static_source]}; derivatives "
+            f"(Table 5 style) {words[c.derivatives_source]}")
+
+
+#: units of the JSON ``current_coefficients`` object
+_COEFF_UNITS = {"estimate": "1", "static": "1", "derivatives": "1"}
 
 
 def _speed_si(args, value: float, option: str, allow_inf: bool) -> float:
@@ -94,14 +123,16 @@ def _plane_json(res: st.PlaneStability, derivative: str) -> dict:
 
 def _stability(args) -> int:
     case = case_from_args(args)
-    require_current_coefficients(args, case)
+    coeffs = require_current_coefficients(args, case)
+    mp = _mass_source(args, coeffs)
     speed = math.inf if args.speed is None else _speed_si(args, args.speed, "--speed", allow_inf=True)
     if not math.isinf(speed) and not MIN_STABILITY_SPEED <= speed <= 50.0:
         lo = SPEED.from_si(MIN_STABILITY_SPEED, args.units)
         hi = SPEED.from_si(50.0, args.units)
         raise CliError(refusal("--speed", args.speed, f"[{lo:.3g}, {hi:.3g}] or inf", SPEED.unit(args.units)))
-    v = st.vertical_stability(case, speed, source=args.mass_properties)
-    h = st.horizontal_stability(case, speed, source=args.mass_properties)
+    kw = {"statics": coeffs.static, "derivatives": coeffs.derivatives, "source": mp}
+    v = st.vertical_stability(case, speed, **kw)
+    h = st.horizontal_stability(case, speed, **kw)
     # critical speeds: inf (stable at every speed) is documented; NaN never is
     require_finite("stability", {"vertical critical_speed": v.critical_speed, "horizontal critical_speed":
                                  h.critical_speed, "vertical critical_speed_simplified": v.critical_speed_simplified,
@@ -112,18 +143,20 @@ def _stability(args) -> int:
     if args.json:
         vert = _plane_json(v, "m_w")
         vert["critical_speed_simplified"] = v.critical_speed_simplified
-        payload = {"speed": speed, "mass_properties": args.mass_properties, "vertical": vert,
-                   "horizontal": _plane_json(h, "n_v")}
+        payload = {"speed": speed, "mass_properties": mp, "current_coefficients": coeffs.as_dict(),
+                   "vertical": vert, "horizontal": _plane_json(h, "n_v")}
         plane_units = {"critical_speed": "m/s", "equilibria": {"angle": "rad"},
                        "details": {"angle": "rad", "m_w": "1", "n_v": "1", "max_real_root": "1 (sigma' = L s / U)"}}
         units = {"speed": "m/s", "vertical": {**plane_units, "critical_speed_simplified": "m/s"},
-                 "horizontal": plane_units}
+                 "horizontal": plane_units, "current_coefficients": _COEFF_UNITS}
         emit_json(payload, units, case)
         return 0
     s = args.units
     su, au = SPEED.unit(s), ANGLE.unit(s)
     print(f"Case: {describe_case(case, s)}")
-    print(f"Stability in a steady current (Appendix C, Table 5 derivatives, {args.mass_properties} mass properties)")
+    print(_coefficients_text(coeffs))
+    dsrc = "Table 5" if coeffs.derivatives_source == "report" else coeffs.derivatives_source
+    print(f"Stability in a steady current (Appendix C, {dsrc} derivatives, {mp} mass properties)")
     print(f"Vertical plane, zero pitch stable below: {_critical_text(v.critical_speed, s)} (quartic C3-C4); "
           f"{_critical_text(v.critical_speed_simplified, s)} (simplified, Eq. 16)")
     print(f"Horizontal plane, zero heading stable below: {_critical_text(h.critical_speed, s)} (C12-C13)")
@@ -207,17 +240,19 @@ def _tension_cases(args, base):
 
 def _one_tension(args, case, speeds) -> dict:
     """Attitude, cable and regime of one case over the speeds (SI)."""
+    coeffs = require_current_coefficients(args, case)
+    mp = _mass_source(args, coeffs)
     vel, how, extra = _velocity_amplitude(args, case)
-    att = st.steady_attitude(case, speeds, source=args.mass_properties)
+    att = st.steady_attitude(case, speeds, statics=coeffs.static, derivatives=coeffs.derivatives, source=mp)
     regime = classify_regime(speeds, vel, RegimeThresholds())
     return {"speed": speeds, "equilibrium_pitch": att.equilibrium_pitch,
             "equilibrium_heading": att.equilibrium_heading, "zero_heading_stable": att.zero_heading_stable,
             "cable_deflection": att.cable_deflection, "static_tension": att.static_tension,
-            "lateral_force": att.lateral_force, "bifurcation_speed": bifurcation_speed(case),
+            "lateral_force": att.lateral_force, "bifurcation_speed": bifurcation_speed(case, coeffs.static),
             "regime": {"oscillation_velocity": vel, "source": how, "condition": regime,
                        "description": [REGIMES[int(c)][0] for c in regime],
                        "formulation": [REGIMES[int(c)][1] for c in regime], **extra},
-            "mass_properties": args.mass_properties}
+            "mass_properties": mp, "current_coefficients": coeffs.as_dict(), "_coefficients": coeffs}
 
 
 _PER_SPEED = ("equilibrium_pitch", "equilibrium_heading", "zero_heading_stable", "cable_deflection",
@@ -241,12 +276,14 @@ def _stack(results: list[dict], cases) -> dict:
                                    for m in reg["velocity_by_mode"]}
     out["regime"] = reg
     out["mass_properties"] = first["mass_properties"]
+    out["current_coefficients"] = [r["current_coefficients"] for r in results]
     return out
 
 
-def _stable_headings(case, speed: float, source: str) -> list[float]:
+def _stable_headings(case, speed: float, source: str, coeffs) -> list[float]:
     """The stable heading equilibria (rad, >= 0: each non-zero one stands for its mirror image) at ``speed``."""
-    return sorted({abs(float(e.angle)) for e in st.horizontal_equilibria(case, speed, source=source) if e.stable})
+    eqs = st.horizontal_equilibria(case, speed, statics=coeffs.static, derivatives=coeffs.derivatives, source=source)
+    return sorted({abs(float(e.angle)) for e in eqs if e.stable})
 
 
 def _attitude(speed: float, pitch: float, headings: list[float], s: str) -> str:
@@ -268,7 +305,7 @@ def _attitude(speed: float, pitch: float, headings: list[float], s: str) -> str:
     return f"{p}, yawed {yaw} (0 heading unstable)"
 
 
-def _print_block(res: dict, s: str, case=None, source: str = "table") -> dict:
+def _print_block(res: dict, s: str, case=None) -> dict:
     """The table of one case; returns the stable non-zero headings found (rad) by speed."""
     su, au, fu = SPEED.unit(s), ANGLE.unit(s), FORCE.unit(s)
     print(f"Non-zero pitch equilibria exist above {_fmt(res['bifurcation_speed'], SPEED, s)} {su} (Eq. 15a)")
@@ -278,7 +315,8 @@ def _print_block(res: dict, s: str, case=None, source: str = "table") -> dict:
     rows, found = [], {}
     for u, p, d, t, c in zip(res["speed"], res["equilibrium_pitch"], res["cable_deflection"], res["static_tension"],
                              reg["condition"]):
-        hs = [] if u == 0 or case is None else _stable_headings(case, float(u), source)
+        hs = [] if u == 0 or case is None else _stable_headings(case, float(u), res["mass_properties"],
+                                                                 res["_coefficients"])
         found[float(u)] = [h for h in hs if h > 0]
         text = "-" if u == 0 else (", ".join("0" if h == 0 else f"+-{_fmt(h, ANGLE, s)}" for h in hs) or "none")
         rows.append([_fmt(u, SPEED, s), _fmt(p, ANGLE, s), text, _fmt(d, ANGLE, s), _fmt(t, FORCE, s),
@@ -305,7 +343,7 @@ def _computed_heading_text(found: dict, s: str) -> str:
 
 def _current(args) -> int:
     base = case_from_args(args)
-    require_current_coefficients(args, base)
+    require_current_coefficients(args, base)  # refuses before anything is computed
     cases = _tension_cases(args, base)
     speeds = np.array([_speed_si(args, u, "--speed", allow_inf=False) for u in args.speed])
     results = [_one_tension(args, c, speeds) for c in cases]
@@ -322,8 +360,9 @@ def _current(args) -> int:
         if "hs" in results[0]["regime"]:
             units["regime"].update({"hs": "m", "cda": "m", "converged": "1",
                                     "velocity_by_mode": dict.fromkeys(("surge", "sway", "pitch", "yaw"), "m/s")})
+        units["current_coefficients"] = _COEFF_UNITS
         if len(cases) == 1:
-            payload = results[0]
+            payload = {k: v for k, v in results[0].items() if k != "_coefficients"}
         else:  # the Figures 35-36 families; the echoed case is the first tension's
             payload = _stack(results, cases)
             units = {"tension": "N", **units}
@@ -331,11 +370,12 @@ def _current(args) -> int:
         return 0
     s = args.units
     print(f"Case: {describe_case(cases[0], s)}")
+    print(_coefficients_text(results[0]["_coefficients"]))
     found: dict = {}
     for c, res in zip(cases, results):
         if len(cases) > 1:
             print(f"\nStatic tension T_s = B - W = {_fmt(c.body.static_tension, FORCE, s)} {FORCE.unit(s)}:")
-        for u, hs in _print_block(res, s, c, args.mass_properties).items():
+        for u, hs in _print_block(res, s, c).items():
             found.setdefault(u, []).extend(hs)
     print("Angles are +- (mirror-image equilibria are equally stable); 'stable headings' lists every stable "
           "heading equilibrium (Eq. 15b, C12-C13); where two are stable, which one the body takes depends on how "
@@ -353,7 +393,7 @@ def register(subparsers) -> None:
                               description=_DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--speed", type=parse_float, default=None,
                    help="current speed for the equilibria [m/s | knot] (default inf, the report's infinite speed)")
-    p.add_argument("--mass-properties", choices=("table", "case"), default="table", help=_SOURCE_HELP)
+    p.add_argument("--mass-properties", choices=("table", "case"), default=None, help=_SOURCE_HELP)
     add_case_options(p)
     p.set_defaults(func=_stability)
 
@@ -377,7 +417,7 @@ def register(subparsers) -> None:
     p.add_argument("--tensions", type=parse_float, nargs="+", default=None, metavar="T",
                    help="several static tensions T_s = B - W [N | lbf] (the Figures 35-36 families; instead of "
                         "--tension): JSON per-speed arrays become (n_tensions, n_speeds) with a 'tension' axis")
-    p.add_argument("--mass-properties", choices=("table", "case"), default="table", help=_SOURCE_HELP)
+    p.add_argument("--mass-properties", choices=("table", "case"), default=None, help=_SOURCE_HELP)
     add_case_options(p)
     add_checked(p, "--speed", "--wave-amplitude", "--omega", "--oscillation-velocity", "--hs", "--cda", "--tensions")
     p.set_defaults(func=_current)

@@ -53,8 +53,15 @@ __all__ = [
 
 #: The report's estimate at a non-zero equilibrium, stated in every result that uses it.
 SLOPE_ASSUMPTION = ("{name} at +-{angle:.2f} deg is the report's estimate: the slope of the infinite-speed static "
-                    "moment curve (Figure 34, Table 4 about O) at that angle; the other derivatives keep their Table 5 "
-                    "zero-angle values")
+                    "moment curve (Figure 34, {statics} about O) at that angle; the other derivatives keep their "
+                    "{derivatives}zero-angle values")
+
+
+def _slope_note(name: str, angle: float, statics: StaticCoefficients, derivatives: StabilityDerivatives) -> str:
+    """:data:`SLOPE_ASSUMPTION` naming Tables 4 and 5 when they are the coefficients used, else neutrally."""
+    return SLOPE_ASSUMPTION.format(name=name, angle=abs(math.degrees(angle)),
+                                   statics="Table 4" if statics == TABLE_4 else "the static coefficients",
+                                   derivatives="Table 5 " if derivatives == TABLE_5 else "")
 
 
 # -- parameters ---------------------------------------------------------------------------------
@@ -536,7 +543,7 @@ def vertical_equilibria(case: Case, speed: float, *, statics: StaticCoefficients
             mw, note = derivatives.m_w, None
         else:
             mw = float(moment_slope(case, a, statics))
-            note = SLOPE_ASSUMPTION.format(name="M'_w", angle=abs(math.degrees(a)))
+            note = _slope_note("M'_w", a, statics, derivatives)
         p = vertical_polynomial(case, u, alpha0=a, m_w=mw, **kw)
         roots = np.roots(strip_zero_roots(p)[0])
         simple = hurwitz_stable(pitch_quadratic(case, u, alpha0=a, m_w=mw, **kw))
@@ -564,7 +571,7 @@ def horizontal_equilibria(case: Case, speed: float, *, statics: StaticCoefficien
             nv, note = derivatives.n_v, None
         else:
             nv = -float(moment_slope(case, b, statics))
-            note = SLOPE_ASSUMPTION.format(name="N'_v", angle=abs(math.degrees(b)))
+            note = _slope_note("N'_v", b, statics, derivatives)
         if kinematics == "report":
             p = horizontal_cubic(case, u, n_v=nv, **kw)
             roots = np.roots(strip_zero_roots(p)[0])

@@ -24,9 +24,14 @@ of the CG) or ``cg_from_nose`` (then the offset that trims the body level, Eq. 2
 the mass); ``drag_coefficient``; ``surge_drag``.  ``[mooring]``: ``depth``, ``cable_length``,
 ``submergence`` (deep water only), ``snap_tension``; top level ``heading``.
 
-``[current]``: ``coefficients = "report"`` (Tables 4 and 5; the Scheme A hull only) or ``"estimate"``
-(slender-body theory with viscous crossflow, flagged as an estimate: ``current.estimate``; not yet used
-by the current and stability analyses, which refuse it).  Without it the current and
+``[current]``, the current-load coefficients of the current and stability analyses (Tables 4 and 5 style):
+``coefficients = "report"`` (Tables 4 and 5; the Scheme A hull only), ``"estimate"`` (slender-body theory
+with viscous crossflow, :mod:`moored_body.current.estimate`, flagged as an estimate in every output) or
+``"given"``; the user's own numbers, nondimensional as the report's, in ``[current.static]`` (Table 4,
+moments about the CG: ``z_w, z_ww, m_w, m_ww``) and ``[current.derivatives]`` (Table 5, moments about O:
+``z_w, z_wdot, z_q, z_qdot, m_w, m_wdot, m_q, m_qdot``; the mass properties are the case's own).  With
+``"given"`` both tables are required (every key); with ``"estimate"`` a given table replaces its estimate.
+Without ``coefficients`` the tables given make it ``"given"``.  Without any of it the current and
 stability analyses of a new hull refuse (:func:`current_source`).
 """
 
@@ -54,7 +59,10 @@ QUANTITIES: dict[str, Quantity] = {
     "cg_above_baseline": LENGTH,
     **{p.name: p.quantity for p in BY_NAME.values()},
 }
-CURRENT_SOURCES = ("report", "estimate")
+CURRENT_SOURCES = ("report", "estimate", "given")
+#: [current.static] (Table 4, about the CG) and [current.derivatives] (Table 5, about O) keys, all 1
+CURRENT_STATIC_KEYS = ("z_w", "z_ww", "m_w", "m_ww")
+CURRENT_DERIVATIVE_KEYS = ("z_w", "z_wdot", "z_q", "z_qdot", "m_w", "m_wdot", "m_q", "m_qdot")
 
 
 class CaseFileError(ParameterError):
@@ -68,14 +76,19 @@ class CaseFile:
     Attributes
     ----------
     case : Case
-    current : "report" | "estimate" | None
+    current : "report" | "estimate" | "given" | None
         None: the file gives none (a current or stability analysis of a new hull refuses).
+    current_static, current_derivatives : dict or None
+        The user's Table 4 / Table 5 style numbers (1), keyed as :data:`CURRENT_STATIC_KEYS` /
+        :data:`CURRENT_DERIVATIVE_KEYS`; None where not given.
     path : str
     name : str
     """
 
     case: Case
     current: str | None
+    current_static: dict | None = None
+    current_derivatives: dict | None = None
     path: str = ""
     name: str = ""
 
@@ -241,17 +254,63 @@ def case_from_dict(d: dict[str, Any], *, path: str = "") -> CaseFile:
         case = Case(body=body, mooring=mooring, heading=heading)
     except ParameterError as exc:
         raise _restated(exc, "mooring", system) from None
-    cur = d.get("current")
-    source = None
-    if cur is not None:
-        _check_keys(cur, {"coefficients"}, "current")
-        source = cur.get("coefficients")
-        if source not in CURRENT_SOURCES:
-            raise CaseFileError("current.coefficients", source, "'report' (Tables 4, 5) or 'estimate'")
-        if source == "report" and not is_a:
-            raise CaseFileError("current.coefficients", source, "'estimate' ('report' is Tables 4 and 5 of the "
-                                "Scheme A hull only)")
-    return CaseFile(case=case, current=source, path=path, name=str(d.get("name", "")))
+    source, static, derivs = _current_table(d.get("current"), is_a)
+    return CaseFile(case=case, current=source, current_static=static, current_derivatives=derivs, path=path,
+                    name=str(d.get("name", "")))
+
+
+def _coefficient_table(t, where: str, keys: tuple[str, ...], what: str) -> dict[str, float]:
+    """A ``[current.static]`` / ``[current.derivatives]`` table: every key of ``keys``, finite numbers (1)."""
+    if not isinstance(t, dict):
+        raise CaseFileError(where, t, f"a table of {', '.join(keys)} ({what})")
+    _check_keys(t, set(keys), where)
+    missing = [k for k in keys if k not in t]
+    if missing:
+        raise CaseFileError(f"{where}.{missing[0]}", None, f"a number (required: {where} needs every one of "
+                            f"{', '.join(keys)}; {what})", "1")
+    out = {}
+    for k in keys:
+        v = t[k]
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            raise CaseFileError(f"{where}.{k}", v, "a finite number", "1")
+        out[k] = float(v)
+    return out
+
+
+_STATIC_WHAT = "Table 4 style, nondimensional, moments about the CG"
+_DERIVATIVE_WHAT = "Table 5 style, nondimensional, moments about O"
+
+
+def _current_table(cur, is_a: bool) -> tuple[str | None, dict | None, dict | None]:
+    """``(source, static, derivatives)`` of the ``[current]`` table (module docstring)."""
+    if cur is None:
+        return None, None, None
+    _check_keys(cur, {"coefficients", "static", "derivatives"}, "current")
+    static = (None if "static" not in cur else
+              _coefficient_table(cur["static"], "current.static", CURRENT_STATIC_KEYS, _STATIC_WHAT))
+    derivs = (None if "derivatives" not in cur else
+              _coefficient_table(cur["derivatives"], "current.derivatives", CURRENT_DERIVATIVE_KEYS,
+                                 _DERIVATIVE_WHAT))
+    given = static is not None or derivs is not None
+    source = cur.get("coefficients", "given" if given else None)
+    if source not in CURRENT_SOURCES:
+        raise CaseFileError("current.coefficients", source, "'report' (Tables 4, 5), 'estimate' or 'given' "
+                            "(with [current.static] and [current.derivatives])")
+    if source == "report":
+        if not is_a:
+            raise CaseFileError("current.coefficients", source, "'estimate' or 'given' ('report' is Tables 4 and "
+                                "5 of the Scheme A hull only)")
+        if given:
+            raise CaseFileError("current.coefficients", source, "'given' or 'estimate' with [current.static] or "
+                                "[current.derivatives] ('report' takes Tables 4 and 5 as printed)")
+    if source == "given":
+        if static is None:
+            raise CaseFileError("current.static", None, f"a table of {', '.join(CURRENT_STATIC_KEYS)} "
+                                f"({_STATIC_WHAT}) with coefficients = 'given' (or coefficients = 'estimate')")
+        if derivs is None:
+            raise CaseFileError("current.derivatives", None, f"a table of {', '.join(CURRENT_DERIVATIVE_KEYS)} "
+                                f"({_DERIVATIVE_WHAT}) with coefficients = 'given' (or coefficients = 'estimate')")
+    return source, static, derivs
 
 
 def _restated(exc: ParameterError, table: str, system: str) -> CaseFileError:
@@ -290,9 +349,11 @@ def current_source(cf: CaseFile | None, case: Case) -> str:
     if case.body.hull == scheme_a_hull():
         return "report"
     raise CaseFileError("current.coefficients", None,
-                        "a [current] table in the case file: coefficients = 'estimate' (slender-body theory with "
-                        "viscous crossflow) for a hull other than Scheme A's (Tables 4 and 5 are Scheme A's)")
+                        "a [current] table in the case file for a hull other than Scheme A's (Tables 4 and 5 are "
+                        "Scheme A's): coefficients = 'estimate' (slender-body theory with viscous crossflow) or "
+                        "'given' with [current.static] (Table 4: z_w, z_ww, m_w, m_ww) and [current.derivatives] "
+                        "(Table 5: z_w, z_wdot, z_q, z_qdot, m_w, m_wdot, m_q, m_qdot)")
 
 
 __all__ = ["CaseFile", "CaseFileError", "load_case", "case_from_dict", "scheme_a_path", "current_source",
-           "QUANTITIES", "CURRENT_SOURCES"]
+           "QUANTITIES", "CURRENT_SOURCES", "CURRENT_STATIC_KEYS", "CURRENT_DERIVATIVE_KEYS"]
