@@ -75,27 +75,65 @@ def test_bad_inputs_are_refused():
         rao_in_current(scheme_a(), W, amplitude=0.0, current_speed=0.3)
 
 
-def test_head_seas_on_a_cross_current_against_the_time_domain():
-    """Named case 'across': head seas (1 ft, 0.33 rad/s, the pitch resonance) on a 0.3 m/s current across the
-    body, the time-domain model with quadratic strip drag and the current (Table 4/5 loads off, the strip
-    drag's increment only: the model linearised here).  First harmonics over the last 20 of 60 periods.
-    Measured: surge 1.014, pitch 1.008, tension 0.999 (time / frequency domain); the zero-current RAO's
-    pitch is 5.0 times the current-linearised one (the cross current damps the resonance)."""
+#: named cases of head seas on a 0.3 m/s current: (direction of the current, rad; time / frequency domain
+#: first harmonics measured over periods 40-60, surge, pitch, tension)
+NAMED = {"along": (math.pi, (1.016, 0.999, 0.990)), "across": (math.pi / 2, (1.014, 1.007, 0.999)),
+         "oblique": (0.75 * math.pi, (1.014, 1.004, 1.000))}
+
+
+@pytest.mark.parametrize("name", sorted(NAMED))
+def test_named_cases_against_the_time_domain(name):
+    """Named cases 'along' (head current), 'across' and 'oblique' (135 deg): head seas (1 ft, 0.33 rad/s, the
+    pitch resonance) on a 0.3 m/s current; the time-domain model with quadratic strip drag and the current
+    (Table 4/5 loads off, the strip drag's increment only: the model linearised here).  First harmonics over
+    periods 40-60 of 60; the frequency domain linearised about the record's mean yaw (the strip drag gives
+    the yaw no restoring: the body turns slowly, 1.4 deg across and 4.3 deg oblique in that window).
+
+    Measured (time / frequency domain), surge, pitch, tension: along 1.016, 0.999, 0.990 (before the
+    attitude's cross-flow ``U sin xi5`` was in the linearisation: pitch 0.973, tension 1.093); across 1.014,
+    1.007, 0.999; oblique 1.014, 1.004, 1.000 (without the mean yaw: pitch 1.086).  The surge's 1.5 % is
+    the undamped surge transient of the start (X_uu = 0), the same in every case.  Each ratio is also pinned
+    at its measured value within 0.01 (a regression check; the 5 % is the issue's bound)."""
     from moored_body.time_domain import TimeDomainSettings, WaveField, simulate
 
     case = scheme_a()
+    direction, measured = NAMED[name]
     a, w, u = 1.0 * FT, 0.33, 0.3
     period = 2 * math.pi / w
     ts = simulate(case, WaveField(kind="regular", amplitude=a, omega=w),
                   TimeDomainSettings(damping="quadratic", current_loads=False), duration=60 * period,
-                  dt=period / 40, current_speed=u, current_direction=math.pi / 2)
-    fd = rao_in_current(case, np.array([w]), amplitude=a, current_speed=u, current_direction=math.pi / 2)
+                  dt=period / 40, current_speed=u, current_direction=direction)
     sel = ts.t >= 40 * period
-    for m in ("surge", "pitch", "tension"):
+    yaw = float(np.mean(ts["yaw"][sel]))
+    fd = rao_in_current(case, np.array([w]), amplitude=a, current_speed=u, current_direction=direction,
+                        mean_yaw=yaw)
+    assert fd.converged.all()
+    for m, want in zip(("surge", "pitch", "tension"), measured):
         h1 = abs(2 * np.mean(ts[m][sel] * np.exp(1j * w * ts.t[sel])))
-        assert h1 == pytest.approx(abs(getattr(fd, m)[0]) * a, rel=0.05), m
-    zero = rao(case, omega=np.array([w]), cda=1.0 * FT)
-    assert abs(zero.pitch[0, 0]) > 4 * abs(fd.pitch[0])
+        ratio = h1 / (abs(getattr(fd, m)[0]) * a)
+        assert ratio == pytest.approx(1.0, abs=0.05), f"{name} {m}: time / frequency domain = {ratio:.4f}"
+        assert ratio == pytest.approx(want, abs=0.01), f"{name} {m}: time / frequency domain = {ratio:.4f}"
+    if name == "across":
+        zero = rao(case, omega=np.array([w]), cda=1.0 * FT)
+        assert abs(zero.pitch[0, 0]) > 4 * abs(fd.pitch[0])  # the cross current damps the resonance
+    if name == "along":  # the attitude's cross-flow is what the zero-current model and the old one lacked
+        assert abs(yaw) == 0.0
+
+
+def test_first_harmonic_is_the_harmonic_balance_and_the_attitude_enters_as_a_relative_velocity():
+    """1-D: the complex first harmonic of -|v| v is -c a with App. B's / the in-line coefficients; a mean yaw
+    is the current turned relative to the body (the same numbers)."""
+    from moored_body.frequency.current_rao import first_harmonic
+
+    fy, fz, my, _ = first_harmonic(0.0, 0.0, 0.3j, 0.0)
+    assert fy == pytest.approx(-8 / (3 * math.pi) * 0.3 * 0.3j, rel=1e-6) and fz == 0
+    fy, _, _, _ = first_harmonic(0.8, 0.0, 1e-3, 0.0)
+    assert fy == pytest.approx(-2 * 0.8 * 1e-3, rel=1e-4)
+    case = scheme_a()
+    a = rao_in_current(case, W[:6], amplitude=0.3, current_speed=0.3, current_direction=2.0, mean_yaw=0.2)
+    b = rao_in_current(case, W[:6], amplitude=0.3, current_speed=0.3, current_direction=1.8)
+    for m in ("surge", "pitch", "tension"):
+        np.testing.assert_allclose(getattr(a, m), getattr(b, m), rtol=1e-9, err_msg=m)
 
 
 def test_cli_table_of_zero_current_against_current_linearised(capsys):
@@ -116,9 +154,12 @@ def test_cli_table_of_zero_current_against_current_linearised(capsys):
 
 def test_irregular_sea_on_a_current():
     """Gaussian linearisation per strip: zero current is ``seaway.significant(damping="stochastic")``
-    exactly; a head current (no cross-flow at rest) stays within 0.3 % of it (strip against modal
-    linearisation); a 0.3 m/s cross current damps the pitch (measured 0.915 and 0.771 of the zero-current
-    significant pitch at h_1/3 = 10 and 20 ft) and pushes the body downstream."""
+    exactly.  Measured, against it, at h_1/3 = 10 and 20 ft on 0.3 m/s: a cross current damps the pitch
+    (0.915, 0.771); an oblique one (135 deg) less (0.954, 0.855); a head current raises it slightly (1.007,
+    1.030: the attitude's cross-flow ``U sin xi5`` on every strip, a lift-like heave force whose moment about
+    O is destabilising, outweighs its damping).  Across and oblique the mean drag increment pushes the body
+    downstream and turns it (a negative mean yaw moment: the time domain's body turns the same way, towards
+    the current, tests/test_current_rao.py::test_irregular_named_cases_against_the_time_domain)."""
     from moored_body.frequency.current_rao import gaussian_mean_increment, significant_in_current
     from moored_body.frequency.seaway import significant
 
@@ -127,13 +168,51 @@ def test_irregular_sea_on_a_current():
     ref = significant(case, hs, damping="stochastic")
     zero = significant_in_current(case, hs, current_speed=0.0)
     np.testing.assert_array_equal(zero.significant["pitch"], ref.significant["pitch"][0, 0])
-    head = significant_in_current(case, hs, current_speed=0.3, current_direction=math.pi)
-    cross = significant_in_current(case, hs, current_speed=0.3, current_direction=math.pi / 2)
-    assert np.all(head.converged) and np.all(cross.converged)
-    for m in ("surge", "pitch", "tension"):
-        np.testing.assert_allclose(head.significant[m], ref.significant[m][0, 0], rtol=3e-3, err_msg=m)
-    ratio = cross.significant["pitch"] / ref.significant["pitch"][0, 0]
-    np.testing.assert_allclose(ratio, [0.915, 0.771], atol=0.01)
-    assert np.all(cross.mean_force[:, 1] > 0)
+    for d, want in ((math.pi, [1.007, 1.030]), (math.pi / 2, [0.915, 0.771]), (0.75 * math.pi, [0.954, 0.855])):
+        cur = significant_in_current(case, hs, current_speed=0.3, current_direction=d)
+        assert np.all(cur.converged), d
+        ratio = cur.significant["pitch"] / ref.significant["pitch"][0, 0]
+        np.testing.assert_allclose(ratio, want, atol=0.005, err_msg=f"direction {d}")
+        np.testing.assert_allclose(cur.significant["surge"], ref.significant["surge"][0, 0], rtol=2e-3)
+        if d != math.pi:
+            assert np.all(cur.mean_force[:, 1] > 0) and np.all(cur.mean_force[:, 4] < 0), cur.mean_force
+        else:
+            np.testing.assert_array_equal(cur.mean_force[:, [1, 4]], 0.0)
     my, _ = gaussian_mean_increment(1.0, 0.0, 0.2, 1e-9)
     assert my == pytest.approx(-0.2**2, rel=1e-6)  # in line, no reversal: -(V + u)^2 -> -sigma^2
+
+
+@pytest.mark.parametrize("name", sorted(NAMED))
+def test_irregular_named_cases_against_the_time_domain(name):
+    """Significant values ``2 sigma`` of a 3 h quadratic-drag record (h_1/3 = 20 ft, 200 components, seed 7,
+    0.25-1.4 rad/s; Table 4/5 loads off) on a 0.3 m/s current, after a 1800 s start, against
+    ``significant_in_current`` linearised about the record's mean yaw.
+
+    In irregular seas the mean yaw moment of the drag turns the body into the current within minutes
+    (nothing restrains the yaw in this model): across and oblique the record's body lies along the current
+    (mean yaw -90 and -45 deg, the current then from ahead), so those two cases check the linearisation at
+    the turned attitude, the same relative flow as 'along'; at rest heading the frequency domain would be
+    off by 36 % (across) and 23 % (oblique) in pitch.  Measured (time / frequency domain): surge 1.001,
+    pitch 1.018, tension 0.986 in all three; the standard error of the record's ``2 sigma`` (12 batches) is
+    1.1-1.4 %.  Pinned at those values within 0.01, and within the issue's 5 %."""
+    from moored_body.frequency.current_rao import significant_in_current
+    from moored_body.time_domain import TimeDomainSettings, WaveField, simulate
+
+    case = scheme_a()
+    direction, _ = NAMED[name]
+    hs, u, start = 20.0 * FT, 0.3, 1800.0
+    wf = WaveField(kind="irregular", hs=hs, n_components=200, seed=7, omega_min=0.25, omega_max=1.4)
+    ts = simulate(case, wf, TimeDomainSettings(ramp_time=300.0, max_step=0.1, current_loads=False),
+                  duration=start + 3 * 3600.0, dt=0.1, record_every=5, current_speed=u, current_direction=direction)
+    sel = ts.t > start
+    yaw = float(np.mean(ts["yaw"][sel]))
+    assert direction - yaw == pytest.approx(math.pi, abs=0.01), f"{name}: the body lies along the current"
+    fd = significant_in_current(case, [hs], current_speed=u, current_direction=direction, mean_yaw=yaw,
+                                omega=np.linspace(0.25, 1.4, 400))
+    assert fd.converged.all()
+    for m, key, want in (("surge", "surge", 1.001), ("pitch", "pitch", 1.018), ("tension", "tension_oscillatory",
+                                                                               0.986)):
+        x = ts[key][sel]
+        ratio = 2 * np.std(x) / float(fd.significant[m][0])
+        assert ratio == pytest.approx(1.0, abs=0.05), f"{name} {m}: time / frequency domain = {ratio:.4f}"
+        assert ratio == pytest.approx(want, abs=0.01), f"{name} {m}: time / frequency domain = {ratio:.4f}"

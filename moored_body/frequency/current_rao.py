@@ -1,25 +1,34 @@
-"""Regular-wave RAOs in a steady current: the strip cross-flow drag linearised about the current (issue 11, part 4).
+"""RAOs in a steady current: the strip cross-flow drag linearised about the current and the mean attitude it sets
+(issue 11, part 4).
 
 Each strip feels the 2-D cross-flow drag ``f = -rho C_D R |v| v`` (App. B's sectional law) of its velocity
-relative to the water, ``v = V + u``: ``V`` the current's cross-flow at the strip (body at rest; a current
-``U (cos psi, sin psi)`` flowing towards ``psi`` gives ``V = (U sin psi, 0)`` relative to the body with the sign
-of ``-water``), ``u = (u_y, u_z)`` the section's oscillatory velocity (``u_y = xi2' + x xi6'``,
-``u_z = -x xi5'``, heave restrained).  The drag is replaced, per strip and per direction, by
+relative to the water, ``v = V + u - dW`` (as the time-domain model, ``time_domain.loads``):
 
-* a mean force ``<f(V + u)> - f(V)`` (the increment over the current's own static drag, which Table 4
-  already holds, as in the time-domain model), summed into the mean sway and heave forces and pitch and
-  yaw moments: the mean offset (``C q = F``, surge, sway and pitch; yaw has no restoring: its mean moment is
-  reported), the mean tension change (the mean vertical force, Eq. 10);
-* a damping coefficient ``c_j = <f_j u_j> / <u_j^2>`` over one period (harmonic balance: the first
-  harmonic in phase with ``u_j``; for ``V = 0`` it is App. B's ``8/(3 pi) |u_0j|``, for ``|u| << |V|`` it is
-  ``2 |V|`` in line with the current and ``|V|`` across it).
+* ``V = -W(psi5, psi6)``: the current's cross-flow at the strip for the body at its mean attitude (the
+  current ``(cx, cy)`` in body axes, yaw then pitch: ``W_y = -cx sin psi6 + cy cos psi6``,
+  ``W_z = (cx cos psi6 + cy sin psi6) sin psi5``, :func:`water_crossflow`);
+* ``u``: the section's oscillatory velocity (``u_y = xi2' + x xi6'``, ``u_z = -x xi5'``, heave restrained);
+* ``dW``: the change of the current's cross-flow with the oscillating attitude, ``(dW/dpsi)(xi5, xi6)``,
+  the same on every strip: a head current ``U`` gives ``dW_z = -U xi5``, the attitude's cross-flow
+  ``U sin xi5`` that makes the pitch a lift-like heave force (and the cable tension) in a current.
 
-The damping depends on the response, so the RAO is the fixed point at every frequency (relaxed
-iteration, converged to ``TOL`` on the amplitudes, reported in ``converged``).  The phase average uses
-``N_PHASE`` equally spaced phases.  With no current the result is :func:`moored_body.frequency.rao.rao`'s
-exactly (it is called).  Table 4 and 5's lift terms are not in this model (the strip drag alone).
+The current's own static drag at the instantaneous attitude is Table 4's (the time-domain model subtracts
+it, ``f(V - dW)``), so the drag increment is ``f(V + u - dW) - f(V - dW)``.  Regular waves
+(:func:`rao_in_current`): harmonic balance, the exact first harmonics of both terms
+(:func:`first_harmonic`, ``N_PHASE`` phases) in the equations of motion (5)-(8) and the tension (10),
+solved by a fixed point preconditioned with the per-direction in-phase coefficients
+``k = -<f a>/<a^2>`` (for ``V = 0`` App. B's ``8/(3 pi) |a|``, for ``|a| << |V|`` ``2|V|`` in line with
+the current and ``|V|`` across it); the mean drag increment gives the mean forces, the mean surge, sway
+and pitch (Eqs. 5-8 statics; the pitch re-enters ``V``) and the mean tension change.  Irregular seas
+(:func:`significant_in_current`): the Gaussian expectation ``E[dF/dv]`` per strip and direction
+(Borgman's form in line with the current), the standard deviations iterated to a fixed point.
 
-Derivation: docs/theory.md#waves-and-current.
+The yaw has no restoring in this model (no cable yaw moment, the static drag subtracted): the mean yaw is
+an input (``mean_yaw``).  With no current the results are :func:`moored_body.frequency.rao.rao`'s and
+``seaway.significant(damping="stochastic")``'s exactly (they are called).  Table 4 and 5's lift terms and
+the axial current on ``X_uu`` are not in this model (the strip drag alone).
+
+Derivation and the checks against the time domain: docs/theory.md#waves-and-current.
 """
 
 from __future__ import annotations
@@ -33,7 +42,7 @@ import numpy as np
 from ..model.errors import ParameterError, check_range
 from ..model.hydrodynamics import coefficients, excitation_from_coefficients
 from ..model.units import RHO_SEA
-from .rao import _impedances, _surge_pitch, _sway_yaw, _tension, rao
+from .rao import _impedances, rao
 
 log = logging.getLogger(__name__)
 
@@ -129,10 +138,109 @@ def gaussian_coefficients(vy, vz, sy, sz, n: int = 40):
     return (dyy * ww).sum((-2, -1)), (dzz * ww).sum((-2, -1))
 
 
+def first_harmonic(vy, vz, ay, az):
+    """First harmonic and mean of ``f = -|v| v`` for ``v = (vy, vz) + Re((ay, az) e^{-i phi})`` (harmonic balance).
+
+    Parameters
+    ----------
+    vy, vz : arrays, m/s
+        Mean relative cross-flow (broadcast).
+    ay, az : complex arrays, m/s
+        Oscillation amplitudes (broadcast).
+
+    Returns
+    -------
+    fy, fz : complex, (m/s)^2
+        ``(2 / N) sum f_j e^{i phi}`` over :data:`N_PHASE` equally spaced phases: the complex amplitude of
+        the first harmonic of ``f_j`` (time factor ``e^{-i omega t}``, Eq. 4).
+    my, mz : (m/s)^2
+        The means of ``f_j``.
+    """
+    phi = 2 * np.pi * (np.arange(N_PHASE) + 0.5) / N_PHASE
+    e = np.exp(-1j * phi)
+    wy = np.asarray(vy)[..., None] + np.real(np.asarray(ay)[..., None] * e)
+    wz = np.asarray(vz)[..., None] + np.real(np.asarray(az)[..., None] * e)
+    mag = np.hypot(wy, wz)
+    fy, fz = -mag * wy, -mag * wz
+    ec = np.conj(e) * (2.0 / N_PHASE)
+    return fy @ ec, fz @ ec, fy.mean(-1), fz.mean(-1)
+
+
+def water_crossflow(cx: float, cy: float, pitch, yaw):
+    """The current ``(cx, cy)`` (m/s, earth axes at rest) in body axes at attitude ``(pitch, yaw)`` (rad): the
+    cross-flow ``(W_y, W_z)`` on every strip and its derivatives ``dW/d(pitch, yaw)`` (m/s per rad).
+
+    Yaw, then pitch (bow down), as :meth:`moored_body.time_domain.loads.CurrentLoads.to_body`:
+    ``u_1 = cx cos psi6 + cy sin psi6``, ``W_y = -cx sin psi6 + cy cos psi6``, ``W_z = u_1 sin psi5``.
+    """
+    c5, s5, c6, s6 = np.cos(pitch), np.sin(pitch), np.cos(yaw), np.sin(yaw)
+    u1 = cx * c6 + cy * s6  # axial component before the pitch rotation
+    wy = -cx * s6 + cy * c6
+    wz = u1 * s5
+    jac = {"y5": 0.0 * wy, "y6": -u1, "z5": u1 * c5, "z6": wy * s5}  # d(W_y, W_z)/d(psi5, psi6)
+    return wy, wz, jac
+
+
+def _generalised(x, cn, fy, fz):
+    """Generalised forces ``(F2, F3, M5, M6)`` of the strip forces ``cn f`` (App. B's strip sums:
+    ``M5 = -sum x f_z``, ``M6 = sum x f_y``), summed over the last axis (the strips)."""
+    gy, gz = cn * fy, cn * fz
+    return gy.sum(-1), gz.sum(-1), -(x * gz).sum(-1), (x * gy).sum(-1)
+
+
+def _columns(x, iw, jac, q):
+    """Section velocity ``u`` and the attitude's cross-flow change ``dW`` (m/s) of the motion amplitudes ``q``
+    (n_omega, 4: surge m, sway m, pitch rad, yaw rad): ``u_y = xi2' + x xi6'``, ``u_z = -x xi5'`` (App. B
+    strips, heave restrained), ``dW = (dW/dpsi) (xi5, xi6)`` uniform along the hull."""
+    uy = iw * (q[:, [1]] + x[None, :] * q[:, [3]])
+    uz = iw * (-x[None, :] * q[:, [2]])
+    dwy = (jac["y5"] * q[:, 2] + jac["y6"] * q[:, 3])[:, None]
+    dwz = (jac["z5"] * q[:, 2] + jac["z6"] * q[:, 3])[:, None]
+    return uy, uz, dwy, dwz
+
+
+def _linear_drag(x, cn, iw, jac, ka, kb):
+    """``d(F2, F3, M5, M6)/d(xi)`` (n_omega, 4, 4) of the linearised strip drag increment
+    ``f = -k_a (u - dW) - k_b dW`` per strip and direction (``ka, kb`` = ``(k_y, k_z)``, m/s)."""
+    nw = iw.shape[0]
+    eye = np.eye(4)
+    out = np.zeros((nw, 4, 4), complex)
+    for k in range(4):
+        uy, uz, dwy, dwz = _columns(x, iw, jac, np.broadcast_to(eye[k], (nw, 4)))
+        fy = -ka[0] * (uy - dwy) - kb[0] * dwy  # f = -k_a (u - dW) - k_b dW
+        fz = -ka[1] * (uz - dwz) - kb[1] * dwz
+        out[:, :, k] = np.stack(_generalised(x, cn, fy, fz), axis=1)
+    return out
+
+
+def _system(case, omega):
+    """Coefficients, exciting forces and the undamped (surge, sway, pitch, yaw) impedances of ``case``.
+
+    The wave loads are those of the body at rest at the case's heading (linear theory, as the time-domain
+    model's): a mean yaw turns the current relative to the body, not the waves.
+    """
+    c = case
+    coef = coefficients(c)
+    w = omega[None, :]
+    f = excitation_from_coefficients([c], coef, w)[0]  # (n_omega, 5)
+    z = _impedances(coef, w)
+    nw = omega.size
+    zz = np.zeros((nw, 4, 4), complex)  # Eqs. (5)-(8) without the strip drag
+    zz[:, 0, 0], zz[:, 0, 2], zz[:, 2, 0], zz[:, 2, 2] = z["z11"][0], z["z15"][0], z["z15"][0], z["z55"][0]
+    zz[:, 1, 1], zz[:, 1, 3], zz[:, 3, 1], zz[:, 3, 3] = z["z22"][0], z["z26"][0], z["z26"][0], z["z66"][0]
+    return c, coef, f, zz
+
+
 def rao_in_current(case, omega, *, amplitude: float, current_speed: float, current_direction: float = 0.0,
-                   tol: float = TOL, max_iter: int = MAX_ITER) -> CurrentRAO:
+                   mean_yaw: float = 0.0, tol: float = TOL, max_iter: int = MAX_ITER) -> CurrentRAO:
     """RAOs of ``case`` in regular waves of ``amplitude`` (m) on a current (m/s, towards ``current_direction``
-    rad from the body's x axis), the strip drag linearised about the current (module docstring).
+    rad from the body's x axis at rest), the strip drag linearised about the current and the mean attitude
+    it sets, by harmonic balance (module docstring, docs/theory.md#waves-and-current).
+
+    ``mean_yaw`` (rad): the body's mean yaw from its rest heading.  The strip drag gives the yaw no
+    restoring, so the mean heading is an input: a heading equilibrium of the current's static loads (Eq. 15b,
+    :func:`moored_body.current.statics.heading_equilibria`) or, in a check against the time domain, the
+    record's mean yaw.  The mean pitch and surge come from the mean drag and the restoring (Eqs. 5-6).
 
     Raises
     ------
@@ -142,76 +250,93 @@ def rao_in_current(case, omega, *, amplitude: float, current_speed: float, curre
     check_range("current_speed", current_speed, 0.0, 50.0, "m/s")
     check_range("amplitude", amplitude, 0.0, None, "m", lo_open=True)
     check_range("current_direction", current_direction, -2 * math.pi, 2 * math.pi, "rad")
+    check_range("mean_yaw", mean_yaw, -math.pi, math.pi, "rad")
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
     if omega.ndim != 1 or np.any(~(omega > 0)) or np.any(~np.isfinite(omega)):
         raise ParameterError("omega", omega.tolist(), "finite values in (0, inf)", "rad/s")
-    coef = coefficients(case)
+    case, coef, f, zz = _system(case, omega)
     nw = omega.size
-    w = omega[None, :]
-    f = excitation_from_coefficients([case], coef, w)[0]  # (n_omega, 5)
+    amp = float(amplitude)
     if current_speed == 0.0:  # exactly today's model
-        r = rao(case, omega=omega, cda=case.body.drag_coefficient * amplitude)
+        r = rao(case, omega=omega, cda=case.body.drag_coefficient * amp)
         zero = np.zeros(nw)
         return CurrentRAO(omega=omega, surge=r.surge[0], sway=r.sway[0], pitch=r.pitch[0], yaw=r.yaw[0],
                           tension=r.tension[0], mean_force=np.zeros((nw, 5)), mean_offset=np.zeros((nw, 3)),
-                          mean_tension=zero, converged=r.converged[0], amplitude=float(amplitude),
+                          mean_tension=zero, converged=r.converged[0], amplitude=amp,
                           current_speed=0.0, current_direction=float(current_direction))
-    x, wq, r = case.body.body_x()
-    cn = RHO_SEA * case.body.drag_coefficient * r * wq  # rho C_D R dx per strip, N s^2/m^2
-    cy_cur = current_speed * math.sin(current_direction)
-    vy = -(0.0 if abs(cy_cur) < 1e-14 * current_speed else cy_cur)  # body relative to the water
-    z = _impedances(coef, w)
+    x, wq, rr = case.body.body_x()
+    cn = RHO_SEA * case.body.drag_coefficient * rr * wq  # rho C_D R dx per strip, N s^2/m^2
+    cx, cy = _current_xy(current_speed, current_direction)
+    fw = amp * f[:, [0, 1, 3, 4]]  # wave exciting forces, N and N m
     xuu = case.body.surge_drag
-    amp = float(amplitude)
+    iw = -1j * omega[:, None]
+    c_rest = coef.restoring_matrix()[0]
     # start from the zero-current RAO
     r0 = rao(case, omega=omega, cda=case.body.drag_coefficient * amp)
-    x1, x2, x5, x6 = r0.surge[0], r0.sway[0], r0.pitch[0], r0.yaw[0]
+    xi = amp * np.stack([r0.surge[0], r0.sway[0], r0.pitch[0], r0.yaw[0]], axis=1)  # (n_omega, 4), m and rad
+    mean_q = np.zeros((nw, 2))  # mean pitch, yaw (rad); the yaw has no restoring: held at mean_yaw
+    mean_q[:, 1] = mean_yaw
     conv = np.zeros(nw, bool)
+
+    def strip_terms(xi, mean_q):
+        """First harmonics of the strip drag increment, its diagonal linearisation (the preconditioner) and means."""
+        wy, wz, jac = water_crossflow(cx, cy, mean_q[:, 0], mean_q[:, 1])
+        vy, vz = -wy[:, None], -wz[:, None]  # body relative to the water at the mean attitude
+        uy, uz, dwy, dwz = _columns(x, iw, jac, xi)
+        ay, az = uy - dwy, uz - dwz  # oscillation of the relative velocity v = V + u - dW
+        h_ay, h_az, m_ay, m_az = first_harmonic(vy, vz, ay, az)  # drag of the relative velocity
+        h_by, h_bz, m_by, m_bz = first_harmonic(vy, vz, -dwy, -dwz)  # static drag at the attitude (subtracted)
+        h = np.stack(_generalised(x, cn, h_ay - h_by, h_az - h_bz), axis=1)  # (n_omega, 4): F2, F3, M5, M6
+        mean = np.stack(_generalised(x, cn, m_ay - m_by, m_az - m_bz), axis=1)
+        # diagonal in-phase coefficients k = -<f a>/<a^2> (harmonic balance per direction): the preconditioner
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ka = [np.nan_to_num(-np.real(hh * np.conj(aa)) / np.abs(aa) ** 2) for hh, aa in ((h_ay, ay), (h_az, az))]
+            kb = [np.nan_to_num(-np.real(hh * np.conj(-dd)) / np.abs(dd) ** 2) for hh, dd in ((h_by, dwy),
+                                                                                               (h_bz, dwz))]
+        lin = _linear_drag(x, cn, iw, jac, ka, kb)[:, [0, 0, 2, 3], :]
+        lin[:, 0, :] = 0.0  # rows (surge, sway, pitch, yaw): the strip drag has no surge force
+        return h, mean, lin
+
     for _ in range(max_iter):
-        # section velocity amplitudes (m/s) for this wave amplitude: u = -i omega xi A
-        uy = (-1j * omega * amp)[:, None] * (x2[:, None] + x[None, :] * x6[:, None])
-        uz = (-1j * omega * amp)[:, None] * (-x[None, :] * x5[:, None])
-        cy, cz, my, mz = harmonic_coefficients(vy, 0.0, uy, uz)
-        ky, kz = cn * cy, cn * cz  # (n_omega, n_strip)
-        b22 = ky.sum(1)[None, :]
-        b26 = (ky * x).sum(1)[None, :]
-        b66 = (ky * x * x).sum(1)[None, :]
-        b55 = (kz * x * x).sum(1)[None, :]
-        b11 = (8 / (3 * math.pi)) * xuu * omega * amp * np.abs(x1)  # (B3-a), axial current not in X_uu here
-        n1, n5 = _surge_pitch(coef, w, f[None, :, 0], f[None, :, 3], b11[None, :], b55, z)
-        n2, n6 = _sway_yaw(coef, w, f[None, :, 1], f[None, :, 4], b22, b26, b26, b66, z)
-        new = [v[0] for v in (n1, n2, n5, n6)]
-        err = np.zeros(nw)
-        for old, nv in zip((x1, x2, x5, x6), new):
-            scale = np.maximum(np.abs(nv), 1e-300)
-            err = np.maximum(err, np.abs(nv - old) / scale)
-        relax = 0.5
-        x1, x2, x5, x6 = ((1 - relax) * o + relax * nv for o, nv in zip((x1, x2, x5, x6), new))
+        h, mean, lin = strip_terms(xi, mean_q)
+        hx = h[:, [0, 0, 2, 3]].copy()
+        hx[:, 0] = 0.0  # the strip drag has no surge component
+        b11 = (8 / (3 * math.pi)) * xuu * omega * np.abs(xi[:, 0])  # (B3-a): axial current not in X_uu here
+        zt = zz - lin
+        zt[:, 0, 0] -= iw[:, 0] * b11
+        rhs = fw + hx - np.einsum("wij,wj->wi", lin, xi)
+        new = np.linalg.solve(zt, rhs[..., None])[..., 0]
+        # mean attitude: pitch (and surge) from the linear restoring of Eqs. (5)-(6); yaw held (no restoring)
+        m5 = np.linalg.solve(c_rest[np.ix_([0, 3], [0, 3])], np.stack([np.zeros(nw), mean[:, 2]]))[1]
+        scale = np.maximum(np.abs(new).max(axis=1, keepdims=True), 1e-300)
+        err = np.max(np.abs(new - xi) / scale, axis=1)
+        err = np.maximum(err, np.abs(m5 - mean_q[:, 0]) / np.maximum(np.abs(m5), 1e-12))
         conv = err <= tol
+        xi = 0.5 * (xi + new) if not conv.all() else new
+        mean_q[:, 0] = m5
         if conv.all():
-            x1, x2, x5, x6 = new
             break
     if not conv.all():
         log.warning("current-linearised RAO: %d of %d frequencies not converged", (~conv).sum(), nw)
-    b35 = -(kz * x).sum(1)[None, :]
-    t3 = _tension(coef, w, f[None, :, 2], x5[None, :], b35)[0]
-    # mean generalised drag increment: F2 = sum cn my, F3 = sum cn mz, M5 = -sum x cn mz, M6 = sum x cn my
-    mean = np.zeros((nw, 5))
-    mean[:, 1] = (cn * my).sum(1)
-    mean[:, 2] = (cn * mz).sum(1)
-    mean[:, 3] = -(cn * x * mz).sum(1)
-    mean[:, 4] = (cn * x * my).sum(1)
-    c = coef.restoring_matrix()[0]
+    h, mean, _ = strip_terms(xi, mean_q)
+    # Eq. (10) with the strip drag's vertical force: T_03 = F_03 + omega^2 (-m x_G + A35) xi_05 + H_3
+    t3 = (amp * f[:, 2] + omega**2 * (-coef.m * coef.x_g + coef.a35)[0] * xi[:, 2] + h[:, 1]) / amp
+    mean5 = np.zeros((nw, 5))
+    mean5[:, 1:] = mean
     offset = np.zeros((nw, 3))
     sp = np.ix_([0, 3], [0, 3])
-    offset[:, [0, 2]] = np.linalg.solve(c[sp], mean[:, [0, 3]].T).T  # surge, pitch (Eqs. 5-6 statics)
-    offset[:, 1] = mean[:, 1] / c[1, 1] if c[1, 1] > 0 else np.inf * np.sign(mean[:, 1])
-    return CurrentRAO(omega=omega, surge=x1, sway=x2, pitch=x5, yaw=x6, tension=t3, mean_force=mean,
-                      mean_offset=offset, mean_tension=mean[:, 2], converged=conv, amplitude=amp,
+    offset[:, [0, 2]] = np.linalg.solve(c_rest[sp], mean5[:, [0, 3]].T).T  # surge, pitch (Eqs. 5-6 statics)
+    offset[:, 1] = mean5[:, 1] / c_rest[1, 1] if c_rest[1, 1] > 0 else np.inf * np.sign(mean5[:, 1])
+    xi = xi / amp
+    return CurrentRAO(omega=omega, surge=xi[:, 0], sway=xi[:, 1], pitch=xi[:, 2], yaw=xi[:, 3], tension=t3,
+                      mean_force=mean5, mean_offset=offset, mean_tension=mean5[:, 2], converged=conv, amplitude=amp,
                       current_speed=float(current_speed), current_direction=float(current_direction))
 
 
-
+def _current_xy(speed: float, direction: float) -> tuple[float, float]:
+    """The current (m/s) in the axes at rest, components below 1e-14 U zeroed (as the time-domain model)."""
+    cx, cy = speed * math.cos(direction), speed * math.sin(direction)
+    return (0.0 if abs(cx) < 1e-14 * speed else cx), (0.0 if abs(cy) < 1e-14 * speed else cy)
 
 
 @dataclass(frozen=True)
@@ -246,69 +371,83 @@ def gaussian_mean_increment(vy, vz, sy, sz, n: int = 40):
     return (-mag * a * ww).sum((-2, -1)) + m0 * np.asarray(vy), (-mag * b * ww).sum((-2, -1)) + m0 * np.asarray(vz)
 
 
-def significant_in_current(case, hs, *, current_speed: float, current_direction: float = 0.0, spectrum=None,
-                           omega=None, tol: float = 1e-8, max_iter: int = 300) -> CurrentSeaway:
+def significant_in_current(case, hs, *, current_speed: float, current_direction: float = 0.0, mean_yaw: float = 0.0,
+                           spectrum=None, omega=None, tol: float = 1e-8, max_iter: int = 300) -> CurrentSeaway:
     """Significant amplitudes in irregular seas on a current: the strip drag linearised by the Gaussian
-    expectation about the current on every strip (``gaussian_coefficients``), the strip velocity standard
-    deviations iterated to a fixed point per sea state.  With no current: ``seaway.significant`` with
+    expectation (``gaussian_coefficients``) about the current at the mean attitude on every strip, the
+    oscillation of the relative velocity being the section's motion less the attitude's cross-flow change
+    (as in :func:`rao_in_current`, whose ``mean_yaw`` this takes too); the strip velocity standard deviations
+    iterated to a fixed point per sea state.  With no current: ``seaway.significant`` with
     ``damping="stochastic"`` (its modal linearisation), exactly."""
     from ..model.spectra import PiersonMoskowitz
     from .seaway import default_omega, significant
 
     check_range("current_speed", current_speed, 0.0, 50.0, "m/s")
+    check_range("mean_yaw", mean_yaw, -math.pi, math.pi, "rad")
     hs = np.atleast_1d(np.asarray(hs, dtype=float))
     omega = default_omega() if omega is None else np.asarray(omega, dtype=float)
     spectrum = PiersonMoskowitz() if spectrum is None else spectrum
     modes = ("surge", "sway", "pitch", "yaw", "tension")
+    case, coef, f, zz = _system(case, omega)
     if current_speed == 0.0:
         sw = significant(case, hs, damping="stochastic", omega=omega, spectrum=spectrum)
         return CurrentSeaway(hs=hs, significant={m: sw.significant[m][0, 0] for m in modes},
                              mean_force=np.zeros((hs.size, 5)), converged=sw.converged[0, 0])
-    coef = coefficients(case)
-    w = omega[None, :]
-    f = excitation_from_coefficients([case], coef, w)[0]
     x, wq, r = case.body.body_x()
     cn = RHO_SEA * case.body.drag_coefficient * r * wq
-    cy_cur = current_speed * math.sin(current_direction)
-    vy = -(0.0 if abs(cy_cur) < 1e-14 * current_speed else cy_cur)
-    z = _impedances(coef, w)
+    cx, cy = _current_xy(current_speed, current_direction)
+    iw = -1j * omega[:, None]
+    t35 = omega**2 * (-coef.m * coef.x_g + coef.a35)[0]  # Eq. (10)'s inertia term
+    c_rest = coef.restoring_matrix()[0]
+    fw = f[:, [0, 1, 3, 4]]
     sig = {m: np.zeros(hs.size) for m in modes}
     mean = np.zeros((hs.size, 5))
     conv = np.zeros(hs.size, bool)
+    floor = 1e-12  # m/s: a direction this sea does not excite (head seas: u_y) has sigma 0
     for j, h in enumerate(hs):
         spec = spectrum.density(omega, h)
-        sy = np.full(x.size, 0.05)
-        sz = np.full(x.size, 0.05)
+        sa = np.full((2, x.size), 0.05)  # std of the relative oscillation u - dW per strip, m/s
+        sb = np.zeros(2)  # std of the attitude's cross-flow change dW (uniform), m/s
+        pitch0 = 0.0
         for _ in range(max_iter):
-            gy, gz = gaussian_coefficients(vy, 0.0, sy, sz)
-            ky, kz = cn * gy, cn * gz
-            b22, b26, b66 = ky.sum(), (ky * x).sum(), (ky * x * x).sum()
-            b55 = (kz * x * x).sum()
-            x1, x5 = _surge_pitch(coef, w, f[None, :, 0], f[None, :, 3], 0.0, b55, z)
-            x2, x6 = _sway_yaw(coef, w, f[None, :, 1], f[None, :, 4], b22, b26, b26, b66, z)
-            uy = omega[None, :] * (x2[0][None, :] + x[:, None] * x6[0][None, :])  # |u_y| per unit amplitude
-            uz = omega[None, :] * (x[:, None] * x5[0][None, :])
-            ny = np.sqrt(np.trapezoid(np.abs(uy) ** 2 * spec, omega, axis=1))
-            nz = np.sqrt(np.trapezoid(np.abs(uz) ** 2 * spec, omega, axis=1))
+            wy, wz, jac = water_crossflow(cx, cy, pitch0, mean_yaw)
+            vy, vz = -wy, -wz
+            gay, gaz = gaussian_coefficients(vy, vz, sa[0], sa[1])  # E[dF/dv] of the relative velocity
+            gby, gbz = gaussian_coefficients(vy, vz, sb[0], sb[1])  # of the static drag at the attitude
+            lin = _linear_drag(x, cn, iw, jac, (gay, gaz), (gby, gbz))  # rows F2, F3, M5, M6
+            zt = zz - lin[:, [0, 0, 2, 3], :] * np.array([0, 1, 1, 1])[None, :, None]
+            xi = np.linalg.solve(zt, fw[..., None])[..., 0]  # (n_omega, 4) per unit amplitude
+            uy, uz, dwy, dwz = _columns(x, iw, jac, xi)
+            na = np.sqrt(np.stack([np.trapezoid(np.abs(uy - dwy) ** 2 * spec[:, None], omega, axis=0),
+                                   np.trapezoid(np.abs(uz - dwz) ** 2 * spec[:, None], omega, axis=0)]))
+            nb = np.sqrt(np.array([np.trapezoid(np.abs(dwy[:, 0]) ** 2 * spec, omega),
+                                   np.trapezoid(np.abs(dwz[:, 0]) ** 2 * spec, omega)]))
             err = 0.0
-            for new, old in ((ny, sy), (nz, sz)):
-                live = new > 1e-12  # a direction this sea does not excite (head seas: u_y) has sigma 0
+            for new, old in ((na, sa), (nb, sb)):
+                live = new > floor
                 if live.any():
                     err = max(err, float(np.max(np.abs(new[live] - old[live]) / new[live])))
-            sy = np.where(ny > 1e-12, 0.5 * (sy + ny), 0.0)
-            sz = np.where(nz > 1e-12, 0.5 * (sz + nz), 0.0)
+            sa = np.where(na > floor, 0.5 * (sa + na), 0.0)
+            sb = np.where(nb > floor, 0.5 * (sb + nb), 0.0)
+            # mean drag increment (relative drag less the attitude's static drag) and the mean pitch it sets
+            ay_m, az_m = gaussian_mean_increment(vy, vz, sa[0], sa[1])
+            by_m, bz_m = gaussian_mean_increment(vy, vz, sb[0], sb[1])
+            mf = np.array(_generalised(x, cn, ay_m - by_m, az_m - bz_m))
+            p_new = float(np.linalg.solve(c_rest[np.ix_([0, 3], [0, 3])], np.array([0.0, mf[2]]))[1])
+            err = max(err, abs(p_new - pitch0) / max(abs(p_new), 1e-12))
+            pitch0 = p_new
             if err <= tol:
                 conv[j] = True
                 break
-        t3 = _tension(coef, w, f[None, :, 2], x5, -(kz * x).sum())[0]
-        for m, v in zip(modes, (x1[0], x2[0], x5[0], x6[0], t3)):
+        t3 = f[:, 2] + t35 * xi[:, 2] + (lin[:, 1, :] * xi).sum(1)  # Eq. (10) with the strip drag's heave force
+        for m, v in zip(modes, (xi[:, 0], xi[:, 1], xi[:, 2], xi[:, 3], t3)):
             sig[m][j] = 2.0 * np.sqrt(np.trapezoid(np.abs(v) ** 2 * spec, omega))  # Eq. (12)
-        my, mz = gaussian_mean_increment(vy, 0.0, sy, sz)
-        mean[j] = [0.0, (cn * my).sum(), (cn * mz).sum(), -(cn * x * mz).sum(), (cn * x * my).sum()]
+        mean[j] = [0.0, *mf]
     if not conv.all():
         log.warning("current-linearised seaway: %d of %d sea states not converged", (~conv).sum(), conv.size)
     return CurrentSeaway(hs=hs, significant=sig, mean_force=mean, converged=conv)
 
 
 __all__ = ["CurrentRAO", "CurrentSeaway", "rao_in_current", "significant_in_current", "harmonic_coefficients",
+           "first_harmonic", "water_crossflow",
            "gaussian_coefficients", "gaussian_mean_increment", "N_PHASE"]
