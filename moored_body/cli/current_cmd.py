@@ -26,7 +26,7 @@ from ..current.regimes import (
 from ..current.statics import bifurcation_speed
 from ..frequency.rao import CDA_A
 from ..model.errors import refusal
-from ..model.units import ANGLE, FORCE, LENGTH, SPEED
+from ..model.units import ANGLE, ANGLE_PER_LENGTH, FORCE, FORCE_PER_LENGTH, LENGTH, SPEED
 from .common import (
     CliError,
     add_case_options,
@@ -388,6 +388,51 @@ def _current(args) -> int:
     return 0
 
 
+# -- current-raos ----------------------------------------------------------------------------
+def _current_raos(args) -> int:
+    """The reproduce-style table of where the zero-current RAOs go wrong in a current."""
+    from ..report.current_table import AMPLITUDE, SPEEDS, zero_current_error_table
+
+    case = case_from_args(args)
+    s = args.units
+    speeds = SPEEDS if args.speed is None else [_speed_si(args, u, "--speed", allow_inf=False) for u in args.speed]
+    if any(u == 0 for u in speeds):
+        raise CliError(refusal("--speed", 0.0, "(0, 50]", SPEED.unit(s), detail="0 is the zero-current RAO itself"))
+    amp = AMPLITUDE if args.wave_amplitude is None else positive_option(args, "wave-amplitude", args.wave_amplitude,
+                                                                         LENGTH)
+    rows = zero_current_error_table(case, speeds=speeds, directions=args.directions, omega=args.omega,
+                                    amplitude=amp)
+    fields = ("speed", "direction", "direction_angle", "omega", "pitch_zero", "pitch_current", "pitch_ratio",
+              "tension_zero", "tension_current", "tension_ratio", "converged")
+    cols = {f: [getattr(r, f) for r in rows] for f in fields}
+    require_finite("current-raos", {f: cols[f] for f in fields if f not in ("direction", "converged")})
+    if args.json:
+        units = {"speed": "m/s", "direction_angle": "rad", "omega": "rad/s", "pitch_zero": "rad/m",
+                 "pitch_current": "rad/m", "pitch_ratio": "1", "tension_zero": "N/m", "tension_current": "N/m",
+                 "tension_ratio": "1", "converged": "1", "wave_amplitude": "m"}
+        emit_json({"wave_amplitude": amp, "rows": cols}, units, case)
+        return 0
+    pu, tu, su = ANGLE_PER_LENGTH.unit(s), FORCE_PER_LENGTH.unit(s), SPEED.unit(s)
+    print(f"Case: {describe_case(case, s)}")
+    print(f"Where the zero-current RAOs (the report's, App. B drag at C_D A = {LENGTH.from_si(amp, s):g} "
+          f"{LENGTH.unit(s)} x C_D) go wrong in a current: strip drag linearised about the current "
+          f"(docs/theory.md#waves-and-current), waves {LENGTH.from_si(amp, s):g} {LENGTH.unit(s)}; "
+          "ratio = zero-current / in current")
+    head = [f"speed {su}", "current", "omega rad/s", f"pitch 0 {pu}", f"pitch U {pu}", "ratio", f"tension 0 {tu}",
+            f"tension U {tu}", "ratio", ""]
+    body = [[f"{SPEED.from_si(r.speed, s):.3g}", r.direction, f"{r.omega:.4g}",
+             f"{ANGLE_PER_LENGTH.from_si(r.pitch_zero, s):.4g}", f"{ANGLE_PER_LENGTH.from_si(r.pitch_current, s):.4g}",
+             f"{r.pitch_ratio:.3f}", f"{FORCE_PER_LENGTH.from_si(r.tension_zero, s):.4g}",
+             f"{FORCE_PER_LENGTH.from_si(r.tension_current, s):.4g}", f"{r.tension_ratio:.3f}",
+             "" if r.converged else "not converged"] for r in rows]
+    print(table(head, body))
+    print("current directions relative to the body's mean heading: along = from ahead (180 deg), across = 90 deg, "
+          "oblique = 135 deg; strip drag only (Table 4/5 lift terms not included)")
+    if not all(r.converged for r in rows):
+        print("  warning: the current-linearised fixed point was not reached where marked")
+    return 0
+
+
 def register(subparsers) -> None:
     p = subparsers.add_parser("stability", help="critical current speeds and stability of the equilibria (App. C)",
                               description=_DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -421,3 +466,19 @@ def register(subparsers) -> None:
     add_case_options(p)
     add_checked(p, "--speed", "--wave-amplitude", "--omega", "--oscillation-velocity", "--hs", "--cda", "--tensions")
     p.set_defaults(func=_current)
+
+    p = subparsers.add_parser("current-raos", help="where the zero-current RAOs go wrong in a current (a table)",
+                              description="The report's zero-current pitch and tension RAOs beside the RAOs with the "
+                                          "strip drag linearised about a current, and their ratio, over current "
+                                          "speeds, directions and wave frequencies (moored_body.report.current_table)")
+    p.add_argument("--speed", type=parse_float, nargs="+", default=None, metavar="U",
+                   help="current speed(s) [m/s | knot], > 0 (default 0.5 and 1 knot)")
+    p.add_argument("--directions", nargs="+", choices=("along", "across", "oblique"),
+                   default=["along", "across", "oblique"],
+                   help="current relative to the body: along (from ahead), across (90 deg), oblique (135 deg)")
+    p.add_argument("--omega", type=parse_float, nargs="+", default=None,
+                   help="wave frequencies [rad/s] (default 0.25, the pitch resonance, 0.5, 1.0)")
+    p.add_argument("--wave-amplitude", type=parse_float, default=None, help="wave amplitude A [m | ft] (default 1 ft)")
+    add_case_options(p)
+    add_checked(p, "--speed", "--omega", "--wave-amplitude")
+    p.set_defaults(func=_current_raos)

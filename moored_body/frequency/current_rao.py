@@ -49,6 +49,9 @@ log = logging.getLogger(__name__)
 N_PHASE = 256
 TOL = 1e-9
 MAX_ITER = 400
+#: rad: the mean pitch converges relative to its value or to this floor (a mean pitch that is 0 by symmetry
+#: is rounding noise, whose relative change never settles)
+MEAN_PITCH_FLOOR = 1e-6
 
 
 @dataclass(frozen=True)
@@ -310,7 +313,7 @@ def rao_in_current(case, omega, *, amplitude: float, current_speed: float, curre
         m5 = np.linalg.solve(c_rest[np.ix_([0, 3], [0, 3])], np.stack([np.zeros(nw), mean[:, 2]]))[1]
         scale = np.maximum(np.abs(new).max(axis=1, keepdims=True), 1e-300)
         err = np.max(np.abs(new - xi) / scale, axis=1)
-        err = np.maximum(err, np.abs(m5 - mean_q[:, 0]) / np.maximum(np.abs(m5), 1e-12))
+        err = np.maximum(err, np.abs(m5 - mean_q[:, 0]) / np.maximum(np.abs(m5), MEAN_PITCH_FLOOR))
         conv = err <= tol
         xi = 0.5 * (xi + new) if not conv.all() else new
         mean_q[:, 0] = m5
@@ -434,7 +437,7 @@ def significant_in_current(case, hs, *, current_speed: float, current_direction:
             by_m, bz_m = gaussian_mean_increment(vy, vz, sb[0], sb[1])
             mf = np.array(_generalised(x, cn, ay_m - by_m, az_m - bz_m))
             p_new = float(np.linalg.solve(c_rest[np.ix_([0, 3], [0, 3])], np.array([0.0, mf[2]]))[1])
-            err = max(err, abs(p_new - pitch0) / max(abs(p_new), 1e-12))
+            err = max(err, abs(p_new - pitch0) / max(abs(p_new), MEAN_PITCH_FLOOR))
             pitch0 = p_new
             if err <= tol:
                 conv[j] = True
