@@ -11,6 +11,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st_
 
 from moored_body import scheme_a
 from moored_body.cli import main
@@ -210,3 +212,25 @@ def test_estimate_stability_of_scheme_a_against_the_report():
     assert h_est / h_rep == pytest.approx(1.39, abs=0.02), (h_est, h_rep)
     np.testing.assert_allclose(np.degrees(heading_equilibria(case, c.static)), [-29.43, 0.0, 29.43], atol=0.05)
     np.testing.assert_allclose(np.degrees(heading_equilibria(case)), [-21.88, 0.0, 21.88], atol=0.05)
+
+
+@settings(max_examples=25, deadline=None)
+@given(k=st_.floats(min_value=0.2, max_value=5.0), tail=st_.floats(min_value=0.3, max_value=1.5))
+def test_nondimensional_estimate_is_scale_free(k, tail):
+    """Geometrically similar hulls (every length times ``k``, the same fineness ratio and CG station) have the
+    same nondimensional coefficients: the estimate depends on the shape only."""
+    def case(scale):
+        r, lc = 0.3 * scale, 3.4 * scale
+        d = {"units": "si", "hull": {"length": lc + r + tail * r, "radius": r,
+                                     "tail": {"shape": "ellipsoid", "length": tail * r}},
+             "body": {"static_tension": 500.0 * scale**3, "zg": -0.05 * scale, "attachment_offset": 0.2 * scale,
+                      "gyration_radius": 1.0 * scale},
+             "mooring": {"depth": 50.0 * scale, "cable_length": 10.0 * scale}}
+        return case_from_dict(d).case
+    a, b = case(1.0), case(k)
+    da, db = estimate_derivatives(a), estimate_derivatives(b)
+    for key in ("z_w", "z_wdot", "z_q", "z_qdot", "m_w", "m_wdot", "m_q", "m_qdot"):
+        assert getattr(db, key) == pytest.approx(getattr(da, key), rel=1e-6, abs=1e-12), key
+    sa, sb = estimate_static_coefficients(a).coefficients, estimate_static_coefficients(b).coefficients
+    for key in ("z_w", "z_ww", "m_w", "m_ww"):
+        assert getattr(sb, key) == pytest.approx(getattr(sa, key), rel=1e-6, abs=1e-12), key

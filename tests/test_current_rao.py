@@ -7,6 +7,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st_
 from scipy.special import erf
 
 from moored_body import rao, scheme_a
@@ -216,3 +218,17 @@ def test_irregular_named_cases_against_the_time_domain(name):
         ratio = 2 * np.std(x) / float(fd.significant[m][0])
         assert ratio == pytest.approx(1.0, abs=0.05), f"{name} {m}: time / frequency domain = {ratio:.4f}"
         assert ratio == pytest.approx(want, abs=0.01), f"{name} {m}: time / frequency domain = {ratio:.4f}"
+
+
+@settings(max_examples=50, deadline=None)
+@given(v=st_.floats(min_value=0.05, max_value=2.0), frac=st_.floats(min_value=0.0, max_value=0.99),
+       phase=st_.floats(min_value=0.0, max_value=2 * math.pi))
+def test_first_harmonic_in_line_without_reversal_is_exact(v, frac, phase):
+    """In line and below the current (no flow reversal) -|v| v = -(V + x)^2 = -V^2 - 2 V x - x^2: the first
+    harmonic is exactly -2 V a (x^2 has none) and the mean -V^2 - |a|^2/2, at any phase of ``a``."""
+    from moored_body.frequency.current_rao import first_harmonic
+
+    a = frac * v * complex(math.cos(phase), math.sin(phase))
+    fy, fz, my, mz = first_harmonic(v, 0.0, a, 0.0)
+    assert abs(fy - (-2 * v * a)) <= 1e-12 * max(v * v, 1e-300) and abs(fz) <= 1e-15
+    assert my == pytest.approx(-v * v - abs(a) ** 2 / 2, rel=1e-12)
