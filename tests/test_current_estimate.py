@@ -234,3 +234,14 @@ def test_nondimensional_estimate_is_scale_free(k, tail):
     sa, sb = estimate_static_coefficients(a).coefficients, estimate_static_coefficients(b).coefficients
     for key in ("z_w", "z_ww", "m_w", "m_ww"):
         assert getattr(sb, key) == pytest.approx(getattr(sa, key), rel=1e-6, abs=1e-12), key
+
+
+def test_summary_takes_another_hulls_coefficients():
+    """``stability.summary`` (the TUI's figures) with the estimate: the same numbers as the plane functions."""
+    case = case_from_dict(CYL).case
+    c = current_coefficients(case, "estimate")
+    s = st.summary(case, statics=c.static, derivatives=c.derivatives, source="case")
+    assert s.vertical_critical_speed == st.vertical_critical_speeds(case, derivatives=c.derivatives, source="case")[0]
+    assert s.horizontal_critical_speed == st.horizontal_critical_speed(case, derivatives=c.derivatives, source="case")
+    eq = st.vertical_equilibria(case, math.inf, statics=c.static, derivatives=c.derivatives, source="case")
+    assert s.stable_pitch_infinite_speed == tuple(e.angle for e in eq if e.stable)

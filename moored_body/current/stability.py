@@ -692,10 +692,16 @@ class StabilitySummary:
     stable_pitch_infinite_speed: tuple[float, ...]  #: rad, the stable pitch equilibria at infinite speed
 
 
-def summary(case: Case) -> StabilitySummary:
-    """The stability figures of a case (SI), for displays such as the TUI."""
-    crit, crit_s = vertical_critical_speeds(case)
-    eq = vertical_equilibria(case, math.inf)
+def summary(case: Case, *, statics: StaticCoefficients = TABLE_4, derivatives: StabilityDerivatives = TABLE_5,
+            source: str = "table") -> StabilitySummary:
+    """The stability figures of a case (SI), for displays such as the TUI.
+
+    ``statics``, ``derivatives``, ``source``: another hull's coefficients (Tables 4 and 5 by default; with
+    others pass ``source="case"``, e.g. from :func:`moored_body.current.estimate.current_coefficients`).
+    """
+    kw = {"derivatives": derivatives, "source": source}
+    crit, crit_s = vertical_critical_speeds(case, **kw)
+    eq = vertical_equilibria(case, math.inf, statics=statics, **kw)
     return StabilitySummary(vertical_critical_speed=crit, vertical_critical_speed_eq16=crit_s,
-                            horizontal_critical_speed=horizontal_critical_speed(case),
+                            horizontal_critical_speed=horizontal_critical_speed(case, **kw),
                             stable_pitch_infinite_speed=tuple(float(e.angle) for e in eq if e.stable))
