@@ -232,3 +232,30 @@ def test_first_harmonic_in_line_without_reversal_is_exact(v, frac, phase):
     fy, fz, my, mz = first_harmonic(v, 0.0, a, 0.0)
     assert abs(fy - (-2 * v * a)) <= 1e-12 * max(v * v, 1e-300) and abs(fz) <= 1e-15
     assert my == pytest.approx(-v * v - abs(a) ** 2 / 2, rel=1e-12)
+
+
+def test_along_with_the_current_loads_against_the_time_domain_default():
+    """Head seas on a 0.3 m/s head current with the current's Table 4 and Table 5 loads too (the time-domain
+    model's default, ``current_loads=True``): 1 ft at 0.33 rad/s (the pitch resonance), first harmonics over
+    periods 40-60.  Measured (time / frequency domain): surge 1.015, pitch 0.999, tension 1.001; the
+    strip drag alone against the same record: pitch 0.534, tension 0.643 (Table 5's pitch damping M'_q and
+    lift Z'_q and Table 4's Munk moment dominate the pitch in a head current)."""
+    from moored_body.current.statics import TABLE_4, TABLE_5
+    from moored_body.time_domain import TimeDomainSettings, WaveField, simulate
+
+    case = scheme_a()
+    a, w, u = 1.0 * FT, 0.33, 0.3
+    period = 2 * math.pi / w
+    ts = simulate(case, WaveField(kind="regular", amplitude=a, omega=w), TimeDomainSettings(damping="quadratic"),
+                  duration=60 * period, dt=period / 40, current_speed=u, current_direction=math.pi)
+    sel = ts.t >= 40 * period
+    fd = rao_in_current(case, np.array([w]), amplitude=a, current_speed=u, current_direction=math.pi,
+                        current_loads=(TABLE_4, TABLE_5))
+    drag = rao_in_current(case, np.array([w]), amplitude=a, current_speed=u, current_direction=math.pi)
+    assert fd.converged.all()
+    for m, want, want_drag in (("surge", 1.015, 1.018), ("pitch", 0.999, 0.534), ("tension", 1.001, 0.643)):
+        h1 = abs(2 * np.mean(ts[m][sel] * np.exp(1j * w * ts.t[sel])))
+        ratio = h1 / (abs(getattr(fd, m)[0]) * a)
+        assert ratio == pytest.approx(1.0, abs=0.05), f"{m}: time / frequency domain = {ratio:.4f}"
+        assert ratio == pytest.approx(want, abs=0.01), f"{m}: time / frequency domain = {ratio:.4f}"
+        assert h1 / (abs(getattr(drag, m)[0]) * a) == pytest.approx(want_drag, abs=0.01), m

@@ -234,8 +234,62 @@ def _system(case, omega):
     return c, coef, f, zz
 
 
+def _load_constants(case, loads) -> dict[str, float]:
+    """Dimensional constants of the current's static (Table 4 style) and derivative (Table 5 style) loads, as
+    :class:`moored_body.time_domain.loads.CurrentLoads` sets them (N, N m per (m/s)^2 and per m/s)."""
+    static, d = loads
+    length = case.body.hull.length
+    h = 0.5 * RHO_SEA
+    f2, f3, f4 = h * length**2, h * length**3, h * length**4
+    xg = case.body.x_g / length
+    lin = static.m_w - xg * static.z_w  # Eq. (15a), corrected sign of the x_G Z term (moment about O)
+    quad = static.m_ww - xg * static.z_ww  # Eq. (15a), corrected
+    return {"z4": f2 * static.z_w, "zz4": f2 * static.z_ww, "m4": f3 * lin, "mm4": f3 * quad,  # Table 4
+            "zw": f2 * d.z_w, "zq": f3 * d.z_q, "mw": f3 * d.m_w, "mq": f4 * d.m_q,  # Table 5, (C1)-(C2)
+            "yv": f2 * d.z_w, "yr": -f3 * d.z_q, "nv": -f3 * d.m_w, "nr": f4 * d.m_q}  # Y'_v = Z'_w, Y'_r = -Z'_q ...
+
+
+def _current_loads(k: dict, cx: float, cy: float, q5, q6, v0, v1, v3, v4):
+    """The current's static and derivative loads (N, N m) at attitude ``(q5, q6)`` (rad) and body velocities
+    (surge, sway m/s; pitch, yaw rate rad/s), as the time-domain model's ``CurrentLoads.static + dynamic``:
+    returns ``(F1, F2, F3, M5, M6)``, each of the broadcast shape."""
+    c5, s5, c6, s6 = np.cos(q5), np.sin(q5), np.cos(q6), np.sin(q6)
+    u1 = -cx * c6 - cy * s6  # the body relative to the water, yaw then pitch (bow down)
+    v = cx * s6 - cy * c6
+    u, w = u1 * c5, u1 * s5
+    c = np.hypot(v, w)
+    z = k["z4"] * u * w + k["zz4"] * w * c  # Table 4, Eq. (15a)
+    m = k["m4"] * u * w + k["mm4"] * w * c
+    y = k["z4"] * u * v + k["zz4"] * v * c  # Table 4, Eq. (15b): Y'_v = Z'_w, Y'_v|v| = Z'_w|w|
+    n = -k["m4"] * u * v - k["mm4"] * v * c  # N_O = -M_O by symmetry
+    ub = v0 * c6 + v1 * s6  # the body's velocity in body axes (heave restrained)
+    vm, wm = -v0 * s6 + v1 * c6, ub * s5
+    au = np.abs(u)
+    z = z + k["zw"] * u * wm + k["zq"] * au * v3  # Table 5, (C1)-(C2)
+    m = m + k["mw"] * u * wm + k["mq"] * au * v3
+    y = y + k["yv"] * u * vm + k["yr"] * au * v4  # Table 5, (C8)-(C9)
+    n = n + k["nv"] * u * vm + k["nr"] * au * v4
+    x1 = z * s5  # to the earth axes (the body-axis x force is 0)
+    return x1 * c6 - y * s6, x1 * s6 + y * c6, z * c5, m, n
+
+
+def _loads_harmonics(k, cx, cy, mean_q, xi, omega):
+    """First harmonics (n_omega, 5) and means (n_omega, 5) of :func:`_current_loads` for the attitude
+    ``mean_q + Re(xi e^{-i phi})`` (``xi`` (n_omega, 4): surge, sway, pitch, yaw amplitudes)."""
+    phi = 2 * np.pi * (np.arange(N_PHASE) + 0.5) / N_PHASE
+    e = np.exp(-1j * phi)[None, :]
+    iw = -1j * omega[:, None]
+    q5 = mean_q[:, [0]] + np.real(xi[:, [2]] * e)
+    q6 = mean_q[:, [1]] + np.real(xi[:, [3]] * e)
+    vel = [np.real(iw * xi[:, [j]] * e) for j in range(4)]
+    f = np.stack(_current_loads(k, cx, cy, q5, q6, *vel), axis=1)  # (n_omega, 5, N_PHASE)
+    ec = np.conj(np.exp(-1j * phi)) * (2.0 / N_PHASE)
+    return f @ ec, f.mean(-1)
+
+
 def rao_in_current(case, omega, *, amplitude: float, current_speed: float, current_direction: float = 0.0,
-                   mean_yaw: float = 0.0, tol: float = TOL, max_iter: int = MAX_ITER) -> CurrentRAO:
+                   mean_yaw: float = 0.0, current_loads=None, tol: float = TOL,
+                   max_iter: int = MAX_ITER) -> CurrentRAO:
     """RAOs of ``case`` in regular waves of ``amplitude`` (m) on a current (m/s, towards ``current_direction``
     rad from the body's x axis at rest), the strip drag linearised about the current and the mean attitude
     it sets, by harmonic balance (module docstring, docs/theory.md#waves-and-current).
@@ -280,6 +334,20 @@ def rao_in_current(case, omega, *, amplitude: float, current_speed: float, curre
     mean_q = np.zeros((nw, 2))  # mean pitch, yaw (rad); the yaw has no restoring: held at mean_yaw
     mean_q[:, 1] = mean_yaw
     conv = np.zeros(nw, bool)
+    kload = None if current_loads is None else _load_constants(case, current_loads)
+
+    def load_terms(xi, mean_q):
+        """First harmonics, means and the finite-difference linearisation (preconditioner) of the current loads."""
+        if kload is None:
+            return np.zeros((nw, 5), complex), np.zeros((nw, 5)), np.zeros((nw, 5, 4), complex)
+        h0, m0 = _loads_harmonics(kload, cx, cy, mean_q, xi, omega)
+        jac = np.zeros((nw, 5, 4), complex)
+        for j in range(4):
+            eps = 1e-6 * max(float(np.abs(xi[:, j]).max()), 1e-6)
+            d = np.zeros((nw, 4), complex)
+            d[:, j] = eps
+            jac[:, :, j] = (_loads_harmonics(kload, cx, cy, mean_q, xi + d, omega)[0] - h0) / eps
+        return h0, m0, jac
 
     def strip_terms(xi, mean_q):
         """First harmonics of the strip drag increment, its diagonal linearisation (the preconditioner) and means."""
@@ -304,13 +372,16 @@ def rao_in_current(case, omega, *, amplitude: float, current_speed: float, curre
         h, mean, lin = strip_terms(xi, mean_q)
         hx = h[:, [0, 0, 2, 3]].copy()
         hx[:, 0] = 0.0  # the strip drag has no surge component
+        hl, ml, jl = load_terms(xi, mean_q)
+        hx = hx + hl[:, [0, 1, 3, 4]]
+        lin = lin + jl[:, [0, 1, 3, 4], :]
         b11 = (8 / (3 * math.pi)) * xuu * omega * np.abs(xi[:, 0])  # (B3-a): axial current not in X_uu here
         zt = zz - lin
         zt[:, 0, 0] -= iw[:, 0] * b11
         rhs = fw + hx - np.einsum("wij,wj->wi", lin, xi)
         new = np.linalg.solve(zt, rhs[..., None])[..., 0]
         # mean attitude: pitch (and surge) from the linear restoring of Eqs. (5)-(6); yaw held (no restoring)
-        m5 = np.linalg.solve(c_rest[np.ix_([0, 3], [0, 3])], np.stack([np.zeros(nw), mean[:, 2]]))[1]
+        m5 = np.linalg.solve(c_rest[np.ix_([0, 3], [0, 3])], np.stack([ml[:, 0], mean[:, 2] + ml[:, 3]]))[1]
         scale = np.maximum(np.abs(new).max(axis=1, keepdims=True), 1e-300)
         err = np.max(np.abs(new - xi) / scale, axis=1)
         err = np.maximum(err, np.abs(m5 - mean_q[:, 0]) / np.maximum(np.abs(m5), MEAN_PITCH_FLOOR))
@@ -322,10 +393,11 @@ def rao_in_current(case, omega, *, amplitude: float, current_speed: float, curre
     if not conv.all():
         log.warning("current-linearised RAO: %d of %d frequencies not converged", (~conv).sum(), nw)
     h, mean, _ = strip_terms(xi, mean_q)
-    # Eq. (10) with the strip drag's vertical force: T_03 = F_03 + omega^2 (-m x_G + A35) xi_05 + H_3
-    t3 = (amp * f[:, 2] + omega**2 * (-coef.m * coef.x_g + coef.a35)[0] * xi[:, 2] + h[:, 1]) / amp
-    mean5 = np.zeros((nw, 5))
-    mean5[:, 1:] = mean
+    hl, ml, _ = load_terms(xi, mean_q)
+    # Eq. (10) with the vertical force of the drag and the current loads: T_03 = F_03 + w^2 (-m x_G + A35) xi_05 + H_3
+    t3 = (amp * f[:, 2] + omega**2 * (-coef.m * coef.x_g + coef.a35)[0] * xi[:, 2] + h[:, 1] + hl[:, 2]) / amp
+    mean5 = ml.copy()
+    mean5[:, 1:] += mean
     offset = np.zeros((nw, 3))
     sp = np.ix_([0, 3], [0, 3])
     offset[:, [0, 2]] = np.linalg.solve(c_rest[sp], mean5[:, [0, 3]].T).T  # surge, pitch (Eqs. 5-6 statics)
