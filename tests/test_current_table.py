@@ -78,3 +78,40 @@ def test_cli_text_json_and_refusals(capsys):
         assert main(["current-raos", *argv]) == 2
         err = capsys.readouterr().err.strip().split("error: ", 1)[1]
         assert err.startswith(f"{name}: allowed") and REFUSAL_RE.match(err), err
+
+
+def test_with_the_current_loads_the_head_current_damps_the_resonance():
+    """With Table 4/5's loads (the time-domain default model, checked in test_current_rao.py): in a head current
+    the report's pitch RAO at the resonance is 1.74 times too large at 0.5 kn and 3.00 times at 1 kn, its
+    tension RAO 1.54 and 1.47 times (the strip drag alone: 1.03, 1.10 and 0.94, 0.95); across and oblique
+    rows are flagged: with the current loads they are no heading equilibrium."""
+    from moored_body.current.statics import TABLE_4, TABLE_5
+
+    rows = zero_current_error_table(current_loads=(TABLE_4, TABLE_5), directions=("along", "across"))
+    wp = round(float(default_omega(scheme_a())[1]), 3)
+    by = {(round(r.speed / KNOT, 3), r.direction, round(r.omega, 3)): r for r in rows}
+    for u, p, t in ((0.5, 1.74, 1.54), (1.0, 3.00, 1.47)):
+        r = by[(u, "along", wp)]
+        assert r.current_loads and r.equilibrium and r.converged
+        assert r.pitch_ratio == pytest.approx(p, abs=0.01) and r.tension_ratio == pytest.approx(t, abs=0.01), r
+    assert not any(r.equilibrium for r in rows if r.direction == "across")
+
+
+def test_cli_current_loads_uses_the_case_coefficients(tmp_path, capsys):
+    p = tmp_path / "cyl.toml"
+    body = ('units = "si"\n[hull]\nlength = 4.0\nradius = 0.3\n[body]\nstatic_tension = 300.0\nzg = -0.03\n'
+            'attachment_offset = 0.3\ngyration_radius = 1.0\n[mooring]\ndepth = 40.0\ncable_length = 6.0\n')
+    p.write_text(body)
+    argv = ["current-raos", "--case", str(p), "--speed", "0.3", "--directions", "along", "--omega", "0.5"]
+    assert main(argv) == 0  # the strip drag needs no current coefficients
+    capsys.readouterr()
+    assert main([*argv, "--current-loads"]) == 2
+    assert "current.coefficients: allowed" in capsys.readouterr().err
+    p.write_text(body + '[current]\ncoefficients = "estimate"\n')
+    js = io.StringIO()
+    with contextlib.redirect_stdout(js):
+        assert main([*argv, "--current-loads", "--json"]) == 0
+    d = json.loads(js.getvalue())
+    assert d["current_coefficients"]["estimate"] is True and d["rows"]["equilibrium"] == [True]
+    assert main([*argv, "--current-loads"]) == 0
+    assert "ESTIMATE" in capsys.readouterr().out

@@ -400,22 +400,31 @@ def _current_raos(args) -> int:
         raise CliError(refusal("--speed", 0.0, "(0, 50]", SPEED.unit(s), detail="0 is the zero-current RAO itself"))
     amp = AMPLITUDE if args.wave_amplitude is None else positive_option(args, "wave-amplitude", args.wave_amplitude,
                                                                          LENGTH)
+    coeffs = require_current_coefficients(args, case) if args.current_loads else None
     rows = zero_current_error_table(case, speeds=speeds, directions=args.directions, omega=args.omega,
-                                    amplitude=amp)
+                                    amplitude=amp,
+                                    current_loads=None if coeffs is None else (coeffs.static, coeffs.derivatives))
     fields = ("speed", "direction", "direction_angle", "omega", "pitch_zero", "pitch_current", "pitch_ratio",
-              "tension_zero", "tension_current", "tension_ratio", "converged")
+              "tension_zero", "tension_current", "tension_ratio", "converged", "equilibrium")
     cols = {f: [getattr(r, f) for r in rows] for f in fields}
-    require_finite("current-raos", {f: cols[f] for f in fields if f not in ("direction", "converged")})
+    require_finite("current-raos", {f: cols[f] for f in fields if f not in ("direction", "converged", "equilibrium")})
     if args.json:
         units = {"speed": "m/s", "direction_angle": "rad", "omega": "rad/s", "pitch_zero": "rad/m",
                  "pitch_current": "rad/m", "pitch_ratio": "1", "tension_zero": "N/m", "tension_current": "N/m",
-                 "tension_ratio": "1", "converged": "1", "wave_amplitude": "m"}
-        emit_json({"wave_amplitude": amp, "rows": cols}, units, case)
+                 "tension_ratio": "1", "converged": "1", "equilibrium": "1", "wave_amplitude": "m"}
+        payload = {"wave_amplitude": amp, "rows": cols,
+                   "current_coefficients": None if coeffs is None else coeffs.as_dict()}
+        if coeffs is not None:
+            units["current_coefficients"] = _COEFF_UNITS
+        emit_json(payload, units, case)
         return 0
     pu, tu, su = ANGLE_PER_LENGTH.unit(s), FORCE_PER_LENGTH.unit(s), SPEED.unit(s)
     print(f"Case: {describe_case(case, s)}")
+    if coeffs is not None:
+        print(_coefficients_text(coeffs) + " (the current's static and derivative loads in the current model)")
     print(f"Where the zero-current RAOs (the report's, App. B drag at C_D A = {LENGTH.from_si(amp, s):g} "
-          f"{LENGTH.unit(s)} x C_D) go wrong in a current: strip drag linearised about the current "
+          f"{LENGTH.unit(s)} x C_D) go wrong in a current: strip drag"
+          f"{' and the current loads' if coeffs is not None else ''} linearised about the current "
           f"(docs/theory.md#waves-and-current), waves {LENGTH.from_si(amp, s):g} {LENGTH.unit(s)}; "
           "ratio = zero-current / in current")
     head = [f"speed {su}", "current", "omega rad/s", f"pitch 0 {pu}", f"pitch U {pu}", "ratio", f"tension 0 {tu}",
@@ -424,10 +433,14 @@ def _current_raos(args) -> int:
              f"{ANGLE_PER_LENGTH.from_si(r.pitch_zero, s):.4g}", f"{ANGLE_PER_LENGTH.from_si(r.pitch_current, s):.4g}",
              f"{r.pitch_ratio:.3f}", f"{FORCE_PER_LENGTH.from_si(r.tension_zero, s):.4g}",
              f"{FORCE_PER_LENGTH.from_si(r.tension_current, s):.4g}", f"{r.tension_ratio:.3f}",
-             "" if r.converged else "not converged"] for r in rows]
+             ("" if r.converged else "not converged") + ("" if r.equilibrium else " not an equilibrium heading")]
+            for r in rows]
     print(table(head, body))
     print("current directions relative to the body's mean heading: along = from ahead (180 deg), across = 90 deg, "
-          "oblique = 135 deg; strip drag only (Table 4/5 lift terms not included)")
+          "oblique = 135 deg; " + ("strip drag and the current's static and derivative loads (across and oblique are "
+                                   "no heading equilibrium with them: the body turns towards the current, Eq. 15b)"
+                                   if coeffs is not None else "strip drag only (add --current-loads for the "
+                                   "current's static and derivative loads)"))
     if not all(r.converged for r in rows):
         print("  warning: the current-linearised fixed point was not reached where marked")
     return 0
@@ -479,6 +492,9 @@ def register(subparsers) -> None:
     p.add_argument("--omega", type=parse_float, nargs="+", default=None,
                    help="wave frequencies [rad/s] (default 0.25, the pitch resonance, 0.5, 1.0)")
     p.add_argument("--wave-amplitude", type=parse_float, default=None, help="wave amplitude A [m | ft] (default 1 ft)")
+    p.add_argument("--current-loads", action="store_true",
+                   help="add the current's static and derivative loads (Tables 4 and 5, or the case file's [current] "
+                        "coefficients or estimate) to the current-linearised model, as the time-domain model's default")
     add_case_options(p)
     add_checked(p, "--speed", "--omega", "--wave-amplitude")
     p.set_defaults(func=_current_raos)

@@ -52,6 +52,8 @@ MAX_ITER = 400
 #: rad: the mean pitch converges relative to its value or to this floor (a mean pitch that is 0 by symmetry
 #: is rounding noise, whose relative change never settles)
 MEAN_PITCH_FLOOR = 1e-6
+#: relative tolerance of the mean pitch (it changes the linearisation only through V, weakly)
+MEAN_TOL = 1e-6
 
 
 @dataclass(frozen=True)
@@ -384,12 +386,13 @@ def rao_in_current(case, omega, *, amplitude: float, current_speed: float, curre
         m5 = np.linalg.solve(c_rest[np.ix_([0, 3], [0, 3])], np.stack([ml[:, 0], mean[:, 2] + ml[:, 3]]))[1]
         scale = np.maximum(np.abs(new).max(axis=1, keepdims=True), 1e-300)
         err = np.max(np.abs(new - xi) / scale, axis=1)
-        err = np.maximum(err, np.abs(m5 - mean_q[:, 0]) / np.maximum(np.abs(m5), MEAN_PITCH_FLOOR))
-        conv = err <= tol
-        xi = 0.5 * (xi + new) if not conv.all() else new
-        mean_q[:, 0] = m5
+        err_mean = np.abs(m5 - mean_q[:, 0]) / np.maximum(np.abs(m5), MEAN_PITCH_FLOOR)
+        conv = (err <= tol) & (err_mean <= MEAN_TOL)
         if conv.all():
+            xi, mean_q[:, 0] = new, m5
             break
+        xi = 0.5 * (xi + new)  # relaxed fixed point
+        mean_q[:, 0] = 0.5 * (mean_q[:, 0] + m5)
     if not conv.all():
         log.warning("current-linearised RAO: %d of %d frequencies not converged", (~conv).sum(), nw)
     h, mean, _ = strip_terms(xi, mean_q)

@@ -10,7 +10,10 @@ Defaults: Scheme A's nominal case in head seas, 1 ft waves (``C_D A = 1 ft`` wit
 1 knot, the current along (from ahead), across and oblique (135 deg) to the body, and the frequencies
 0.25 rad/s, the pitch resonance (Table 2's formula, :func:`moored_body.frequency.rao.natural_frequencies`),
 0.5 and 1.0 rad/s.  The mean yaw is the rest heading (the current's direction is relative to the body's
-mean heading).
+mean heading).  ``current_loads=(static, derivatives)`` adds the current's Table 4/5 style loads to the
+current-linearised model (as the time-domain model's default); with them only ``along`` is a heading
+equilibrium (Eq. 15b: 0 and +-21.9 deg from the current for Scheme A), so the across and oblique rows are
+then at a heading the body does not keep (``equilibrium`` False).
 """
 
 from __future__ import annotations
@@ -53,6 +56,12 @@ class ZeroCurrentRow:
         Zero-current over in-current.
     converged : bool
         The current-linearised fixed point was reached.
+    current_loads : bool
+        The current's static and derivative loads are in the current-linearised model.
+    equilibrium : bool
+        The heading is an equilibrium of the model's mean yaw moment (always with the strip drag alone,
+        whose yaw has no restoring and whose mean yaw moment the table does not balance: see the module
+        docstring; with the current loads only ``along``).
     """
 
     speed: float
@@ -66,6 +75,8 @@ class ZeroCurrentRow:
     pitch_ratio: float
     tension_ratio: float
     converged: bool
+    current_loads: bool = False
+    equilibrium: bool = True
 
 
 def default_omega(case: Case) -> np.ndarray:
@@ -76,7 +87,7 @@ def default_omega(case: Case) -> np.ndarray:
 
 
 def zero_current_error_table(case: Case | None = None, *, speeds=SPEEDS, directions=tuple(DIRECTIONS),
-                             omega=None, amplitude: float = AMPLITUDE) -> list[ZeroCurrentRow]:
+                             omega=None, amplitude: float = AMPLITUDE, current_loads=None) -> list[ZeroCurrentRow]:
     """Rows ``(speed, direction, omega)``: the zero-current pitch and tension RAOs beside the current-linearised
     ones and their ratio (module docstring).
 
@@ -92,6 +103,8 @@ def zero_current_error_table(case: Case | None = None, *, speeds=SPEEDS, directi
         Wave frequencies (default :func:`default_omega`).
     amplitude : float, m
         Wave amplitude ``A`` (the zero-current RAOs use ``C_D A`` with the case's ``C_D``).
+    current_loads : (static, derivatives), optional
+        Table 4 and Table 5 style coefficients of the current's loads (module docstring); None: strip drag only.
 
     Raises
     ------
@@ -112,14 +125,16 @@ def zero_current_error_table(case: Case | None = None, *, speeds=SPEEDS, directi
     rows = []
     for u in speeds:
         for d in directions:
-            c = rao_in_current(case, w, amplitude=amplitude, current_speed=float(u), current_direction=DIRECTIONS[d])
+            c = rao_in_current(case, w, amplitude=amplitude, current_speed=float(u), current_direction=DIRECTIONS[d],
+                               current_loads=current_loads)
             pc, tc = np.abs(c.pitch), np.abs(c.tension)
             for k in range(w.size):
                 rows.append(ZeroCurrentRow(
                     speed=float(u), direction=d, direction_angle=DIRECTIONS[d], omega=float(w[k]),
                     pitch_zero=float(p0[k]), pitch_current=float(pc[k]), tension_zero=float(t0[k]),
                     tension_current=float(tc[k]), pitch_ratio=float(p0[k] / pc[k]),
-                    tension_ratio=float(t0[k] / tc[k]), converged=bool(c.converged[k])))
+                    tension_ratio=float(t0[k] / tc[k]), converged=bool(c.converged[k]),
+                    current_loads=current_loads is not None, equilibrium=current_loads is None or d == "along"))
     return rows
 
 
