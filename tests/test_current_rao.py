@@ -259,3 +259,32 @@ def test_along_with_the_current_loads_against_the_time_domain_default():
         assert ratio == pytest.approx(1.0, abs=0.05), f"{m}: time / frequency domain = {ratio:.4f}"
         assert ratio == pytest.approx(want, abs=0.01), f"{m}: time / frequency domain = {ratio:.4f}"
         assert h1 / (abs(getattr(drag, m)[0]) * a) == pytest.approx(want_drag, abs=0.01), m
+
+
+def test_irregular_head_current_with_the_current_loads_against_the_time_domain_default():
+    """The Gaussian linearisation with Table 4/5's loads too (``_loads_gaussian``) against the time domain's
+    default model (``current_loads=True``): h_1/3 = 20 ft, 3 h after 1800 s (200 components, seed 7), head
+    seas on a 0.3 m/s head current.  Measured (time / frequency domain): surge 1.002, pitch 1.004, tension
+    0.990 (standard errors 1.1-1.4 %); the strip drag alone against the same record: pitch 0.877."""
+    from moored_body.current.statics import TABLE_4, TABLE_5
+    from moored_body.frequency.current_rao import significant_in_current
+    from moored_body.time_domain import TimeDomainSettings, WaveField, simulate
+
+    case = scheme_a()
+    hs, u, start = 20.0 * FT, 0.3, 1800.0
+    wf = WaveField(kind="irregular", hs=hs, n_components=200, seed=7, omega_min=0.25, omega_max=1.4)
+    ts = simulate(case, wf, TimeDomainSettings(ramp_time=300.0, max_step=0.1), duration=start + 3 * 3600.0, dt=0.1,
+                  record_every=5, current_speed=u, current_direction=math.pi)
+    sel = ts.t > start
+    grid = np.linspace(0.25, 1.4, 400)
+    fd = significant_in_current(case, [hs], current_speed=u, current_direction=math.pi, omega=grid,
+                                current_loads=(TABLE_4, TABLE_5))
+    drag = significant_in_current(case, [hs], current_speed=u, current_direction=math.pi, omega=grid)
+    assert fd.converged.all()
+    for m, key, want in (("surge", "surge", 1.002), ("pitch", "pitch", 1.004), ("tension", "tension_oscillatory",
+                                                                               0.990)):
+        got = 2 * np.std(ts[key][sel])
+        ratio = got / float(fd.significant[m][0])
+        assert ratio == pytest.approx(1.0, abs=0.05), f"{m}: time / frequency domain = {ratio:.4f}"
+        assert ratio == pytest.approx(want, abs=0.01), f"{m}: time / frequency domain = {ratio:.4f}"
+    assert 2 * np.std(ts["pitch"][sel]) / float(drag.significant["pitch"][0]) == pytest.approx(0.877, abs=0.01)

@@ -289,6 +289,41 @@ def _loads_harmonics(k, cx, cy, mean_q, xi, omega):
     return f @ ec, f.mean(-1)
 
 
+def _loads_gaussian(k, cx, cy, pitch: float, yaw: float, iw, sv: float, sw: float):
+    """Gaussian linearisation ``d(F1, F2, F3, M5, M6)/d(xi)`` (n_omega, 5, 4) of :func:`_current_loads` about the
+    mean attitude ``(pitch, yaw)`` (rad) at rest, and the loads there (5,).
+
+    The bilinear terms (``u w``, ``|u| q`` ...) by their derivatives at the mean (finite differences, exact to
+    first order); the quadratic crossflow terms ``w c``, ``v c`` (``c = |(v, w)|``) by the Gaussian expectation
+    ``E[d(w c)/dw]`` (:func:`gaussian_coefficients`) for the standard deviations ``sv, sw`` (m/s) of the
+    attitude's relative cross-flow ``(v, w)``.
+    """
+    kb = dict(k, zz4=0.0, mm4=0.0)
+    s0 = np.array([pitch, yaw, 0.0, 0.0, 0.0, 0.0])
+    f0 = np.array(_current_loads(kb, cx, cy, *s0))
+    g = np.zeros((5, 6))
+    for i in range(6):  # state: pitch, yaw (rad), surge, sway velocity (m/s), pitch, yaw rate (rad/s)
+        d = s0.copy()
+        d[i] += 1e-7
+        g[:, i] = (np.array(_current_loads(kb, cx, cy, *d)) - f0) / 1e-7
+    nw = iw.shape[0]
+    sm = np.zeros((nw, 6, 4), complex)  # state amplitudes per xi = (surge, sway, pitch, yaw)
+    sm[:, 0, 2] = sm[:, 1, 3] = 1.0
+    sm[:, 2, 0] = sm[:, 3, 1] = sm[:, 4, 2] = sm[:, 5, 3] = iw[:, 0]
+    lin = g[None] @ sm
+    wy, wz, jac = water_crossflow(cx, cy, pitch, yaw)
+    gy, gz = gaussian_coefficients(-wy, -wz, sv, sw)  # the body relative to the water is -W
+    dv = -np.array([0.0, 0.0, jac["y5"], jac["y6"]])  # d(v, w)/d(xi)
+    dw = -np.array([0.0, 0.0, jac["z5"], jac["z6"]])
+    z, m = k["zz4"] * gz * dw, k["mm4"] * gz * dw  # Table 4's quadratic terms, Eq. (15a)
+    y, n = k["zz4"] * gy * dv, -k["mm4"] * gy * dv  # Eq. (15b)
+    c5, s5, c6, s6 = math.cos(pitch), math.sin(pitch), math.cos(yaw), math.sin(yaw)
+    lin = lin + np.stack([z * s5 * c6 - y * s6, z * s5 * s6 + y * c6, z * c5, m, n])[None]
+    f0 = f0 + np.array(_current_loads(dict(k, z4=0.0, m4=0.0, zw=0.0, zq=0.0, mw=0.0, mq=0.0, yv=0.0, yr=0.0,
+                                           nv=0.0, nr=0.0), cx, cy, *s0))  # the quadratic terms at the mean
+    return lin, f0, dv, dw
+
+
 def rao_in_current(case, omega, *, amplitude: float, current_speed: float, current_direction: float = 0.0,
                    mean_yaw: float = 0.0, current_loads=None, tol: float = TOL,
                    max_iter: int = MAX_ITER) -> CurrentRAO:
@@ -450,7 +485,8 @@ def gaussian_mean_increment(vy, vz, sy, sz, n: int = 40):
 
 
 def significant_in_current(case, hs, *, current_speed: float, current_direction: float = 0.0, mean_yaw: float = 0.0,
-                           spectrum=None, omega=None, tol: float = 1e-8, max_iter: int = 300) -> CurrentSeaway:
+                           current_loads=None, spectrum=None, omega=None, tol: float = 1e-8,
+                           max_iter: int = 300) -> CurrentSeaway:
     """Significant amplitudes in irregular seas on a current: the strip drag linearised by the Gaussian
     expectation (``gaussian_coefficients``) about the current at the mean attitude on every strip, the
     oscillation of the relative velocity being the section's motion less the attitude's cross-flow change
@@ -482,11 +518,14 @@ def significant_in_current(case, hs, *, current_speed: float, current_direction:
     mean = np.zeros((hs.size, 5))
     conv = np.zeros(hs.size, bool)
     floor = 1e-12  # m/s: a direction this sea does not excite (head seas: u_y) has sigma 0
+    kload = None if current_loads is None else _load_constants(case, current_loads)
     for j, h in enumerate(hs):
         spec = spectrum.density(omega, h)
         sa = np.full((2, x.size), 0.05)  # std of the relative oscillation u - dW per strip, m/s
         sb = np.zeros(2)  # std of the attitude's cross-flow change dW (uniform), m/s
+        sl = np.zeros(2)  # std of the attitude's relative cross-flow (v, w) in the current loads, m/s
         pitch0 = 0.0
+        ll, fl = np.zeros((omega.size, 5, 4), complex), np.zeros(5)
         for _ in range(max_iter):
             wy, wz, jac = water_crossflow(cx, cy, pitch0, mean_yaw)
             vy, vz = -wy, -wz
@@ -494,6 +533,9 @@ def significant_in_current(case, hs, *, current_speed: float, current_direction:
             gby, gbz = gaussian_coefficients(vy, vz, sb[0], sb[1])  # of the static drag at the attitude
             lin = _linear_drag(x, cn, iw, jac, (gay, gaz), (gby, gbz))  # rows F2, F3, M5, M6
             zt = zz - lin[:, [0, 0, 2, 3], :] * np.array([0, 1, 1, 1])[None, :, None]
+            if kload is not None:
+                ll, fl, dv, dw = _loads_gaussian(kload, cx, cy, pitch0, mean_yaw, iw, sl[0], sl[1])
+                zt = zt - ll[:, [0, 1, 3, 4], :]
             xi = np.linalg.solve(zt, fw[..., None])[..., 0]  # (n_omega, 4) per unit amplitude
             uy, uz, dwy, dwz = _columns(x, iw, jac, xi)
             na = np.sqrt(np.stack([np.trapezoid(np.abs(uy - dwy) ** 2 * spec[:, None], omega, axis=0),
@@ -507,20 +549,27 @@ def significant_in_current(case, hs, *, current_speed: float, current_direction:
                     err = max(err, float(np.max(np.abs(new[live] - old[live]) / new[live])))
             sa = np.where(na > floor, 0.5 * (sa + na), 0.0)
             sb = np.where(nb > floor, 0.5 * (sb + nb), 0.0)
+            if kload is not None:
+                nl = np.sqrt(np.array([np.trapezoid(np.abs(xi @ dv) ** 2 * spec, omega),
+                                       np.trapezoid(np.abs(xi @ dw) ** 2 * spec, omega)]))
+                live = nl > floor
+                if live.any():
+                    err = max(err, float(np.max(np.abs(nl[live] - sl[live]) / nl[live])))
+                sl = np.where(nl > floor, 0.5 * (sl + nl), 0.0)
             # mean drag increment (relative drag less the attitude's static drag) and the mean pitch it sets
             ay_m, az_m = gaussian_mean_increment(vy, vz, sa[0], sa[1])
             by_m, bz_m = gaussian_mean_increment(vy, vz, sb[0], sb[1])
             mf = np.array(_generalised(x, cn, ay_m - by_m, az_m - bz_m))
-            p_new = float(np.linalg.solve(c_rest[np.ix_([0, 3], [0, 3])], np.array([0.0, mf[2]]))[1])
+            p_new = float(np.linalg.solve(c_rest[np.ix_([0, 3], [0, 3])], np.array([fl[0], mf[2] + fl[3]]))[1])
             err = max(err, abs(p_new - pitch0) / max(abs(p_new), MEAN_PITCH_FLOOR))
             pitch0 = p_new
             if err <= tol:
                 conv[j] = True
                 break
-        t3 = f[:, 2] + t35 * xi[:, 2] + (lin[:, 1, :] * xi).sum(1)  # Eq. (10) with the strip drag's heave force
+        t3 = f[:, 2] + t35 * xi[:, 2] + ((lin[:, 1, :] + ll[:, 2, :]) * xi).sum(1)  # Eq. (10), drag and loads' heave
         for m, v in zip(modes, (xi[:, 0], xi[:, 1], xi[:, 2], xi[:, 3], t3)):
             sig[m][j] = 2.0 * np.sqrt(np.trapezoid(np.abs(v) ** 2 * spec, omega))  # Eq. (12)
-        mean[j] = [0.0, *mf]
+        mean[j] = np.array([0.0, *mf]) + fl
     if not conv.all():
         log.warning("current-linearised seaway: %d of %d sea states not converged", (~conv).sum(), conv.size)
     return CurrentSeaway(hs=hs, significant=sig, mean_force=mean, converged=conv)
