@@ -53,8 +53,15 @@ __all__ = [
 
 #: The report's estimate at a non-zero equilibrium, stated in every result that uses it.
 SLOPE_ASSUMPTION = ("{name} at +-{angle:.2f} deg is the report's estimate: the slope of the infinite-speed static "
-                    "moment curve (Figure 34, Table 4 about O) at that angle; the other derivatives keep their Table 5 "
-                    "zero-angle values")
+                    "moment curve (Figure 34, {statics} about O) at that angle; the other derivatives keep their "
+                    "{derivatives}zero-angle values")
+
+
+def _slope_note(name: str, angle: float, statics: StaticCoefficients, derivatives: StabilityDerivatives) -> str:
+    """:data:`SLOPE_ASSUMPTION` naming Tables 4 and 5 when they are the coefficients used, else neutrally."""
+    return SLOPE_ASSUMPTION.format(name=name, angle=abs(math.degrees(angle)),
+                                   statics="Table 4" if statics == TABLE_4 else "the static coefficients",
+                                   derivatives="Table 5 " if derivatives == TABLE_5 else "")
 
 
 # -- parameters ---------------------------------------------------------------------------------
@@ -536,7 +543,7 @@ def vertical_equilibria(case: Case, speed: float, *, statics: StaticCoefficients
             mw, note = derivatives.m_w, None
         else:
             mw = float(moment_slope(case, a, statics))
-            note = SLOPE_ASSUMPTION.format(name="M'_w", angle=abs(math.degrees(a)))
+            note = _slope_note("M'_w", a, statics, derivatives)
         p = vertical_polynomial(case, u, alpha0=a, m_w=mw, **kw)
         roots = np.roots(strip_zero_roots(p)[0])
         simple = hurwitz_stable(pitch_quadratic(case, u, alpha0=a, m_w=mw, **kw))
@@ -564,7 +571,7 @@ def horizontal_equilibria(case: Case, speed: float, *, statics: StaticCoefficien
             nv, note = derivatives.n_v, None
         else:
             nv = -float(moment_slope(case, b, statics))
-            note = SLOPE_ASSUMPTION.format(name="N'_v", angle=abs(math.degrees(b)))
+            note = _slope_note("N'_v", b, statics, derivatives)
         if kinematics == "report":
             p = horizontal_cubic(case, u, n_v=nv, **kw)
             roots = np.roots(strip_zero_roots(p)[0])
@@ -685,10 +692,16 @@ class StabilitySummary:
     stable_pitch_infinite_speed: tuple[float, ...]  #: rad, the stable pitch equilibria at infinite speed
 
 
-def summary(case: Case) -> StabilitySummary:
-    """The stability figures of a case (SI), for displays such as the TUI."""
-    crit, crit_s = vertical_critical_speeds(case)
-    eq = vertical_equilibria(case, math.inf)
+def summary(case: Case, *, statics: StaticCoefficients = TABLE_4, derivatives: StabilityDerivatives = TABLE_5,
+            source: str = "table") -> StabilitySummary:
+    """The stability figures of a case (SI), for displays such as the TUI.
+
+    ``statics``, ``derivatives``, ``source``: another hull's coefficients (Tables 4 and 5 by default; with
+    others pass ``source="case"``, e.g. from :func:`moored_body.current.estimate.current_coefficients`).
+    """
+    kw = {"derivatives": derivatives, "source": source}
+    crit, crit_s = vertical_critical_speeds(case, **kw)
+    eq = vertical_equilibria(case, math.inf, statics=statics, **kw)
     return StabilitySummary(vertical_critical_speed=crit, vertical_critical_speed_eq16=crit_s,
-                            horizontal_critical_speed=horizontal_critical_speed(case),
+                            horizontal_critical_speed=horizontal_critical_speed(case, **kw),
                             stable_pitch_infinite_speed=tuple(float(e.angle) for e in eq if e.stable))
