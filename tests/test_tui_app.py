@@ -134,7 +134,8 @@ def test_switch_units_converts_and_round_trips():
         assert float(texts["heading"]) == pytest.approx(math.pi, rel=1e-6)
         assert str(app.query_one("#u-depth").render()) == "m"
         assert app.results.labels == ("CdA=0.061 m", "CdA=0.305 m", "CdA=0.61 m")  # legends follow the units
-        assert "Eq. 11 holds for wave amplitudes below 2.46 m" in app.results.limits[0]
+        # 8.09 ft since issue 11 (I_G proportional to the mass; 8.06 ft = 2.46 m before)
+        assert "Eq. 11 holds for wave amplitudes below 2.47 m" in app.results.limits[0]
         await pilot.press("f5")  # the SI form gives the same case
         await settle(pilot)
         case = app.results.members[0][1]

@@ -220,6 +220,14 @@ class MooredBodyApp(App[None]):
         self.action_show_tab("tab-study")
         self.query_one(StudyView).save()
 
+    def action_load_case(self) -> None:
+        """Pick a case file (dialog) and load it into the case form."""
+        self.query_one(CasePanel).browse()
+
+    def action_save_case(self) -> None:
+        """Save the form's case to the case-file path field (focuses it when empty)."""
+        self.query_one(CasePanel).save()
+
     def action_open_archive(self) -> None:
         self.action_show_tab("tab-archive")
         self.query_one(ArchiveView).pick()

@@ -1,19 +1,24 @@
-"""The case panel: every case parameter in a validated form, a units switch and presets.
+"""The case panel: every case parameter in a validated form, a units switch, presets and case files.
 
 The unit system is the app's (``MooredBodyApp.units``); the fields are
 :class:`~moored_body.tui.units_input.QuantityInput`, so a unit switch changes what is shown
-and never the case.
+and never the case.  A case file (issue 11) is read by the library in a worker and fills the form and
+its hull; the form's case is saved to a case file that reads back identically (:mod:`.case_files`).
 """
 
 from __future__ import annotations
 
-from textual import on
+from pathlib import Path
+
+from textual import on, work
 from textual.app import ComposeResult
 from textual.containers import Horizontal, VerticalScroll
 from textual.widgets import Button, Label, RadioSet, Select, Static
 
-from .core import LENGTH, Case, scheme_a
-from .messages import CaseApplied, CaseInvalid
+from .case_files import CaseSource, default_current, refusal_text, write_case_file
+from .core import LENGTH, Case, HullProfile, MooredBodyError, load_case, refusal, scheme_a, scheme_a_hull
+from .file_picker import CASE_SUFFIXES, FilePicker
+from .messages import CaseApplied, CaseFileLoaded, CaseFileRefused, CaseFileSaved, CaseInvalid
 from .model import (
     CDA_CODEC,
     CDA_REPORT,
@@ -28,7 +33,7 @@ from .model import (
     field_codec,
 )
 from .toggles import Radio
-from .units_input import QuantityInput
+from .units_input import QuantityInput, TextInput
 
 #: short titles of the presets (the Select is narrow); the full title is in the tooltip / label
 PRESET_SHORT = {"nominal": "Nominal (Figure 3)", "depth": "Water depth family", "cable": "Cable length family",
@@ -46,6 +51,13 @@ class CasePanel(VerticalScroll):
     def __init__(self, case: Case | None = None, system: str = "us", **kw) -> None:
         super().__init__(**kw)
         self.case = case or scheme_a()
+        #: the case the form's fields change (its hull, and its radius of gyration where I_G is blank): the
+        #: built-in Scheme A case, the case given at start, or the loaded case file's
+        self.base_case = self.case
+        #: the case file the form's case came from (none: built-in or given at start)
+        self.source = CaseSource()
+        #: the last file saved (shown until the next load)
+        self.saved_path = ""
         self._initial_system = system
         self.preset = PRESET_BY_KEY["nominal"]
         #: the case the preset set (the reference of the "edited" note)
@@ -88,6 +100,16 @@ class CasePanel(VerticalScroll):
             yield Label(LENGTH.unit(system), id="u-cda", classes="field-unit", markup=False)
         yield Button("Apply (Enter, F5)", id="apply", variant="primary", compact=True)
         yield Static("", id="case-error", markup=False)
+        with Horizontal(classes="field-row case-file-row -first"):
+            yield Label("Case file", classes="case-file-label", markup=False)
+            yield TextInput("", placeholder="case.toml (Enter loads)", id="case-path", compact=True,
+                            tooltip="a TOML case file (issue 11): Enter or Load reads it into the form, Save writes "
+                                    "the form's case to it")
+        with Horizontal(classes="field-row case-file-row"):
+            yield Button("Browse...", id="case-browse", compact=True)
+            yield Button("Load", id="case-load", compact=True)
+            yield Button("Save", id="case-save", compact=True)
+        yield Static(self._source_text(), id="case-file-status", markup=False)
 
     def on_mount(self) -> None:
         self.watch(self.app, "units", self._units_changed, init=False)
@@ -103,7 +125,7 @@ class CasePanel(VerticalScroll):
     def read_case(self) -> Case:
         """The form's case, each field from its typed origin (raises FormError)."""
         vals = {name: (inp.si(), inp.typed_text(), inp.typed_system()) for name, inp in self.inputs().items()}
-        return case_from_values(vals, self.system)
+        return case_from_values(vals, self.system, self.base_case)
 
     def read_cda(self) -> tuple[float, ...]:
         return tuple(self.query_one("#f-cda", QuantityInput).si())
@@ -145,7 +167,11 @@ class CasePanel(VerticalScroll):
         return edits(case, self.preset_case, self.system, skip)
 
     def _preset_text(self) -> str:
-        text = self.preset.title
+        label = self.source.label
+        if label and self.preset.key == "nominal":
+            text = f"Case file {label}"
+        else:
+            text = self.preset.title + (f" (on {label})" if label else "")
         if self.edited:
             text += " - edited: " + ", ".join(self.edited)
         return text
@@ -176,6 +202,7 @@ class CasePanel(VerticalScroll):
         if self.edited:
             self.edited = self._edits(self.case)
             self._show_preset_status()
+        self._show_source()
 
     # -- events ---------------------------------------------------------------------------
     @on(QuantityInput.Submitted, ".field-input")
@@ -196,9 +223,160 @@ class CasePanel(VerticalScroll):
         if preset is self.preset:
             return
         self.preset = preset
-        base = scheme_a(**preset.base)
+        base = self.base_case.replace(**preset.base) if preset.base else self.base_case
         if preset.key == "deep":
             base = family(base, preset)[0][1]
         self.preset_case = base
         self.set_case(base)
         self.apply()
+
+    # -- case files ------------------------------------------------------------------------------
+    def _hull_text(self) -> str:
+        hull, s = self.base_case.body.hull, self.system
+        if hull == scheme_a_hull():
+            what = "Scheme A hull"
+        elif isinstance(hull, HullProfile):
+            what = "hemisphere, cylinder, cone"
+        else:
+            shapes = [g.shape for g in hull.segments]
+            what = (f"{len(hull.segments[0].points)} (s, R) points" if shapes == ["points"]
+                    else ", ".join(shapes))
+        text = (f"{what}: L {LENGTH.from_si(hull.length, s):.4g} {LENGTH.unit(s)}, "
+                f"R0 {LENGTH.from_si(hull.radius, s):.4g} {LENGTH.unit(s)}")
+        k = self.base_case.body.gyration_radius
+        if k is not None:
+            text += f"; I_G blank: m k_G^2, k_G {LENGTH.from_si(k, s):.4g} {LENGTH.unit(s)}"
+        return text
+
+    def _source_text(self) -> str:
+        if self.saved_path:
+            head = f"Saved {self.saved_path} (reads back identically)"
+        elif self.source.path:
+            cur = self.source.current or "none given"
+            head = f"Loaded {self.source.path}; current loads: {cur}"
+        elif self.base_case is self.case and self.base_case.body.hull == scheme_a_hull():
+            head = "No case file: the built-in Scheme A case"
+        else:
+            head = "No case file: the case given at start"
+        return f"{head}. Hull: {self._hull_text()}"
+
+    def _show_source(self) -> None:
+        self.query_one("#case-file-status", Static).update(self._source_text())
+
+    def _path_text(self) -> str:
+        return self.query_one("#case-path", TextInput).value.strip()
+
+    def _refuse(self, action: str, text: str) -> None:
+        err = self.query_one("#case-error", Static)
+        err.update(text)
+        err.add_class("-shown")
+        self.app.notify(text, title=f"Case file not {'loaded' if action == 'load' else 'saved'}", severity="error",
+                        timeout=8)
+
+    def load(self, path: str | Path | None = None) -> None:
+        """Read the case file ``path`` (default: the path field) in a worker; the form follows when it is valid."""
+        if path is not None:
+            self.query_one("#case-path", TextInput).value = str(path)
+        text = self._path_text()
+        if not text:
+            self._refuse("load", refusal("case file", "empty", "the path of a TOML case file", raw=True))
+            return
+        self._load_worker(text)
+
+    @work(thread=True, exclusive=True, group="case-file")
+    def _load_worker(self, path: str) -> None:
+        try:
+            cf = load_case(Path(path).expanduser())
+        except (MooredBodyError, OSError) as exc:  # the library refuses in the one format; nothing else leaks
+            self.post_message(CaseFileRefused("load", refusal_text(exc, path)))
+            return
+        self.post_message(CaseFileLoaded(cf))
+
+    def save(self, path: str | Path | None = None) -> bool:
+        """Write the form's case to ``path`` (default: the path field) in a worker. Returns False (and says
+        why) when the form is invalid or no path is given."""
+        if path is not None:
+            self.query_one("#case-path", TextInput).value = str(path)
+        text = self._path_text()
+        if not text:
+            self._refuse("save", refusal("case file", "empty", "a path ending in .toml", raw=True))
+            self.query_one("#case-path", TextInput).focus()
+            return False
+        try:
+            case = self.read_case()
+        except FormError as exc:
+            self._mark(exc.field)
+            self._refuse("save", str(exc))
+            return False
+        source = self.source if case.body.hull == self.base_case.body.hull else CaseSource()
+        self._save_worker(text, case, source.name, default_current(case, source))
+        return True
+
+    @work(thread=True, exclusive=True, group="case-file")
+    def _save_worker(self, path: str, case: Case, name: str, current: str | None) -> None:
+        try:
+            p = write_case_file(path, case, name=name, current=current)
+        except (MooredBodyError, OSError) as exc:
+            self.post_message(CaseFileRefused("save", refusal_text(exc, path)))
+            return
+        self.post_message(CaseFileSaved(str(p), case))
+
+    def browse(self) -> None:
+        """Pick a case file in a dialog; it is loaded on Enter / Load."""
+        text = self._path_text()
+        start = Path(text).expanduser().parent if text else Path.cwd()
+        self.app.push_screen(FilePicker(start if start.is_dir() else Path.cwd(), title="Load a case file (.toml)",
+                                        suffixes=CASE_SUFFIXES, placeholder="path to a case file (.toml)",
+                                        button="Load"), self._picked)
+
+    def _picked(self, path: Path | None) -> None:
+        if path is not None:
+            self.load(path)
+
+    @on(CaseFileLoaded)
+    def _loaded(self, event: CaseFileLoaded) -> None:
+        event.stop()
+        cf = event.case_file
+        self.base_case = self.preset_case = cf.case
+        self.source = CaseSource(path=cf.path, name=cf.name, current=cf.current)
+        self.saved_path = ""
+        self.preset = PRESET_BY_KEY["nominal"]
+        with self.prevent(Select.Changed):
+            self.query_one("#preset", Select).value = "nominal"
+        self.set_case(cf.case)
+        self._show_source()
+        if self.apply():
+            self.app.notify(f"{cf.name or Path(cf.path).name}: {self._hull_text()}", title="Case file loaded",
+                            timeout=4)
+
+    @on(CaseFileSaved)
+    def _saved(self, event: CaseFileSaved) -> None:
+        event.stop()
+        self.saved_path = event.path
+        self._show_source()
+        err = self.query_one("#case-error", Static)
+        err.update("")
+        err.remove_class("-shown")
+        self.app.notify(f"{event.path}", title="Case file saved", timeout=4)
+
+    @on(CaseFileRefused)
+    def _refused(self, event: CaseFileRefused) -> None:
+        event.stop()
+        self._refuse(event.action, event.text)
+
+    @on(TextInput.Submitted, "#case-path")
+    def _path_submitted(self, event: TextInput.Submitted) -> None:
+        event.stop()
+        self.load()
+
+    @on(Button.Pressed, "#case-load")
+    def _load_pressed(self) -> None:
+        self.load()
+
+    @on(Button.Pressed, "#case-save")
+    def _save_pressed(self) -> None:
+        self.save()
+
+    @on(Button.Pressed, "#case-browse")
+    def _browse_pressed(self) -> None:
+        self.browse()

@@ -11,6 +11,8 @@ ACTIONS: tuple[tuple[str, str, str], ...] = (
     ("Help", "Show the help screen", "help"),
     ("Switch units", "Toggle SI / US (ft, lbf, deg)", "toggle_units"),
     ("Recompute case", "Validate the case form and recompute the results", "recompute"),
+    ("Load case file", "Pick a TOML case file and load it into the case form (its hull too)", "load_case"),
+    ("Save case file", "Save the form's case to the case-file path (reads back identically)", "save_case"),
     ("Run study", "Run the study defined in the Study tab", "run_study"),
     ("Run time domain", "Run the time-domain case defined in the Time tab", "run_time"),
     ("Cancel job", "Cancel the running study or time-domain job", "cancel_job"),

@@ -33,10 +33,15 @@ from moored_body import (
 )
 from moored_body.current import stability as _stability
 from moored_body.current import statics as _current_statics
+from moored_body.frequency import current_rao as _current_rao
 from moored_body.frequency import rao as _freq
 from moored_body.frequency import seaway as _seaway
+from moored_body.model import casefile as _casefile
+from moored_body.model import geometry as _geometry
 from moored_body.model import parameters as _parameters
+from moored_body.model import spectra as _spectra
 from moored_body.model import units
+from moored_body.model.errors import refusal
 from moored_body.studies import definition as study_layer
 from moored_body.studies.analyses import time_domain as time_domain_analysis
 
@@ -61,6 +66,29 @@ PARAMETERS = _parameters.CASE_PARAMETERS
 DRAG_PER_LENGTH = _parameters.DRAG_PER_LENGTH
 stability_summary = _stability.summary
 bifurcation_speed = _current_statics.bifurcation_speed
+#: the analysis settings of the one parameter table (sea, current, wave amplitude ranges and units), by name
+ANALYSIS_PARAMETERS = {p.name: p for p in _parameters.ANALYSIS_PARAMETERS}
+
+#: case files (issue 11): reading and validating them is the library's (:mod:`moored_body.model.casefile`)
+load_case = _casefile.load_case
+CaseFile = _casefile.CaseFile
+CaseFileError = _casefile.CaseFileError
+scheme_a_path = _casefile.scheme_a_path
+CURRENT_SOURCES = _casefile.CURRENT_SOURCES
+#: hull classes (what a case file's ``[hull]`` table builds)
+HullProfile, ProfileHull, Segment = _geometry.HullProfile, _geometry.ProfileHull, _geometry.Segment
+scheme_a_hull = _geometry.scheme_a_hull
+
+#: sea spectra and directional spreading (issue 11, part 3)
+SPECTRUM_KINDS: tuple[str, ...] = _spectra.KINDS
+SPREADING_KINDS: tuple[str, ...] = _spectra.SPREADING_KINDS
+make_spectrum = _spectra.make_spectrum
+Spreading = _spectra.Spreading
+PiersonMoskowitz = _spectra.PiersonMoskowitz
+Tabulated = _spectra.Tabulated
+
+#: regular-wave RAOs in a steady current, the strip drag linearised about it (issue 11, part 4)
+rao_in_current = _current_rao.rao_in_current
 
 __all__ = [
     "RAO", "ArchiveError", "Case", "MooredBodyError", "NaturalFrequencies", "ParameterError", "Study", "SweepAxis",
@@ -70,5 +98,7 @@ __all__ = [
     "ANGLE_PER_LENGTH", "FREQUENCY", "TIME", "DIMENSIONLESS", "MODES", "CDA_A", "ANGLE_LIMIT", "CDA_ENVELOPE",
     "CASE_PARAMETERS", "PARAMETERS", "DRAG_PER_LENGTH", "time_domain_analysis", "stability_summary", "TABLE_4",
     "TABLE_5",
-    "bifurcation_speed",
+    "bifurcation_speed", "ANALYSIS_PARAMETERS", "load_case", "CaseFile", "CaseFileError", "scheme_a_path",
+    "CURRENT_SOURCES", "HullProfile", "ProfileHull", "Segment", "scheme_a_hull", "SPECTRUM_KINDS", "SPREADING_KINDS",
+    "make_spectrum", "Spreading", "PiersonMoskowitz", "Tabulated", "rao_in_current", "refusal",
 ]

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 from textual.message import Message
 
-from .core import Case
+from .core import Case, CaseFile
 
 
 class CaseApplied(Message):
@@ -30,6 +30,30 @@ class CaseInvalid(Message):
         super().__init__()
         self.field = field
         self.text = text
+
+
+@dataclass
+class CaseFileLoaded(Message):
+    """A case file was read and validated by the library (worker thread)."""
+
+    case_file: CaseFile
+
+
+@dataclass
+class CaseFileSaved(Message):
+    """The case was written to ``path`` and read back identically (worker thread)."""
+
+    path: str
+    case: Case
+
+
+@dataclass
+class CaseFileRefused(Message):
+    """Loading or saving (``action``: "load" or "save") a case file was refused; ``text`` is the one-line
+    refusal."""
+
+    action: str
+    text: str
 
 
 @dataclass

@@ -151,7 +151,7 @@ def restate(exc: ParameterError, system: str) -> FormError:
     return FormError(exc.name, f"{label}: allowed {exc.allowed} {si_unit} (SI). Got: {got} = {got_si} {si_unit}")
 
 
-def case_from_texts(texts: Mapping[str, str], system: str) -> Case:
+def case_from_texts(texts: Mapping[str, str], system: str, base: Case | None = None) -> Case:
     """Build a :class:`Case` from form texts in ``system`` ("si" or "us").
 
     Raises
@@ -161,12 +161,14 @@ def case_from_texts(texts: Mapping[str, str], system: str) -> Case:
         ParameterError restated).
     """
     vals = {f.name: (parse_field(f, texts.get(f.name, ""), system), texts.get(f.name, ""), system) for f in FIELDS}
-    return case_from_values(vals, system)
+    return case_from_values(vals, system, base)
 
 
-def case_from_values(values: Mapping[str, tuple[float | None, str, str]], system: str = "us") -> Case:
+def case_from_values(values: Mapping[str, tuple[float | None, str, str]], system: str = "us",
+                     base: Case | None = None) -> Case:
     """Build a :class:`Case` from parsed fields: name -> (SI value or None, text, unit system of
-    the text).  Messages name the text in its unit; the core's range in ``system``."""
+    the text), on ``base`` (default Scheme A; a loaded case file's case keeps its hull, and its radius
+    of gyration where ``I_G`` is blank).  Messages name the text in its unit; the core's range in ``system``."""
     vals = {k: v[0] for k, v in values.items()}
 
     def text(name: str) -> str:
@@ -179,8 +181,10 @@ def case_from_values(values: Mapping[str, tuple[float | None, str, str]], system
     if vals["submergence"] is not None and not math.isinf(depth):
         raise FormError("submergence", "Submergence: allowed only with infinite depth (blank otherwise: it is "
                                        f"depth - cable length). Got: {text('submergence')}")
+    if changes["inertia_cg"] is not None:
+        changes["gyration_radius"] = None  # an explicit I_G replaces the file's radius of gyration
     try:
-        return scheme_a(**changes)
+        return (scheme_a() if base is None else base).replace(**changes)
     except ParameterError as exc:
         raise restate(exc, system) from None
 
