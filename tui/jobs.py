@@ -171,12 +171,22 @@ def compute_results(members: Sequence[tuple[str, Case]], cda: Sequence[float], *
     r_w = rao(cases, omega=om, cda=cdas)
     sw, sw_labels = None, ()
     if with_seaway:
-        env = np.array(sorted({*CDA_ENVELOPE, *cda}))
-        sw = significant([c for _, c in members], np.linspace(*HS_RANGE, N_HS), cda=env)
+        sw = compute_seaway(members, cda)
         sw_labels = tuple(lab for lab, _ in members)
     res = Results(members=tuple(members), cda=tuple(cda), labels=(), rao_lambda=r_l, rao_omega=r_w, natural=nat,
                   seaway=sw, seaway_labels=sw_labels, pitch_wavelength=lam_p)
     return relabel(res, system)
+
+
+def compute_seaway(members: Sequence[tuple[str, Case]], cda: Sequence[float], spectrum=None, spreading=None):
+    """The seaway statistics of a case family against h_1/3 (:data:`HS_RANGE`), over the report's C_D A
+    envelope and the form's damping factors, in the sea of ``spectrum`` (None: Eq. 13) and ``spreading``
+    (None: long-crested), by :func:`moored_body.frequency.seaway.significant`."""
+    env = np.array(sorted({*CDA_ENVELOPE, *cda}))
+    kw = {} if spectrum is None and spreading is None else {"spectrum": spectrum, "spreading": spreading}
+    if kw.get("spreading") is None:
+        kw.pop("spreading", None)
+    return significant([c for _, c in members], np.linspace(*HS_RANGE, N_HS), cda=env, **kw)
 
 
 def relabel(res: Results, system: str) -> Results:
@@ -205,5 +215,5 @@ def mode_values(r: RAO, mode: str) -> np.ndarray:
     return np.where(r.converged & np.isfinite(a), a, np.nan)
 
 
-__all__ = ["Results", "compute_results", "relabel", "curve_cases", "mode_values", "warnings_for",
+__all__ = ["Results", "compute_results", "compute_seaway", "relabel", "curve_cases", "mode_values", "warnings_for",
            "FLAG_TEXT", "WAVELENGTH_RANGE", "OMEGA_RANGE", "HS_RANGE", "grids"]

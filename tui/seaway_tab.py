@@ -1,16 +1,23 @@
-"""Seaway tab: significant amplitudes against significant wave height, C_D A envelope (Eq. 12)."""
+"""Seaway tab: significant amplitudes against significant wave height, C_D A envelope (Eq. 12), in the sea the
+tab's options describe (issue 11: Pierson-Moskowitz, two-parameter, JONSWAP or tabulated spectra, long- or
+short-crested).  The report's sea is the results' own statistics; any other is computed in a worker by the
+library's ``significant(..., spectrum=, spreading=)``."""
 
 from __future__ import annotations
 
 import numpy as np
-from textual import on
+from textual import on, work
 from textual.app import ComposeResult
 from textual.containers import Horizontal, VerticalScroll
-from textual.widgets import Label, Select, Static
+from textual.widgets import Button, Label, Select, Static
 
-from .core import LENGTH, MODES, TIME
-from .jobs import Results
+from .core import LENGTH, MODES, SPECTRUM_KINDS, SPREADING_KINDS, TIME, MooredBodyError
+from .jobs import Results, compute_seaway
+from .messages import JobFinished
+from .model import FormError
 from .plots import AMPLITUDE_QUANTITY, PlotPanel, SeawayPlot
+from .sea_form import DEFAULT_TEXTS, USED_BY, Sea, sea_from_texts, used
+from .units_input import TextInput
 
 #: Seaway attribute -> label
 STATISTICS = {
@@ -20,8 +27,20 @@ STATISTICS = {
 }
 
 
+#: the spectrum and spreading choices, short (the toolbar is narrow at 100 columns)
+KIND_SHORT = {"pm": "P-M (Eq. 13)", "two-parameter": "two-parameter", "jonswap": "JONSWAP", "tabulated": "tabulated"}
+SPREADING_SHORT = {"none": "none", "cos-2s": "cos-2s", "cos-n": "cos^n"}
+#: field -> (label, input width class, unit label)
+SEA_INPUTS = {"tp": ("T_p", "sea-num", "s"), "tz": ("T_z", "sea-num", "s"), "gamma": ("gamma", "sea-num", ""),
+              "spreading_exponent": ("exponent", "sea-num", ""), "directions": ("dirs", "sea-count", "")}
+SEA_TIPS = {"tp": "peak period (two-parameter or JONSWAP)",
+            "tz": "zero-crossing period (two-parameter, instead of T_p)",
+            "gamma": "JONSWAP peak enhancement, 1 to 10", "spectrum_file": "CSV with a header f or omega, then S",
+            "spreading_exponent": "s of cos-2s or n of cos^n, (0, 100]", "directions": "directions, 1 to 361"}
+
+
 class SeawayView(VerticalScroll):
-    """Pierson-Moskowitz seas (Eq. 13): envelope over C_D A of the significant amplitude."""
+    """Significant amplitudes against h_1/3, envelope over C_D A, in the chosen sea."""
 
     def __init__(self, **kw) -> None:
         super().__init__(classes="tab-view", **kw)
@@ -29,6 +48,11 @@ class SeawayView(VerticalScroll):
         self.system = "us"
         self.mode = "pitch"
         self.statistic = "significant"
+        #: the sea shown (default: the report's, the results' own statistics)
+        self.sea = Sea()
+        #: (sea, members, Seaway) of the last worker run for a sea other than the report's
+        self.sea_result: tuple | None = None
+        self.sea_error = ""
 
     def compose(self) -> ComposeResult:
         with Horizontal(classes="toolbar"):
@@ -38,14 +62,132 @@ class SeawayView(VerticalScroll):
             yield Label("Statistic", markup=False)
             yield Select([(label, key) for key, label in STATISTICS.items()], value=self.statistic,
                          allow_blank=False, id="seaway-stat", compact=True)
+        with Horizontal(classes="toolbar"):
+            yield Label("Spectrum", markup=False)
+            yield Select([(KIND_SHORT[k], k) for k in SPECTRUM_KINDS], value="pm", allow_blank=False, id="sea-kind",
+                         compact=True, tooltip="sea spectrum: Eq. 13, two-parameter (T_p or T_z), JONSWAP, a CSV file")
+            yield Label("File", markup=False)
+            yield self._input("spectrum_file", "sea-file", placeholder="spectrum.csv")
+        with Horizontal(classes="toolbar"):
+            for f in ("tp", "tz", "gamma"):
+                yield from self._labelled(f)
+            yield Button("Apply sea", id="sea-apply", compact=True)
+        with Horizontal(classes="toolbar"):
+            yield Label("Spreading", markup=False)
+            yield Select([(SPREADING_SHORT[k], k) for k in SPREADING_KINDS], value="none", allow_blank=False,
+                         id="sea-spreading", compact=True, tooltip="directional spreading about the wave heading")
+            for f in ("spreading_exponent", "directions"):
+                yield from self._labelled(f)
+        yield Static("", id="sea-error", markup=False)
         yield PlotPanel(SeawayPlot(id="seaway-plot"))
         yield Static("", id="seaway-note", classes="tab-note", markup=False)
+
+    def _input(self, field: str, cls: str, placeholder: str = "") -> TextInput:
+        return TextInput(DEFAULT_TEXTS[field], placeholder=placeholder, id=f"sea-{field}",
+                         classes=f"sea-input {cls}", compact=True, tooltip=SEA_TIPS[field],
+                         disabled=not used(field, "pm", "none"))
+
+    def _labelled(self, field: str):
+        label, cls, unit = SEA_INPUTS[field]
+        yield Label(label, markup=False)
+        yield self._input(field, cls)
+        if unit:
+            yield Label(unit, classes="sea-unit", markup=False)
+
+    def on_mount(self) -> None:
+        self.watch(self.app, "units", self._units_changed, init=False)
+
+    def _units_changed(self, system: str) -> None:
+        self.system = system
+        self.redraw()
+
+    # -- the sea --------------------------------------------------------------------------------
+    def sea_inputs(self) -> dict[str, TextInput]:
+        return {f: self.query_one(f"#sea-{f}", TextInput) for f in USED_BY}
+
+    def choices(self) -> tuple[str, str]:
+        return str(self.query_one("#sea-kind", Select).value), str(self.query_one("#sea-spreading", Select).value)
+
+    def _enable(self) -> None:
+        kind, spreading = self.choices()
+        for f, inp in self.sea_inputs().items():
+            inp.disabled = not used(f, kind, spreading)
+
+    def apply_sea(self) -> bool:
+        """Read the sea options (the enabled fields only: the others are not used by the chosen kinds); show
+        the refusal, or compute the statistics in that sea. Returns True when valid."""
+        kind, spreading = self.choices()
+        texts = {f: inp.value for f, inp in self.sea_inputs().items() if not inp.disabled}
+        err = self.query_one("#sea-error", Static)
+        try:
+            sea = sea_from_texts(kind, spreading, texts, self.system)
+        except FormError as exc:
+            for f, inp in self.sea_inputs().items():
+                inp.set_class(f == exc.field, "-invalid-field")
+            self.sea_error = str(exc)
+            err.update(self.sea_error)
+            err.add_class("-shown")
+            return False
+        for inp in self.sea_inputs().values():
+            inp.remove_class("-invalid-field")
+        self.sea_error = ""
+        err.update("")
+        err.remove_class("-shown")
+        self.sea = sea
+        self._start()
+        self.redraw()
+        return True
+
+    def _start(self) -> None:
+        r = self.results
+        if r is None or self.sea.default:
+            return
+        if self.sea_result is not None and self.sea_result[0] == self.sea and self.sea_result[1] == r.members:
+            return
+        self._compute_sea(self.sea, r.members, r.cda)
+
+    @work(thread=True, exclusive=True, group="seaway")
+    def _compute_sea(self, sea: Sea, members, cda) -> None:
+        try:
+            sw = compute_seaway(members, cda, sea.spectrum, sea.spreading)
+        except MooredBodyError as exc:
+            self.post_message(JobFinished("seaway", result=(sea, members, None), error=str(exc)))
+            return
+        self.post_message(JobFinished("seaway", result=(sea, members, sw)))
+
+    def on_job_finished(self, event: JobFinished) -> None:
+        if event.job != "seaway":
+            return
+        event.stop()
+        sea, members, sw = event.result
+        if sea != self.sea:
+            return  # superseded
+        self.sea_result = (sea, members, sw)
+        if event.error:
+            self.sea_error = event.error
+            err = self.query_one("#sea-error", Static)
+            err.update(event.error)
+            err.add_class("-shown")
+        self.redraw()
+
+    def seaway(self):
+        """The statistics shown: the results' own (the report's sea) or the worker's for the chosen sea (None
+        while it computes)."""
+        r = self.results
+        if r is None:
+            return None
+        if self.sea.default:
+            return r.seaway
+        if self.sea_result is not None and self.sea_result[0] == self.sea and self.sea_result[1] == r.members:
+            return self.sea_result[2]
+        return None
 
     def show(self, results: Results | None = None, system: str | None = None) -> None:
         if results is not None:
             self.results = results
         if system is not None:
             self.system = system
+        self._start()
         self.redraw()
 
     def redraw(self) -> None:
@@ -57,7 +199,13 @@ class SeawayView(VerticalScroll):
         if r.seaway is None:
             plot.message("seaway statistics not computed (with_seaway=False)")
             return
-        sw = r.seaway
+        sw = self.seaway()
+        sea_text = f"Sea: {self.sea.describe(s)}."
+        if sw is None:
+            failed = self.sea_result is not None and self.sea_result[0] == self.sea and self.sea_error
+            plot.message("not computed (the refusal is above)" if failed else "computing the seaway statistics...")
+            note.update(sea_text)
+            return
         stat = self.statistic
         q = TIME if stat == "zero_crossing_period" else AMPLITUDE_QUANTITY[self.mode]
         a = np.asarray(getattr(sw, stat)[self.mode])
@@ -77,7 +225,7 @@ class SeawayView(VerticalScroll):
                      f"{np.min(slack[..., -1]):.3g}..{np.max(slack[..., -1]):.3g} per hour.")
         n_bad = int(np.count_nonzero(~np.asarray(sw.converged)))
         flags = [f"{k}: {int(np.count_nonzero(v))} of {v.size} points" for k, v in sw.flags.items() if np.any(v)]
-        note.update("A_1/3 = 2 sqrt(m0), RAOs over the report's 0.25..1.4 rad/s band. "
+        note.update(sea_text + " A_1/3 = 2 sqrt(m0), RAOs over the report's 0.25..1.4 rad/s band. "
                     + ("Flags raised (significant amplitudes): " + "; ".join(flags) + "." if flags
                        else "No validity flag raised.")
                     + slack_txt + (f" Not converged: {n_bad} points." if n_bad else ""))
@@ -91,3 +239,18 @@ class SeawayView(VerticalScroll):
     def _mode(self, event: Select.Changed) -> None:
         self.mode = str(event.value)
         self.redraw()
+
+    @on(Select.Changed, "#sea-kind")
+    @on(Select.Changed, "#sea-spreading")
+    def _sea_choice(self) -> None:
+        self._enable()
+        self.apply_sea()
+
+    @on(TextInput.Submitted, ".sea-input")
+    def _sea_submitted(self, event: TextInput.Submitted) -> None:
+        event.stop()
+        self.apply_sea()
+
+    @on(Button.Pressed, "#sea-apply")
+    def _sea_apply(self) -> None:
+        self.apply_sea()
