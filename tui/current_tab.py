@@ -13,10 +13,10 @@ import math
 
 import numpy as np
 from rich.text import Text
-from textual import work
+from textual import on, work
 from textual.app import ComposeResult
-from textual.containers import VerticalScroll
-from textual.widgets import DataTable, Static
+from textual.containers import Horizontal, VerticalScroll
+from textual.widgets import ContentSwitcher, DataTable, RadioSet, Static
 
 from .core import (
     ANGLE,
@@ -32,8 +32,10 @@ from .core import (
     stability_summary,
     steady_attitude,
 )
+from .current_waves import WavesCurrentView
 from .messages import JobFinished
 from .plots import LinePlot, PlotPanel
+from .toggles import Radio
 
 #: current speeds of the attitude curves, 0 to 3 knots (m/s)
 SPEEDS = np.linspace(0.0, 3.0, 31) * SPEED.factor
@@ -73,7 +75,8 @@ def _speed_text(v, system: str) -> str:
 
 
 class CurrentView(VerticalScroll):
-    """Stability and current summary (report: "Body attitude in a steady current")."""
+    """Stability and current summary (report: "Body attitude in a steady current"), and the RAOs in waves on a
+    current beside the report's zero-current ones (issue 11, :class:`WavesCurrentView`)."""
 
     def __init__(self, **kw) -> None:
         super().__init__(classes="tab-view", **kw)
@@ -85,12 +88,32 @@ class CurrentView(VerticalScroll):
         return self.app.units
 
     def compose(self) -> ComposeResult:
-        yield Static("Steady current: stable attitude and cable (Figures 34-36), dynamic stability (Eq. 16, "
-                     "App. C), Tables 4-5", classes="tab-note", markup=False)
-        yield DataTable(id="cur-table", zebra_stripes=True, show_cursor=False)
-        yield Static("", id="cur-note", classes="warnings", markup=False)
-        yield PlotPanel(CurrentPlot(id="cur-plot"))
-        yield Static("", id="cur-coefficients", markup=False)
+        with Horizontal(classes="toolbar"):
+            with RadioSet(id="cur-show", compact=True):
+                yield Radio("Steady current", value=True, id="cur-show-steady", compact=True)
+                yield Radio("Waves on a current (RAOs)", id="cur-show-waves", compact=True)
+        with ContentSwitcher(initial="cur-steady", id="cur-switcher"):
+            with VerticalScroll(id="cur-steady", classes="tab-subview"):
+                yield Static("Steady current: stable attitude and cable (Figures 34-36), dynamic stability (Eq. 16, "
+                             "App. C), Tables 4-5", classes="tab-note", markup=False)
+                yield DataTable(id="cur-table", zebra_stripes=True, show_cursor=False)
+                yield Static("", id="cur-note", classes="warnings", markup=False)
+                yield PlotPanel(CurrentPlot(id="cur-plot"))
+                yield Static("", id="cur-coefficients", markup=False)
+            yield WavesCurrentView(id="cur-waves", classes="tab-subview")
+
+    def show_view(self, view: str) -> None:
+        """Show ``"cur-steady"`` or ``"cur-waves"`` (the RAOs in a current, computed when first shown)."""
+        self.query_one(ContentSwitcher).current = view
+        with self.prevent(RadioSet.Changed):
+            self.query_one("#cur-show-steady" if view == "cur-steady" else "#cur-show-waves", Radio).value = True
+        if view == "cur-waves":
+            self.query_one(WavesCurrentView).ensure()
+
+    @on(RadioSet.Changed, "#cur-show")
+    def _show(self, event: RadioSet.Changed) -> None:
+        event.stop()
+        self.show_view("cur-waves" if event.pressed.id == "cur-show-waves" else "cur-steady")
 
     def on_mount(self) -> None:
         self.query_one(DataTable).add_columns("quantity", "value")
@@ -99,6 +122,7 @@ class CurrentView(VerticalScroll):
     def set_case(self, case: Case, system: str = "") -> None:
         self.case = case
         self._compute(case)
+        self.query_one(WavesCurrentView).set_case(case)
 
     def _units_changed(self, system: str) -> None:
         self.redraw()

@@ -23,8 +23,10 @@ from .core import (
     RAO,
     Case,
     NaturalFrequencies,
+    ParameterError,
     natural_frequencies,
     rao,
+    rao_in_current,
     significant,
     wavelength_from_omega,
 )
@@ -189,6 +191,65 @@ def compute_seaway(members: Sequence[tuple[str, Case]], cda: Sequence[float], sp
     return significant([c for _, c in members], np.linspace(*HS_RANGE, N_HS), cda=env, **kw)
 
 
+#: the frequency grid of the current tab's RAOs: the report's 0.25..1.4 rad/s band (its Figures' 50..1500 ft
+#: wavelengths at 120 ft depth, and the seaway's band), plus the case's natural frequencies inside it
+CURRENT_OMEGA = (0.25, 1.4, 47)
+
+
+@dataclass(frozen=True)
+class CurrentComparison:
+    """The report's zero-current RAOs beside the current-linearised ones of one case (SI).
+
+    ``zero`` is :func:`rao` at ``C_D A = C_D x amplitude`` (what ``rao_in_current`` returns at ``U = 0``);
+    ``current`` the :class:`~moored_body.frequency.current_rao.CurrentRAO`; ``ratio[mode]`` is
+    ``|zero| / |in current|`` (NaN where either is not converged or the response vanishes).
+    """
+
+    case: Case
+    omega: np.ndarray
+    amplitude: float
+    speed: float
+    direction: float
+    zero: dict
+    current: object
+    ratio: dict
+    converged: np.ndarray
+
+
+def compute_current_raos(case: Case, *, amplitude: float, speed: float, direction: float) -> CurrentComparison:
+    """The zero-current RAOs (the report's) and the RAOs in a current (``rao_in_current``) of ``case`` on
+    :data:`CURRENT_OMEGA` and the case's natural frequencies; wave amplitude (m), current speed (m/s) and the
+    direction it flows towards (rad from the body's x axis).
+
+    Raises
+    ------
+    MooredBodyError
+        (the library's), or a ParameterError for a statically unstable case or C_D = 0 (no drag to linearise).
+    """
+    cd = case.body.drag_coefficient
+    if not cd > 0:
+        raise ParameterError("drag_coefficient", cd, "(0, 10] for RAOs in a current (the strip drag is linearised "
+                             "about the current)")
+    nat = natural_frequencies(case)
+    w = np.linspace(*CURRENT_OMEGA[:2], CURRENT_OMEGA[2])
+    extra = np.array([float(np.ravel(v)[0]) for v in (nat.pitch, nat.surge)] + list(np.ravel(nat.sway_yaw)))
+    extra = extra[np.isfinite(extra) & (extra > w[0]) & (extra < w[-1])]
+    omega = np.unique(np.concatenate([w, extra]))
+    r0 = rao(case, omega=omega, cda=cd * amplitude)  # = rao_in_current(..., current_speed=0)
+    if "unstable" in r0.flags and np.any(r0.flags["unstable"]):
+        raise ParameterError("case", "statically unstable", "a statically stable case (no steady response exists)")
+    cur = rao_in_current(case, omega, amplitude=amplitude, current_speed=speed, current_direction=direction)
+    zero = {m: np.abs(getattr(r0, m)[0]) for m in MODES}
+    conv = np.asarray(r0.converged[0]) & np.asarray(cur.converged)
+    ratio = {}
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for m in MODES:
+            a = np.abs(getattr(cur, m))
+            ratio[m] = np.where(conv & (a > 0), zero[m] / a, np.nan)
+    return CurrentComparison(case=case, omega=omega, amplitude=float(amplitude), speed=float(speed),
+                             direction=float(direction), zero=zero, current=cur, ratio=ratio, converged=conv)
+
+
 def relabel(res: Results, system: str) -> Results:
     """``res`` with its texts (curve labels, warnings, validity limits) stated in ``system``;
     the SI arrays are reused, nothing is recomputed."""
@@ -215,5 +276,6 @@ def mode_values(r: RAO, mode: str) -> np.ndarray:
     return np.where(r.converged & np.isfinite(a), a, np.nan)
 
 
-__all__ = ["Results", "compute_results", "compute_seaway", "relabel", "curve_cases", "mode_values", "warnings_for",
+__all__ = ["Results", "compute_results", "compute_seaway", "CurrentComparison", "compute_current_raos",
+           "CURRENT_OMEGA", "relabel", "curve_cases", "mode_values", "warnings_for",
            "FLAG_TEXT", "WAVELENGTH_RANGE", "OMEGA_RANGE", "HS_RANGE", "grids"]
