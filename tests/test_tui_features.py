@@ -204,7 +204,8 @@ def test_palette_shows_a_tab_with_the_focus_inside_another():
 
 def test_help_is_current():
     assert "when the library provides it" not in HELP
-    for words in ("Alt+1", "case-analyses", "x range", "NetCDF", "matching coordinates", "typed"):
+    for words in ("Alt+1", "case-analyses", "x range", "NetCDF", "matching coordinates", "typed",
+                  "Case file", "JONSWAP", "Spreading", "Waves on a current"):
         assert words in HELP
 
 

@@ -82,3 +82,80 @@ def test_snapshot_help(snap_compare, size):
         await pilot.press("f1")
         await settle(pilot)
     assert snap_compare(_app(), terminal_size=SIZES[size], run_before=before)
+
+
+# -- issue 11: case files, the sea, waves on a current ---------------------------------------------
+CYL_TOML = """name = "test cylinder"
+units = "si"
+[hull]
+length = 4.0
+radius = 0.3
+nose = { shape = "ellipsoid", length = 0.3 }
+tail = { shape = "ellipsoid", length = 0.3 }
+[body]
+static_tension = 500.0
+zg = -0.05
+cg_from_nose = 2.02
+gyration_radius = 1.1
+[mooring]
+depth = 60.0
+cable_length = 20.0
+"""
+
+
+@pytest.mark.parametrize("size", SIZES)
+def test_snapshot_case_file_loaded(snap_compare, size, tmp_path, monkeypatch):
+    """A cylinder with hemispherical ends loaded from a case file: the form, its hull line, its RAOs.
+    (A relative path, so that the snapshot does not hold the temporary directory's name.)"""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "cyl.toml").write_text(CYL_TOML)
+
+    async def before(pilot):
+        await settle(pilot)
+        pilot.app.query_one("#case-panel").load("cyl.toml")
+        await settle(pilot)
+        pilot.app.clear_notifications()  # the toast's lifetime is a timing; the panel's lines are the state
+        await settle(pilot)
+    assert snap_compare(_app(), terminal_size=SIZES[size], run_before=before)
+
+
+@pytest.mark.parametrize("size", SIZES)
+def test_snapshot_case_file_refused(snap_compare, size, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "bad.toml").write_text(CYL_TOML.replace("gyration_radius", "gyration"))
+
+    async def before(pilot):
+        await settle(pilot)
+        pilot.app.query_one("#case-panel").load("bad.toml")
+        await settle(pilot)
+        pilot.app.clear_notifications()  # the toast's timing is not snapshotted; the panel's line is
+        await settle(pilot)
+    assert snap_compare(_app(), terminal_size=SIZES[size], run_before=before)
+
+
+@pytest.mark.parametrize("size", SIZES)
+def test_snapshot_seaway_jonswap_short_crested(snap_compare, size):
+    async def before(pilot):
+        await settle(pilot)
+        pilot.app.action_show_tab("tab-seaway")
+        await settle(pilot)
+        app = pilot.app
+        app.query_one("#sea-kind").value = "jonswap"
+        app.query_one("#sea-spreading").value = "cos-2s"
+        await settle(pilot)
+        app.query_one("#sea-tp").value = "9"
+        app.query_one("#seaway-view").apply_sea()
+        await settle(pilot)
+    assert snap_compare(_app(), terminal_size=SIZES[size], run_before=before)
+
+
+@pytest.mark.parametrize("size", SIZES)
+def test_snapshot_current_waves(snap_compare, size):
+    """The nominal case in a 0.6 knot cross current, 1 ft waves: the RAOs beside the report's."""
+    async def before(pilot):
+        await settle(pilot)
+        pilot.app.action_show_tab("tab-current")
+        await settle(pilot)
+        pilot.app.query_one("#current-view").show_view("cur-waves")
+        await settle(pilot)
+    assert snap_compare(_app(), terminal_size=SIZES[size], run_before=before)

@@ -100,13 +100,11 @@ class CasePanel(VerticalScroll):
             yield Label(LENGTH.unit(system), id="u-cda", classes="field-unit", markup=False)
         yield Button("Apply (Enter, F5)", id="apply", variant="primary", compact=True)
         yield Static("", id="case-error", markup=False)
-        with Horizontal(classes="field-row case-file-row -first"):
-            yield Label("Case file", classes="case-file-label", markup=False)
-            yield TextInput("", placeholder="case.toml (Enter loads)", id="case-path", compact=True,
+        with Horizontal(classes="field-row case-file-row"):
+            yield TextInput("", placeholder="case file.toml", id="case-path", compact=True,
                             tooltip="a TOML case file (issue 11): Enter or Load reads it into the form, Save writes "
                                     "the form's case to it")
-        with Horizontal(classes="field-row case-file-row"):
-            yield Button("Browse...", id="case-browse", compact=True)
+            yield Button("...", id="case-browse", compact=True, tooltip="pick a case file in a dialog")
             yield Button("Load", id="case-load", compact=True)
             yield Button("Save", id="case-save", compact=True)
         yield Static(self._source_text(), id="case-file-status", markup=False)
@@ -254,8 +252,8 @@ class CasePanel(VerticalScroll):
         elif self.source.path:
             cur = self.source.current or "none given"
             head = f"Loaded {self.source.path}; current loads: {cur}"
-        elif self.base_case is self.case and self.base_case.body.hull == scheme_a_hull():
-            head = "No case file: the built-in Scheme A case"
+        elif self.base_case.body.hull == scheme_a_hull():
+            return "No case file: the built-in Scheme A hull"
         else:
             head = "No case file: the case given at start"
         return f"{head}. Hull: {self._hull_text()}"

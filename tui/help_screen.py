@@ -30,6 +30,12 @@ depth); its members are overlaid in the plots.  After an edit the line under the
 the case names in the tabs say "edited" and list the changed values.  *Damping C_D A* is a
 comma-separated list of damping factors (report: 0.2 to 2.0 ft).
 
+*Case file*: a TOML case file (any body of revolution on its mooring, `--case FILE` of the CLI).
+**Enter** in the path field, **Load** or **Browse...** (a file dialog) reads it into the form, its
+hull included (the line below names the file and the hull); a bad file is refused with the key,
+value, allowed range and unit, and the form is left as it was.  **Save** writes the form's case to
+the path in SI, checked to read back as exactly the same case before it replaces the file.
+
 ## Tabs (Alt+1 .. Alt+7, Ctrl+PageDown / Ctrl+PageUp, or the palette's "Show ... tab")
 1. **RAO**: |response| per unit wave amplitude of surge, sway, pitch, yaw and tension against
    wavelength or frequency (Figures 3, 6-19), with validity warnings (Eq. 11 tension limit,
@@ -37,10 +43,16 @@ comma-separated list of damping factors (report: 0.2 to 2.0 ft).
    pitch resonance of every member.
 2. **Natural**: resonant frequencies (Table 2), coupled eigenfrequencies, pitch period and
    resonant wavelength, one column per case.
-3. **Seaway**: significant amplitudes (Eq. 12) in Pierson-Moskowitz seas against h_1/3, the
-   envelope over C_D A (Figures 21-32), slack-cable rate.
-4. **Current**: steady-current attitude and cable against speed (Figures 34-36), critical
-   speeds (Eq. 16, App. C), Tables 4 and 5.
+3. **Seaway**: significant amplitudes (Eq. 12) against h_1/3, the envelope over C_D A
+   (Figures 21-32), slack-cable rate, in the sea of the *Spectrum* (Pierson-Moskowitz Eq. 13,
+   two-parameter with T_p or T_z, JONSWAP with T_p and gamma, a tabulated CSV file) and
+   *Spreading* (none, cos-2s or cos^n with its exponent and number of directions) options.
+   The fields a choice does not use are disabled; Enter or **Apply sea** computes.
+4. **Current**: *Steady current*: attitude and cable against speed (Figures 34-36), critical
+   speeds (Eq. 16, App. C), Tables 4 and 5.  *Waves on a current*: the RAOs in a current of
+   speed U towards a direction, for waves of amplitude A (the strip drag linearised about the
+   current), beside the report's zero-current RAOs and their ratio: where the report's RAOs
+   go wrong (a ratio above 1: too large).
 5. **Time**: time-domain run of a sea state (F7): motions, tension, slack events; progress in
    simulated seconds with an ETA; Escape cancels.
 6. **Study**: up to three sweep axes, the analyses, the case count; F6 runs it in the
@@ -72,6 +84,7 @@ as its min/max envelope per column, so it cannot alias.
 | Ctrl+PageDown / Ctrl+PageUp | next / previous tab |
 | F9 | next theme |
 | Ctrl+O | open an archive |
+| Ctrl+P "Load case file" / "Save case file" | case files |
 | Ctrl+P | command palette (every action) |
 | Ctrl+Q | quit |
 """
