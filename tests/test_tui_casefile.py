@@ -262,3 +262,17 @@ def test_presets_keep_the_loaded_hull(tmp_path):
         assert all(c.body.hull == hull for _, c in app.results.members)
         assert "(on test cylinder)" in str(app.query_one("#preset-status", Static).render())
     drive(body)
+
+
+def test_a_case_given_at_start_keeps_its_hull(tmp_path):
+    """``moored-body tui --case FILE`` passes the file's Case: the form builds on it, not on Scheme A."""
+    src = tmp_path / "cyl.toml"
+    src.write_text(CYL_TOML)
+    case = load_case(src).case
+
+    async def body(app, pilot):
+        await _wait(pilot, lambda: app.results is not None, "the first results")
+        assert app.results.members[0][1] == case
+        assert app.query_one(CasePanel).read_case() == case
+        assert "case given at start" in str(app.query_one("#case-file-status", Static).render())
+    drive(body, case=case)
