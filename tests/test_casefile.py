@@ -181,3 +181,19 @@ def test_us_case_file_refusals_are_in_the_files_units(tmp_path, change, expected
         load_case(p)
     assert str(ei.value) == expected, str(ei.value)
     assert REFUSAL_RE.match(str(ei.value))
+
+
+def test_case_writer_round_trips_given_coefficients(tmp_path):
+    """model.case_writer: a case with the user's own Table 4/5 style coefficients is written and read back
+    identically (the source becomes 'given'); a path that is not .toml is refused in the one format."""
+    from moored_body.model.case_writer import write_case_file
+    from moored_body.model.casefile import CURRENT_DERIVATIVE_KEYS, CURRENT_STATIC_KEYS
+    static = {k: -0.01 * (i + 1) for i, k in enumerate(CURRENT_STATIC_KEYS)}
+    derivs = {k: 0.001 * (i + 1) for i, k in enumerate(CURRENT_DERIVATIVE_KEYS)}
+    case = scheme_a(static_tension=100.0, depth=50.0)
+    back = load_case(write_case_file(tmp_path / "g.toml", case, name="given", static=static, derivatives=derivs))
+    assert back.case == case
+    assert (back.current, back.current_static, back.current_derivatives) == ("given", static, derivs), back
+    with pytest.raises(CaseFileError) as ei:
+        write_case_file(tmp_path / "g.txt", case)
+    assert REFUSAL_RE.match(str(ei.value)) and ".toml" in str(ei.value), str(ei.value)

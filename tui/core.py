@@ -36,6 +36,7 @@ from moored_body.current import statics as _current_statics
 from moored_body.frequency import current_rao as _current_rao
 from moored_body.frequency import rao as _freq
 from moored_body.frequency import seaway as _seaway
+from moored_body.model import case_writer as _case_writer
 from moored_body.model import casefile as _casefile
 from moored_body.model import geometry as _geometry
 from moored_body.model import parameters as _parameters
@@ -75,6 +76,9 @@ CaseFile = _casefile.CaseFile
 CaseFileError = _casefile.CaseFileError
 scheme_a_path = _casefile.scheme_a_path
 CURRENT_SOURCES = _casefile.CURRENT_SOURCES
+#: writing them too (:mod:`moored_body.model.case_writer`)
+write_case_file, case_table, hull_table = _case_writer.write_case_file, _case_writer.case_table, _case_writer.hull_table
+toml_text, HEADER = _case_writer.toml_text, _case_writer.HEADER
 #: hull classes (what a case file's ``[hull]`` table builds)
 HullProfile, ProfileHull, Segment = _geometry.HullProfile, _geometry.ProfileHull, _geometry.Segment
 scheme_a_hull = _geometry.scheme_a_hull
@@ -101,4 +105,5 @@ __all__ = [
     "bifurcation_speed", "ANALYSIS_PARAMETERS", "load_case", "CaseFile", "CaseFileError", "scheme_a_path",
     "CURRENT_SOURCES", "HullProfile", "ProfileHull", "Segment", "scheme_a_hull", "SPECTRUM_KINDS", "SPREADING_KINDS",
     "make_spectrum", "Spreading", "PiersonMoskowitz", "Tabulated", "rao_in_current", "refusal",
+    "write_case_file", "case_table", "hull_table", "toml_text", "HEADER",
 ]
