@@ -197,3 +197,15 @@ def test_case_writer_round_trips_given_coefficients(tmp_path):
     with pytest.raises(CaseFileError) as ei:
         write_case_file(tmp_path / "g.txt", case)
     assert REFUSAL_RE.match(str(ei.value)) and ".toml" in str(ei.value), str(ei.value)
+
+
+def test_us_hull_whose_nose_and_tail_make_its_length_is_accepted():
+    """3.3 ft = 1.2 ft + 2.1 ft exactly in the file, but not after the conversion to metres (-4e-16 m of
+    parallel body): the reader takes it as no parallel body instead of refusing it."""
+    d = {"units": "us", "hull": {"length": 3.3, "radius": 0.6, "nose": {"shape": "ellipsoid", "length": 1.2},
+                                 "tail": {"shape": "ellipsoid", "length": 2.1}},
+         "body": {"mass": 0.5, "zg": -0.05, "attachment_offset": 0.2, "gyration_radius": 0.8},
+         "mooring": {"depth": 100.0, "cable_length": 20.0}}
+    cf = case_from_dict(d)
+    assert [s.shape for s in cf.case.body.hull.segments] == ["ellipsoid", "ellipsoid"]
+    assert math.isclose(cf.case.body.hull.length, 3.3 * 0.3048, rel_tol=1e-14)

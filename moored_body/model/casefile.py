@@ -162,6 +162,8 @@ def _hull(t: dict, system: str):
         if ln == radius:  # hemispherical nose: the built-in profile class (the same numbers as Scheme A's)
             return HullProfile(length=length, radius=radius, tail_length=lt, tail_radius=rt)
     mid = length - ln - lt
+    if -1e-12 * length <= mid < 0:  # nose + tail = length in the file's units, rounded in the conversion to SI
+        mid = 0.0
     if not mid >= 0:
         raise CaseFileError("hull.length", LENGTH.from_si(length, system),
                             f">= nose + tail = {LENGTH.from_si(ln + lt, system):g}", LENGTH.unit(system))
