@@ -152,3 +152,11 @@ def test_cli_study_run_refuses_a_cda_beyond_the_table_before_computing(tmp_path)
     line = err.strip().splitlines()[-1].split("error: ", 1)[1]
     assert REFUSAL_RE.match(line) and "analyses.rao.cda" in line and "30.48" in line, line
     assert not (tmp_path / "a.h5").exists()
+
+
+def test_rao_in_current_flags_the_unstable_case():
+    from moored_body.frequency.current_rao import rao_in_current
+    w = np.array([0.3, 0.5])
+    for u in (0.0, 0.3):
+        assert rao_in_current(UNSTABLE, w, amplitude=0.3, current_speed=u).unstable, f"U = {u} m/s"
+        assert not rao_in_current(scheme_a(), w, amplitude=0.3, current_speed=u).unstable, f"stable, U = {u} m/s"

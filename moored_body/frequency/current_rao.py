@@ -42,7 +42,7 @@ import numpy as np
 from ..model.errors import ParameterError, check_range
 from ..model.hydrodynamics import coefficients, excitation_from_coefficients
 from ..model.units import RHO_SEA
-from .rao import _impedances, rao
+from .rao import _impedances, natural_frequencies, rao
 
 log = logging.getLogger(__name__)
 
@@ -74,6 +74,9 @@ class CurrentRAO:
     mean_tension : (n_omega,), N
         Mean change of the cable tension (the mean vertical force, Eq. 10).
     converged : bool (n_omega,)
+    unstable : bool
+        The case is statically unstable (a negative coupled omega^2, :func:`~.rao.natural_frequencies`): no
+        steady response exists and the RAOs are only the formal linear solution (as ``RAO.flags["unstable"]``).
     """
 
     omega: np.ndarray
@@ -89,6 +92,7 @@ class CurrentRAO:
     amplitude: float
     current_speed: float
     current_direction: float
+    unstable: bool = False
 
 
 def harmonic_coefficients(vy, vz, uy, uz):
@@ -357,7 +361,8 @@ def rao_in_current(case, omega, *, amplitude: float, current_speed: float, curre
         return CurrentRAO(omega=omega, surge=r.surge[0], sway=r.sway[0], pitch=r.pitch[0], yaw=r.yaw[0],
                           tension=r.tension[0], mean_force=np.zeros((nw, 5)), mean_offset=np.zeros((nw, 3)),
                           mean_tension=zero, converged=r.converged[0], amplitude=amp,
-                          current_speed=0.0, current_direction=float(current_direction))
+                          current_speed=0.0, current_direction=float(current_direction),
+                          unstable=bool(r.flags["unstable"][0].any()))
     x, wq, rr = case.body.body_x()
     cn = RHO_SEA * case.body.drag_coefficient * rr * wq  # rho C_D R dx per strip, N s^2/m^2
     cx, cy = _current_xy(current_speed, current_direction)
@@ -443,7 +448,8 @@ def rao_in_current(case, omega, *, amplitude: float, current_speed: float, curre
     xi = xi / amp
     return CurrentRAO(omega=omega, surge=xi[:, 0], sway=xi[:, 1], pitch=xi[:, 2], yaw=xi[:, 3], tension=t3,
                       mean_force=mean5, mean_offset=offset, mean_tension=mean5[:, 2], converged=conv, amplitude=amp,
-                      current_speed=float(current_speed), current_direction=float(current_direction))
+                      current_speed=float(current_speed), current_direction=float(current_direction),
+                      unstable=bool(natural_frequencies(case).unstable[0]))
 
 
 def _current_xy(speed: float, direction: float) -> tuple[float, float]:
