@@ -44,6 +44,7 @@ from moored_body.model import spectra as _spectra
 from moored_body.model import units
 from moored_body.model.errors import refusal
 from moored_body.studies import definition as study_layer
+from moored_body.studies import export as _export
 from moored_body.studies.analyses import time_domain as time_domain_analysis
 
 #: physical quantities (SI <-> US customary), :mod:`moored_body.units`
@@ -83,6 +84,9 @@ toml_text, HEADER = _case_writer.toml_text, _case_writer.HEADER
 HullProfile, ProfileHull, Segment = _geometry.HullProfile, _geometry.ProfileHull, _geometry.Segment
 scheme_a_hull = _geometry.scheme_a_hull
 
+#: the tidy CSV blocks of a study (:mod:`moored_body.studies.export`, shared with ``archive export``)
+write_study_csv = _export.write_csv
+
 #: sea spectra and directional spreading (issue 11, part 3)
 SPECTRUM_KINDS: tuple[str, ...] = _spectra.KINDS
 SPREADING_KINDS: tuple[str, ...] = _spectra.SPREADING_KINDS
@@ -105,5 +109,5 @@ __all__ = [
     "bifurcation_speed", "ANALYSIS_PARAMETERS", "load_case", "CaseFile", "CaseFileError", "scheme_a_path",
     "CURRENT_SOURCES", "HullProfile", "ProfileHull", "Segment", "scheme_a_hull", "SPECTRUM_KINDS", "SPREADING_KINDS",
     "make_spectrum", "Spreading", "PiersonMoskowitz", "Tabulated", "rao_in_current", "refusal",
-    "write_case_file", "case_table", "hull_table", "toml_text", "HEADER",
+    "write_case_file", "case_table", "hull_table", "toml_text", "HEADER", "write_study_csv",
 ]

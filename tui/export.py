@@ -1,8 +1,8 @@
 """Exporting a study from the TUI: CSV with coordinates, NetCDF (xarray), HDF5 archive.
 
-:func:`export_study` is the one entry point the Archive tab calls (the CLI's
-``moored-body archive export`` writes the same CSV blocks; a shared library helper may
-replace this module later).  Every format keeps the coordinates:
+:func:`export_study` is the one entry point the Archive tab calls; the CSV blocks are the library's
+(:mod:`moored_body.studies.export`, which ``moored-body archive export`` writes too).  Every format keeps
+the coordinates:
 
 * ``.csv``: one block per set of dimensions, as ``moored-body archive export``: a comment
   line naming the study, the analysis and the dimensions, a row of column names, a row of
@@ -17,13 +17,11 @@ replace this module later).  Every format keeps the coordinates:
 from __future__ import annotations
 
 import csv
-import math
-from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
 
-from .core import archive
+from .core import archive, write_study_csv
 
 #: suffixes of the formats
 CSV_SUFFIXES = (".csv",)
@@ -53,71 +51,11 @@ def export_study(result, path: str | Path) -> str:
     return fmt
 
 
-def blocks(ds) -> Iterator[tuple[tuple[str, ...], dict[str, np.ndarray], dict[str, str]]]:
-    """Tidy tables of one analysis: per distinct set of dimensions, the coordinate columns
-    (meshgrid of the dimension coordinates) then every variable over those dimensions, with
-    the auxiliary case coordinates of zip studies repeated as columns."""
-    groups: dict[tuple[str, ...], list[str]] = {}
-    for name, v in ds.data_vars.items():
-        if name not in ds.aux_coords:
-            groups.setdefault(tuple(v.dims), []).append(name)
-    for dims, names in sorted(groups.items(), key=lambda kv: (len(kv[0]), kv[0])):
-        coords = [np.asarray(ds.coords[d].data) for d in dims]
-        shape = tuple(c.size for c in coords)
-        grids = np.meshgrid(*coords, indexing="ij") if dims else []
-        cols: dict[str, np.ndarray] = {d: g.ravel() for d, g in zip(dims, grids)}
-        units: dict[str, str] = {d: ds.coords[d].units for d in dims}
-        for name in [*ds.aux_coords, *names]:
-            v = ds.data_vars[name]
-            if not set(v.dims) <= set(dims):
-                continue
-            data = np.asarray(v.data)
-            # v's dims in the block's order, then broadcast over the block's other dims
-            data = np.moveaxis(data.reshape(data.shape + (1,) * (len(dims) - data.ndim)),
-                               list(range(data.ndim)), [dims.index(d) for d in v.dims])
-            data = np.broadcast_to(data, shape) if dims else data.reshape(())
-            flat = np.ravel(data)
-            if np.iscomplexobj(flat):
-                for suffix, part, unit in (("_re", flat.real, v.units), ("_im", flat.imag, v.units),
-                                           ("_abs", np.abs(flat), v.units),
-                                           ("_phase_deg", np.degrees(np.angle(flat)), "deg")):
-                    cols[name + suffix], units[name + suffix] = part, unit
-            else:
-                cols[name], units[name] = flat, v.units
-        yield dims, cols, units
-
-
-def _num(x) -> str:
-    if isinstance(x, (bool, np.bool_)):
-        return "1" if x else "0"
-    if isinstance(x, (int, np.integer)):
-        return str(int(x))
-    v = float(x)
-    if math.isnan(v):
-        return "nan"
-    if math.isinf(v):
-        return "inf" if v > 0 else "-inf"
-    return repr(v)  # shortest text that reads back to the same double
-
-
 def write_csv(path: str, result) -> None:
-    """The CSV blocks of every analysis of ``result`` (see the module docstring)."""
+    """The CSV blocks of every analysis of ``result`` (the library's :func:`moored_body.studies.export.write_csv`,
+    as ``moored-body archive export`` writes them)."""
     with open(path, "w", newline="", encoding="utf-8") as fh:
-        w = csv.writer(fh)
-        first = True
-        for kind, ds in result.analyses.items():
-            for dims, cols, units in blocks(ds):
-                if not first:
-                    w.writerow([])
-                first = False
-                w.writerow([f"# study {result.name}; analysis {kind}; dims ({' '.join(dims)}); rows: names, units, "
-                            "values"])
-                w.writerow(list(cols))
-                w.writerow([units[c] for c in cols])
-                data = [np.asarray(cols[c]) for c in cols]
-                n = data[0].size if data else 0
-                for j in range(n):
-                    w.writerow([_num(col[j]) for col in data])
+        write_study_csv(fh, result)
 
 
 def read_csv(path: str | Path) -> list[dict]:
@@ -188,4 +126,4 @@ class _Empty:
     attrs: dict = {}
 
 
-__all__ = ["export_study", "export_format", "blocks", "write_csv", "read_csv", "to_xarray", "write_netcdf"]
+__all__ = ["export_study", "export_format", "write_csv", "read_csv", "to_xarray", "write_netcdf"]
