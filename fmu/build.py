@@ -84,31 +84,66 @@ def _bits(v: float) -> str:
     return struct.pack(">d", float(v)).hex()
 
 
-def hull_resource(case) -> str | None:
+def case_file_coefficients(case_file):
+    """The resolved current-load coefficients of a loaded case file (its ``[current]``: report, estimate or given;
+    :func:`moored_body.current.estimate.current_coefficients`), None when it has none."""
+    if case_file is None or case_file.current is None:
+        return None
+    from moored_body.current.estimate import current_coefficients
+
+    return current_coefficients(case_file.case, case_file.current, static=case_file.current_static,
+                                derivatives=case_file.current_derivatives)
+
+
+def hull_resource(case, current=None) -> str | None:
     """The text of ``resources/hull.txt`` for ``case`` (a :class:`~moored_body.model.body.Case`): its hull's strip
-    quadrature ``hull.nodes()`` (s, w, R), length, largest radius and the radius of gyration ``k_G`` of
-    ``I_G = m k_G^2`` (``Body.gyration_radius``, else Scheme A's), every double as the 16 hexadecimal digits of
-    its bits (exact on every platform); None for the built-in Scheme A hull and radius of gyration (the C model's
-    own, ``mb_data.h``).  The C set-up (``mb_hydro.c`` ``mb_case_init``) computes the volume, centre of buoyancy,
-    added masses, drag integrals and excitation from these nodes as the library does."""
+    quadrature ``hull.nodes()`` (s, w, R), length, largest radius, the radius of gyration ``k_G`` of
+    ``I_G = m k_G^2`` (``Body.gyration_radius``, else Scheme A's) and the current-load coefficients ``current``
+    (a :class:`~moored_body.current.estimate.CurrentCoefficients`, e.g. :func:`case_file_coefficients`; None:
+    Tables 4 and 5 on the Scheme A hull, none on another, and the FMU refuses a non-zero current), every double as
+    the 16 hexadecimal digits of its bits (exact on every platform); None for the built-in Scheme A hull, radius of
+    gyration and Tables 4 and 5 (the C model's own, ``mb_data.h``, ``mb_loads.c``).  The C set-up (``mb_hydro.c``
+    ``mb_case_init``) computes the volume, centre of buoyancy, added masses, drag integrals and excitation from
+    these nodes as the library does."""
     from moored_body import scheme_a_hull
+    from moored_body.current.estimate import DERIVATIVE_KEYS, STATIC_KEYS
+    from moored_body.current.statics import TABLE_4, TABLE_5
     from moored_body.model.body import GYRATION_RADIUS_A
 
     body = case.body
-    if body.hull == scheme_a_hull() and body.gyration_radius is None:
+    is_a = body.hull == scheme_a_hull()
+    if is_a and current is None:
+        static, derivs, source = TABLE_4, TABLE_5, "report"
+    elif current is None:
+        static = derivs = source = None
+    else:
+        static, derivs, source = current.static, current.derivatives, current.source
+    report = (static is not None and all(getattr(static, k) == getattr(TABLE_4, k) for k in STATIC_KEYS)
+              and all(getattr(derivs, k) == getattr(TABLE_5, k) for k in DERIVATIVE_KEYS))
+    if is_a and body.gyration_radius is None and report:
         return None
     s, w, r = (np.asarray(a, dtype=float) for a in body.hull.nodes())
     if s.size > MAX_HULL_NODES:
         raise FmuBuildError(f"--case: hull: allowed at most {MAX_HULL_NODES} quadrature nodes (20 pieces of 24 "
                             f"Gauss points) in the FMU's C model. Got: {s.size} nodes")
     k = GYRATION_RADIUS_A if body.gyration_radius is None else body.gyration_radius
-    lines = ["moored-body hull 1",
+    lines = ["moored-body hull 2",
              f"# {type(body.hull).__name__}: the strip quadrature of hull.nodes(), SI; each double as the bits of its "
              "IEEE 754 value (hexadecimal), the decimal value after #",
              f"length {_bits(body.hull.length)} # {body.hull.length!r} m",
              f"radius {_bits(body.hull.radius)} # {body.hull.radius!r} m",
-             f"gyration_radius {_bits(k)} # {k!r} m",
-             f"nodes {s.size} # s (m from the nose), w (m), R (m)"]
+             f"gyration_radius {_bits(k)} # {k!r} m"]
+    if static is None:
+        lines.append("current none # no current-load coefficients: a non-zero current.speed is refused")
+    else:
+        sv = [getattr(static, key) for key in STATIC_KEYS]
+        dv = [getattr(derivs, key) for key in DERIVATIVE_KEYS]
+        lines += [f"current given # the current-load coefficients ({source}), nondimensional",
+                  "static " + " ".join(map(_bits, sv)) + f" # Table 4 style {', '.join(STATIC_KEYS)} (about the CG): "
+                  + " ".join(map(repr, sv)),
+                  "derivatives " + " ".join(map(_bits, dv)) + f" # Table 5 style {', '.join(DERIVATIVE_KEYS)} "
+                  "(about O): " + " ".join(map(repr, dv))]
+    lines.append(f"nodes {s.size} # s (m from the nose), w (m), R (m)")
     lines += [f"{_bits(a)} {_bits(b)} {_bits(c)} # {a!r} {b!r} {c!r}" for a, b, c in zip(s, w, r)]
     lines.append("end")
     return "\n".join(lines) + "\n"
@@ -169,16 +204,27 @@ class _Sources:
         else:  # the case file's start values and hull ranges; its hull in the resources
             case = case_file.case
             self.variables = variables_fn(case)
-            hull = hull_resource(case)
+            self.current = case_file_coefficients(case_file)
+            hull = hull_resource(case, self.current)
             if hull is not None:
                 self.resources[HULL_RESOURCE] = hull.encode()
             name = case_file.name or Path(case_file.path).name
-            from moored_body import scheme_a
+            from moored_body import scheme_a, scheme_a_hull
 
-            if case != scheme_a():  # the Scheme A file (the default case exactly) gives the default FMU
+            if case != scheme_a() or hull is not None:  # the Scheme A file (the default case) gives the default FMU
+                own = case.body.hull != scheme_a_hull()
+                if self.current is not None:
+                    loads = (f" Current loads: the case file's current-load coefficients ({self.current.source}"
+                             f"{', an estimate' if self.current.estimate else ''}; Table 4 and 5 style, in "
+                             f"{HULL_RESOURCE}).")
+                elif own:
+                    loads = (" Current loads: none (the case file has no [current] coefficients for this hull): a "
+                             "non-zero current.speed is refused, doStep returns Error.")
+                else:
+                    loads = ""
                 self.description = (f"Submerged body moored by a single cable in waves and current: the case file "
-                                    f"{name!r} ({'its own hull' if hull else 'the Scheme A hull'}). Surge, sway, "
-                                    "heave, pitch, yaw and cable tension. SI units.")
+                                    f"{name!r} ({'its own hull' if own else 'the Scheme A hull'}). Surge, sway, "
+                                    f"heave, pitch, yaw and cable tension. SI units.{loads}")
         if spectrum_file is not None:  # the table in the resources; the FMU starts in its irregular sea
             from moored_body.model.errors import ParameterError
             from moored_body.model.spectra import read_spectrum_csv

@@ -75,7 +75,8 @@ class MBTable(C.Structure):
 
 
 class MBHull(C.Structure):
-    _fields_ = [("length", D), ("radius", D), ("gyration_radius", D), ("n_nodes", C.c_int),
+    _fields_ = [("length", D), ("radius", D), ("gyration_radius", D), ("current", C.c_int),
+                ("current_static", D * 4), ("current_derivatives", D * 8), ("n_nodes", C.c_int),
                 ("s", D * MAX_NODES), ("w", D * MAX_NODES), ("r", D * MAX_NODES)]
 
 
@@ -115,7 +116,8 @@ class MBSimSetup(C.Structure):
                          "tension_margin", "cable_length", "inv_hb", "drag_coefficient", "surge_drag",
                          "heading")] + [
         ("n_strips", C.c_int), ("x", P), ("w", P), ("r", P), ("n_waves", C.c_int), ("omega", P), ("amp", P),
-        ("phase", P), ("fk", P), ("wavenumber", P), ("gamma", P), ("delta", P), ("heading_k", P)]
+        ("phase", P), ("fk", P), ("wavenumber", P), ("gamma", P), ("delta", P), ("heading_k", P),
+        ("current", C.c_int), ("current_static", P), ("current_derivatives", P)]
 
 
 KINDS = {"none": 0, "regular": 1, "irregular": 2}
@@ -165,14 +167,14 @@ class Lib:
             raise ValueError(err.message.decode())
         return t
 
-    def params(self, case, waves, settings) -> MBParams:
+    def params(self, case, waves, settings, current=None) -> MBParams:
         """MBParams of a Python (case, waves, settings), as the FMU sets them; a case file's hull (other than
         Scheme A's) goes through the FMU's resource text (fmu.build.hull_resource) and mb_hull_parse, as in the FMU."""
         p = MBParams()
         self.dll.mb_params_default(C.byref(p))
         from moored_body.fmu.build import hull_resource
 
-        text = hull_resource(case)
+        text = hull_resource(case, current)  # with the current-load coefficients (None: Tables 4, 5 or none)
         if text is not None:
             self._hulls = getattr(self, "_hulls", [])
             self._hulls.append(self.hull(text))  # kept alive with the library
@@ -204,9 +206,9 @@ class Lib:
 class NativeSim:
     """One native simulator, from the full C set-up (``setup=None``) or from the Python set-up of ``ref``."""
 
-    def __init__(self, lib: Lib, case, waves, settings, ref: Simulator | None = None) -> None:
+    def __init__(self, lib: Lib, case, waves, settings, ref: Simulator | None = None, current=None) -> None:
         self.lib = lib
-        self.p = lib.params(case, waves, settings)
+        self.p = lib.params(case, waves, settings, current if ref is None else ref.current_coefficients)
         err = MBError()
         if ref is None:
             h = lib.dll.mb_sim_new(C.byref(self.p), C.byref(err))
@@ -302,6 +304,18 @@ def _setup_from_python(case, sim: Simulator):
             arr, ptr = _arr(sim._heading_k)
             keep.append(arr)
             s.heading_k = ptr
+    cc = sim.current_coefficients  # the Python simulator's current-load coefficients (None: Tables 4, 5 or none)
+    if cc is not None:
+        from moored_body.current.estimate import DERIVATIVE_KEYS, STATIC_KEYS
+
+        for name, keys, src in (("current_static", STATIC_KEYS, cc.static),
+                                ("current_derivatives", DERIVATIVE_KEYS, cc.derivatives)):
+            arr, ptr = _arr([getattr(src, k) for k in keys])
+            keep.append(arr)
+            setattr(s, name, ptr)
+        s.current = 1  # MB_CURRENT_GIVEN
+    elif sim._lift is None:
+        s.current = 2  # MB_CURRENT_NONE
     return keep, s
 
 

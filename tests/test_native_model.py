@@ -476,14 +476,22 @@ CYLINDER = {
              "tail": {"shape": "ellipsoid", "length": 0.3}},
     "body": {"static_tension": 500.0, "zg": -0.05, "cg_from_nose": 2.02, "gyration_radius": 1.1},
     "mooring": {"depth": 40.0, "cable_length": 8.0},
+    "current": {"coefficients": "estimate"},
 }
 
 
-def _cylinder(**mooring):
+def _cylinder_file(current=True, **mooring):
+    """The cylinder's CaseFile (with its estimated current-load coefficients, or without ``[current]``)."""
     from moored_body.model.casefile import case_from_dict
 
     d = {**CYLINDER, "mooring": mooring or CYLINDER["mooring"]}
-    return case_from_dict(d).case
+    if not current:
+        d.pop("current")
+    return case_from_dict(d)
+
+
+def _cylinder(**mooring):
+    return _cylinder_file(**mooring).case
 
 
 def test_hull_resource_reaches_the_c_model_bit_for_bit(lib):
@@ -498,7 +506,8 @@ def test_hull_resource_reaches_the_c_model_bit_for_bit(lib):
     assert (h.length, h.radius, h.gyration_radius) == (case.body.hull.length, case.body.hull.radius, 1.1)
     assert hull_resource(scheme_a()) is None  # the built-in hull: no resource
     text = hull_resource(case)
-    for bad, what in ((text.replace("moored-body hull 1", "moored-body hull 2"), "header"),
+    for bad, what in ((text.replace("moored-body hull 2", "moored-body hull 1"), "header"),
+                      (text.replace("current none", "current maybe"), "'current given' or 'current none'"),
                       (text.replace("end\n", ""), "'end'"), (text.replace("nodes 72", "nodes 73"), "a node"),
                       (text.replace("nodes 72", "nodes 999"), "nodes 999"),
                       ("\n".join(text.splitlines()[:9]), "a node")):
@@ -519,24 +528,119 @@ CYLINDER_RUNS = [
 ]
 
 
+def test_current_coefficients_reach_the_c_model_bit_for_bit(lib):
+    """The estimated coefficients of the cylinder in its hull table: every Table 4 and 5 value bit for bit."""
+    from moored_body.fmu.build import case_file_coefficients, hull_resource
+
+    from moored_body.current.estimate import DERIVATIVE_KEYS, STATIC_KEYS
+
+    cf = _cylinder_file()
+    cc = case_file_coefficients(cf)
+    assert cc.estimate and cc.source == "estimate"
+    text = hull_resource(cf.case, cc)
+    h = lib.hull(text)
+    assert h.current == 1  # MB_CURRENT_GIVEN
+    np.testing.assert_array_equal(list(h.current_static), [getattr(cc.static, k) for k in STATIC_KEYS])
+    np.testing.assert_array_equal(list(h.current_derivatives), [getattr(cc.derivatives, k) for k in DERIVATIVE_KEYS])
+    assert lib.hull(hull_resource(cf.case)).current == 2  # no coefficients: MB_CURRENT_NONE
+    line = next(x for x in text.splitlines() if x.startswith("static "))
+    for bad in (text.replace(line, line.split(" #")[0].rsplit(" ", 1)[0]), text.replace(line + "\n", "")):
+        with pytest.raises(ValueError, match="no 'static <4 x 16 hex digits>'"):
+            lib.hull(bad, "resources/hull.txt")
+
+
+def test_a_hull_without_current_coefficients_refuses_a_current(lib):
+    """The cylinder without [current]: Python and C run it without a current alike, refuse a non-zero current in
+    the one format naming current.coefficients (the C state as it was), and with settings.current_loads = false
+    Python runs it (the strip drag's increment only)."""
+    from moored_body.model.errors import REFUSAL_RE
+
+    case = _cylinder_file(current=False).case
+    waves, settings = WaveField(kind="regular", omega=0.9, amplitude=0.4), TimeDomainSettings()
+    py = Simulator(case, waves, settings)
+    c = nd.NativeSim(lib, case, waves, settings)
+    stepping = nd.NativeSim(lib, case, waves, settings, ref=py)
+    for _ in range(30):
+        for s in (py, c, stepping):
+            s.step(0.1)
+    for s in (c, stepping):
+        np.testing.assert_allclose([s.outputs()[k] for k in OUTPUT_KEYS], [py.outputs()[k] for k in OUTPUT_KEYS],
+                                   rtol=1e-9, atol=1e-12)
+    with pytest.raises(ParameterError) as exc:
+        py.step(0.1, current_speed=0.3)
+    msg = str(exc.value)
+    assert REFUSAL_RE.match(msg) and msg.startswith("current.coefficients: allowed coefficients = 'estimate' or "
+                                                   "'given'") and "settings.current_loads = false" in msg, msg
+    assert "Got: None (current_speed 0.3 m/s" in msg, msg
+    with pytest.raises(ParameterError, match="current.coefficients"):
+        from moored_body.time_domain import simulate
+        simulate(case, waves, settings, duration=1.0, dt=0.1, current_speed=0.3)
+    for s in (c, stepping):
+        before = s.save()
+        with pytest.raises(RuntimeError) as exc:
+            s.step(0.1, current_speed=0.3)
+        msg = str(exc.value)
+        assert REFUSAL_RE.match(msg) and msg.startswith("current.coefficients: allowed coefficients in the FMU's "
+                                                       "resources") and "current.speed 0.3 m/s" in msg, msg
+        assert s.save() == before
+    off = Simulator(case, waves, TimeDomainSettings(current_loads=False))
+    off.step(0.1, current_speed=0.3)
+    assert math.isfinite(off.outputs()["pitch"])
+
+
+def test_scheme_a_report_coefficients_change_nothing(lib):
+    """Scheme A: the report's coefficients given explicitly (or a case file's coefficients = 'report') are the
+    default bit for bit, in Python, and through a hull table in C against the built-in Tables 4 and 5."""
+    from moored_body.current.estimate import current_coefficients
+
+    case = scheme_a()
+    waves, settings = WaveField(kind="irregular", n_components=30, seed=4, hs=10 * FT), TimeDomainSettings()
+    rep = current_coefficients(case, "report")
+    prog = {"dt": 0.1, "n": 200, "speed": 0.4, "direction": 2.5, "vary": True, "force": np.zeros(5),
+            "stiff": True, "slack_case": False}
+    a, b = _run([Simulator(case, waves, settings), Simulator(case, waves, settings, current_coefficients=rep)],
+                case, settings, prog)
+    assert np.array_equal(a, b)
+    from moored_body.fmu.build import hull_resource
+
+    assert hull_resource(case, rep) is None  # no resource: the built-in Tables 4 and 5
+    c1 = nd.NativeSim(lib, case, waves, settings)
+    c2 = nd.NativeSim(lib, case, waves, settings,  # the set-up's given Tables 4 and 5 (MB_CURRENT_GIVEN)
+                      ref=Simulator(case, waves, settings, current_coefficients=rep))
+    g1, g2 = _run([c1, c2], case, settings, prog)
+    ratio, key, rel = _deviation(a, g1, case)
+    assert ratio <= 1.0, (key, rel)
+    ratio, key, rel = _deviation(a, g2, case)
+    assert ratio <= 1.0, (key, rel)
+
+
 @pytest.mark.parametrize("idx", range(len(CYLINDER_RUNS) + 1))
 def test_native_model_matches_simulator_for_a_case_file_hull(lib, idx):
     """The C set-up (mb_case_init from the hull's nodes, coefficients, excitation, damping) and stepping for the
     cylinder with hemispherical ends against the Python simulator, with current and an external force: 1e-8 of
     the range as above (measured about 1e-12).  The last run: deep water, taut cable."""
+    from moored_body.fmu.build import case_file_coefficients
+
+    from moored_body.current.estimate import current_coefficients
+
     if idx == len(CYLINDER_RUNS):
-        case = _cylinder(depth="inf", cable_length="inf", submergence=30.0)
+        cf = _cylinder_file(depth="inf", cable_length="inf", submergence=30.0)
         waves, settings = WaveField(kind="irregular", n_components=40, seed=11, hs=2.5), TimeDomainSettings()
     else:
-        case = _cylinder()
+        cf = _cylinder_file()
         waves, settings = CYLINDER_RUNS[idx]
+    case, coeffs = cf.case, case_file_coefficients(cf)  # the estimated Table 4 / 5 coefficients of the cylinder
     prog = {"dt": 0.1, "n": 300, "speed": 0.3, "direction": 1.0, "vary": True, "force": np.array(
         [5.0, -3.0, 2.0, 1.0, 0.5]), "stiff": True, "slack_case": False}
-    py = Simulator(case, waves, settings)
+    py = Simulator(case, waves, settings, current_coefficients=coeffs)
     stepping = nd.NativeSim(lib, case, waves, settings, ref=py)
-    full = nd.NativeSim(lib, case, waves, settings)
+    full = nd.NativeSim(lib, case, waves, settings, current=coeffs)
     ref, got_s, got_f = _run([py, stepping, full], case, settings, prog)
     assert np.all(np.isfinite(ref)) and np.ptp(ref[:, OUTPUT_KEYS.index("pitch")]) > 0
+    # the coefficients matter: Scheme A's Tables 4 and 5 on this hull give another run
+    other = _run([Simulator(case, waves, settings, current_coefficients=current_coefficients(case, "report"))],
+                 case, settings, prog)[0]
+    assert _deviation(ref, other, case)[0] > 1e3
     for name, got in (("stepping", got_s), ("full", got_f)):
         ratio, key, rel = _deviation(ref, got, case)
         assert ratio <= 1.0, (f"cylinder run {idx} ({waves.kind}, {settings.cable}, {settings.damping}): {name} C "

@@ -300,10 +300,13 @@ static void hull_nodes(MBCase *c)
  */
 /* ---------------------------------------------------------------------------------------------------------
  * a case file's hull (resources/hull.txt of the FMU, fmu/build.py hull_resource):
- *     moored-body hull 1
+ *     moored-body hull 2
  *     length <bits>            overall length L (m)
  *     radius <bits>            largest section radius R0 (m)
  *     gyration_radius <bits>   k_G (m)
+ *     current given | none     the current-load coefficients (a case file's [current], resolved) or none; given:
+ *     static <4 bits>          Table 4 style z_w, z_ww, m_w, m_ww (1, moments about the CG)
+ *     derivatives <8 bits>     Table 5 style z_w, z_wdot, z_q, z_qdot, m_w, m_wdot, m_q, m_qdot (1, about O)
  *     nodes <n>                then n lines "<s> <w> <r>" (m): ProfileHull.nodes() / HullProfile.nodes()
  *     end
  * every number a double as the 16 hexadecimal digits of its IEEE 754 bits (exact on every platform, no strtod);
@@ -372,7 +375,7 @@ static int read_bits(const char **p, double *v)
 
 static int hull_bad(MBError *err, const char *where, int line, const char *what)
 {
-    return fail(err, "%s: allowed a hull table written by moored-body fmu build --case (format 1). Got: line %d: %s",
+    return fail(err, "%s: allowed a hull table written by moored-body fmu build --case (format 2). Got: line %d: %s",
                 where, line, what);
 }
 
@@ -381,8 +384,8 @@ int mb_hull_parse(const char *text, const char *where, MBHull *h, MBError *err)
     char buf[256];
     Reader rd = {text ? text : "", 0};
     memset(h, 0, sizeof *h);
-    if (!next_line(&rd, buf, sizeof buf) || strcmp(buf, "moored-body hull 1") != 0) {
-        return hull_bad(err, where, rd.line, "not the header 'moored-body hull 1'");
+    if (!next_line(&rd, buf, sizeof buf) || strcmp(buf, "moored-body hull 2") != 0) {
+        return hull_bad(err, where, rd.line, "not the header 'moored-body hull 2'");
     }
     static const char *const keys[3] = {"length", "radius", "gyration_radius"};
     double *vals[3] = {&h->length, &h->radius, &h->gyration_radius};
@@ -394,6 +397,28 @@ int mb_hull_parse(const char *text, const char *where, MBHull *h, MBError *err)
             char what[96];
             snprintf(what, sizeof what, "no positive '%s <16 hex digits>'", keys[k]);
             return hull_bad(err, where, rd.line, what);
+        }
+    }
+    if (!next_line(&rd, buf, sizeof buf) || (strcmp(buf, "current given") != 0 && strcmp(buf, "current none") != 0)) {
+        return hull_bad(err, where, rd.line, "not 'current given' or 'current none'");
+    }
+    h->current = strcmp(buf, "current given") == 0 ? MB_CURRENT_GIVEN : MB_CURRENT_NONE;
+    if (h->current == MB_CURRENT_GIVEN) {
+        static const char *const ckeys[2] = {"static ", "derivatives "};
+        double *cv[2] = {h->current_static, h->current_derivatives};
+        const int cn[2] = {4, 8};
+        for (int k = 0; k < 2; k++) {
+            size_t kl = strlen(ckeys[k]);
+            int ok = next_line(&rd, buf, sizeof buf) && strncmp(buf, ckeys[k], kl) == 0;
+            const char *q = buf + kl;
+            for (int i = 0; ok && i < cn[k]; i++) {
+                ok = read_bits(&q, &cv[k][i]);
+            }
+            if (!ok || *q) {
+                char what[96];
+                snprintf(what, sizeof what, "no '%s<%d x 16 hex digits>' (finite)", ckeys[k], cn[k]);
+                return hull_bad(err, where, rd.line, what);
+            }
         }
     }
     if (!next_line(&rd, buf, sizeof buf) || strncmp(buf, "nodes ", 6) != 0) {

@@ -3,16 +3,10 @@
 
 #include <math.h>
 
-/* Table 4 (moments about the CG), current.StaticCoefficients */
-#define T4_Z_W (-0.00676)
-#define T4_Z_WW (-0.05771)
-#define T4_M_W 0.00571
-#define T4_M_WW (-0.00680)
-/* Table 5 (moments about O), current.StabilityDerivatives */
-#define T5_Z_W (-0.01090)
-#define T5_Z_Q (-0.00377)
-#define T5_M_W 0.00435
-#define T5_M_Q (-0.00181)
+/* Table 4 (moments about the CG), current.StaticCoefficients: z_w, z_ww, m_w, m_ww */
+static const double TABLE_4[4] = {-0.00676, -0.05771, 0.00571, -0.00680};
+/* Table 5 (moments about O), current.StabilityDerivatives: z_w, z_wdot, z_q, z_qdot, m_w, m_wdot, m_q, m_qdot */
+static const double TABLE_5[8] = {-0.01090, -0.00899, -0.00377, -0.00068, 0.00435, -0.00081, -0.00181, -0.00082};
 
 void mb_drag_init(MBStripDrag *d, int n, const double *x, const double *w, const double *r, double rho, double cd,
                   double xuu)
@@ -60,8 +54,11 @@ void mb_drag_force(const MBStripDrag *d, const double *v, const double *water, d
     }
 }
 
-void mb_current_init(MBCurrentLoads *c, double length, double x_g, double rho)
+void mb_current_init(MBCurrentLoads *c, double length, double x_g, double rho, const double *t4, const double *t5)
 {
+    const double *s4 = t4 ? t4 : TABLE_4, *s5 = t5 ? t5 : TABLE_5;
+    const double T4_Z_W = s4[0], T4_Z_WW = s4[1], T4_M_W = s4[2], T4_M_WW = s4[3];
+    const double T5_Z_W = s5[0], T5_Z_Q = s5[2], T5_M_W = s5[4], T5_M_Q = s5[6];
     double h = 0.5 * rho;
     double f2 = h * pow(length, 2), f3 = h * pow(length, 3), f4 = h * pow(length, 4);
     double xg = x_g / length;

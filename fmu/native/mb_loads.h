@@ -31,8 +31,10 @@ typedef struct {
     double zw, zq, mw, mq, yv, yr, nv, nr;     /* Table 5, dimensional, about O */
 } MBCurrentLoads;
 
-/* length (m) of the hull, x_g (m) of the CG relative to O, rho (kg/m^3) */
-void mb_current_init(MBCurrentLoads *c, double length, double x_g, double rho);
+/* length (m) of the hull, x_g (m) of the CG relative to O, rho (kg/m^3); t4: Table 4 style z_w, z_ww, m_w, m_ww
+ * (1, about the CG), t5: Table 5 style z_w, z_wdot, z_q, z_qdot, m_w, m_wdot, m_q, m_qdot (1, about O); NULL: the
+ * report's Tables 4 and 5 (Scheme A) */
+void mb_current_init(MBCurrentLoads *c, double length, double x_g, double rho, const double *t4, const double *t5);
 /* earth vector -> body axes (yaw q[4], then pitch q[3], bow down), and back */
 void mb_to_body(const double *q, double ex, double ey, double ez, double *bx, double *by, double *bz);
 void mb_to_earth(const double *q, double fx, double fy, double fz, double *ex, double *ey, double *ez);

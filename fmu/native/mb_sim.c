@@ -63,6 +63,7 @@ struct MBSim {
     MBElasticCable cable;
     MBStripDrag drag;
     MBCurrentLoads lift;
+    int no_current;           /* the hull has no current-load coefficients: a non-zero current is refused */
     double t_alpha[5], t_beta[10]; /* taut tension rows, Eq. (10) generalised */
     /* per wave component (one allocation) */
     double *omega, *cr, *ci;  /* omega_k, c_k = A_k e^{i phi_k} */
@@ -591,7 +592,16 @@ MBSim *mb_sim_new_setup(const MBParams *p, const MBSimSetup *d, MBError *err)
     s->ramp_t = p->ramp_time;
     memcpy(s->b, d->damping, sizeof s->b);
     mb_drag_init(&s->drag, ns, d->x, d->w, d->r, MB_RHO_SEA, d->drag_coefficient, d->surge_drag);
-    mb_current_init(&s->lift, d->length, d->x_g, MB_RHO_SEA);
+    if (d->current == MB_CURRENT_GIVEN && (!d->current_static || !d->current_derivatives)) {
+        mb_sim_free(s);
+        fail(err, "mb_sim_new_setup: given current-load coefficients need both tables");
+        return NULL;
+    }
+    s->no_current = d->current == MB_CURRENT_NONE;
+    if (d->current == MB_CURRENT_GIVEN) /* the hull's own (a case file's [current]) */
+        mb_current_init(&s->lift, d->length, d->x_g, MB_RHO_SEA, d->current_static, d->current_derivatives);
+    else /* Tables 4 and 5 (Scheme A); unused when none */
+        mb_current_init(&s->lift, d->length, d->x_g, MB_RHO_SEA, NULL, NULL);
     s->orbital = p->orbital_velocity && s->quadratic && K > 0;
     if (s->orbital) {
         if (!d->wavenumber || !d->gamma || !d->delta) {
@@ -775,6 +785,11 @@ MBSim *mb_sim_new(const MBParams *p, MBError *err)
     d.drag_coefficient = c.drag_coefficient;
     d.surge_drag = c.surge_drag;
     d.heading = c.heading;
+    if (p->hull) { /* a case file's hull: its own coefficients, or none */
+        d.current = p->hull->current == MB_CURRENT_GIVEN ? MB_CURRENT_GIVEN : MB_CURRENT_NONE;
+        d.current_static = p->hull->current_static;
+        d.current_derivatives = p->hull->current_derivatives;
+    }
     d.n_strips = c.n_nodes;
     d.x = c.x;
     d.w = c.w;
@@ -1164,6 +1179,14 @@ int mb_sim_step(MBSim *s, double dt, const MBInputs *u, MBError *err)
         return bad(err, "current.speed", u->current_speed, "[0, 20]", "m/s");
     if (!(u->current_direction >= -1.0e3 && u->current_direction <= 1.0e3))
         return bad(err, "current.direction", u->current_direction, "[-1000, 1000]", "rad");
+    if (s->no_current && u->current_speed != 0.0) { /* Simulator.check_current */
+        char got[48];
+        mb_repr(u->current_speed, got, sizeof got);
+        return fail(err, "current.coefficients: allowed coefficients in the FMU's resources: build it with moored-body "
+                    "fmu build --case FILE whose [current] table has coefficients = 'estimate' or 'given' (Tables 4 "
+                    "and 5 are Scheme A's), or current.speed = 0. Got: None (current.speed %s m/s on a hull other "
+                    "than Scheme A's)", got);
+    }
     static const char *fnames[5] = {"external.force.surge", "external.force.sway", "external.force.heave",
                                     "external.moment.pitch", "external.moment.yaw"};
     for (int i = 0; i < 5; i++)

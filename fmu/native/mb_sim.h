@@ -32,10 +32,17 @@ enum { MB_CABLE_TAUT = 0, MB_CABLE_ELASTIC = 1, MB_CABLE_EXTERNAL = 2 };
 /* The strip quadrature of a case file's hull (geometry.ProfileHull / HullProfile .nodes(): 24 Gauss points per
  * piece), read from the FMU's resources (resources/hull.txt, written by fmu/build.py hull_resource). SI. */
 #define MB_MAX_NODES 480
+/* where the current-load coefficients come from: Tables 4 and 5 (the built-in Scheme A hull), the hull table's
+ * own (a case file's given or estimated [current], current.estimate.current_coefficients), or none (a non-zero
+ * current is refused in mb_sim_step) */
+enum { MB_CURRENT_REPORT = 0, MB_CURRENT_GIVEN = 1, MB_CURRENT_NONE = 2 };
 typedef struct {
     double length;          /* m, overall length L */
     double radius;          /* m, largest section radius R0 (the keel depth of the attachment) */
     double gyration_radius; /* m, k_G of I_G = m k_G^2 when case.inertia_cg = 0 (Body.gyration_radius) */
+    int current;            /* MB_CURRENT_GIVEN or MB_CURRENT_NONE (mb_hull_parse) */
+    double current_static[4];      /* 1, Table 4 style, moments about the CG: z_w, z_ww, m_w, m_ww */
+    double current_derivatives[8]; /* 1, Table 5 style, about O: z_w, z_wdot, z_q, z_qdot, m_w, m_wdot, m_q, m_qdot */
     int n_nodes;            /* 1 .. MB_MAX_NODES */
     double s[MB_MAX_NODES], w[MB_MAX_NODES], r[MB_MAX_NODES]; /* m: distance aft of the nose, weight, radius */
 } MBHull;

@@ -33,6 +33,8 @@ typedef struct {
     const double *wavenumber, *gamma, *delta; /* per component (orbital velocity); NULL if not used */
     const double *heading_k; /* rad, per component heading beta + theta_k of a short-crested sea (orbital velocity);
                               * NULL: every component at heading */
+    int current;             /* MB_CURRENT_*: REPORT (0) Tables 4 and 5; GIVEN the two arrays below; NONE refused */
+    const double *current_static, *current_derivatives; /* 4 and 8 (MBHull's), used with MB_CURRENT_GIVEN */
 } MBSimSetup;
 
 /* the simulator of the parameters p (waves/settings fields; case fields are taken from d) */

@@ -145,7 +145,10 @@ def _simulate(args) -> int:
         check_png(args.plot)
     if args.exposure is not None and not (args.exposure > 0 and math.isfinite(args.exposure)):
         raise CliError(f"--exposure: allowed (0, inf) h. Got: {args.exposure:g} h")
-    study = Study(name="simulate", title="moored-body simulate", base=_base(case), analyses=(spec,))
+    # the case file's hull and current-load coefficients (time_domain.case_current_coefficients) go with the study
+    case_file = None if getattr(args, "case", None) is None else os.path.abspath(args.case)
+    study = Study(name="simulate", title="moored-body simulate", base=_base(case), analyses=(spec,),
+                  case_file=case_file)
     bar = ProgressBar(enabled=not args.quiet and not args.json)
     t0 = time.perf_counter()
     arrays = td.compute(study, spec, 0, 1, progress=lambda f: bar(int(round(1000 * f)), 1000, "simulate"))

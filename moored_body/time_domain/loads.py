@@ -83,9 +83,10 @@ class CurrentLoads:
     ----------
     case : Case
     static : StaticCoefficients
-        Table 4 (moments about the CG).
+        Table 4 style (moments about the CG), 1: Scheme A's Table 4 by default; for another hull the case's own
+        (``current.estimate.current_coefficients``: given in the case file or estimated).
     derivatives : StabilityDerivatives
-        Table 5 (moments about O).
+        Table 5 style (moments about O), 1: likewise.
     """
 
     def __init__(self, case: Case, static: StaticCoefficients = TABLE_4,
@@ -147,9 +148,10 @@ class CurrentLoads:
         fx, fy, fz = self.to_earth(q, 0.0, y, z)
         return np.array([fx, fy, fz, m, n])
 
-    def water_crossflow(self, q: np.ndarray, current: tuple[float, float], n: int) -> tuple[np.ndarray, float]:
+    @staticmethod
+    def water_crossflow(q: np.ndarray, current: tuple[float, float], n: int) -> tuple[np.ndarray, float]:
         """The current at the strips in body axes: cross-flow ``(v; w)`` (2n,) and axial (m/s)."""
-        uc, vc, wc = self.to_body(q, (current[0], current[1], 0.0))
+        uc, vc, wc = CurrentLoads.to_body(q, (current[0], current[1], 0.0))
         water = np.empty(2 * n)
         water[:n] = vc
         water[n:] = wc

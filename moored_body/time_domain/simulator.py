@@ -14,7 +14,10 @@ forces ``F_nl`` (drag, cable nonlinearity, current, input).
   seaway linearisation) or ``quadratic`` (strip cross-flow drag, :mod:`moored_body.time_domain.loads`,
   with the ``sin`` pitch restoring of Eq. 14a);
 * current: Table 4 static loads and Table 5 velocity derivatives; a current-only run settles at the
-  equilibria of Eqs. (15a)-(15b), off (15a) by the keel moment of the horizontal cable force;
+  equilibria of Eqs. (15a)-(15b), off (15a) by the keel moment of the horizontal cable force.  Tables 4
+  and 5 are Scheme A's: another hull needs its own coefficients (``current_coefficients``, the case file's
+  ``[current]`` given or estimated), or a step in a non-zero current is refused (unless
+  ``settings.current_loads`` is False);
 * stepping: :mod:`moored_body.time_domain.integrator`, a step ``dt`` split into
   ``ceil(dt / max_step)`` equal sub-steps.
 
@@ -30,9 +33,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..current.estimate import CurrentCoefficients
 from ..frequency.rao import ANGLE_LIMIT, CDA_A, tension_margin
 from ..model.body import Case
 from ..model.errors import MooredBodyError, ParameterError, check_range
+from ..model.geometry import scheme_a_hull
 from ..model.hydrodynamics import coefficients, excitation
 from ..model.units import G
 from ..model.waves import depth_factors, wavenumber
@@ -51,6 +56,10 @@ EA_DEFAULT = 3.0e6
 RAMP_DEFAULT = 30.0
 #: Default largest internal sub-step (s).
 MAX_STEP_DEFAULT = 0.05
+
+#: what a run in a current on a hull without current-load coefficients lacks (the refusal's allowed part)
+NO_COEFFICIENTS = ("coefficients = 'estimate' or 'given' in the case file's [current] table (Tables 4 and 5 are "
+                   "Scheme A's), or settings.current_loads = false")
 
 DAMPINGS = ("linear", "quadratic")
 CABLES = ("taut", "elastic", "external")
@@ -147,6 +156,10 @@ class Simulator:
     case : Case
     waves : WaveField
     settings : TimeDomainSettings
+    current_coefficients : CurrentCoefficients, optional
+        Table 4 / 5 style coefficients of the current loads (``current.estimate.current_coefficients``: the
+        report's, the case file's given ones or the estimate).  None: Tables 4 and 5 for the Scheme A hull;
+        for another hull none, and a step in a non-zero current with ``settings.current_loads`` is refused.
 
     The body starts at rest at its static equilibrium (the excitation is ramped in over
     ``settings.ramp_time``).  ``step`` advances by any ``dt > 0`` with inputs held over
@@ -159,9 +172,13 @@ class Simulator:
     wave_generator = WAVE_GENERATOR
 
     def __init__(self, case: Case, waves: WaveField = DEFAULT_WAVES,
-                 settings: TimeDomainSettings = TimeDomainSettings()) -> None:
+                 settings: TimeDomainSettings = TimeDomainSettings(), *,
+                 current_coefficients: CurrentCoefficients | None = None) -> None:
         if not isinstance(case, Case):
             raise ParameterError("case", type(case).__name__, "a moored_body.Case")
+        if current_coefficients is not None and not isinstance(current_coefficients, CurrentCoefficients):
+            raise ParameterError("current_coefficients", type(current_coefficients).__name__,
+                                 "None or a moored_body.current.estimate.CurrentCoefficients")
         if not isinstance(waves, WaveField):
             raise ParameterError("waves", type(waves).__name__, "a WaveField")
         if not isinstance(settings, TimeDomainSettings):
@@ -231,7 +248,13 @@ class Simulator:
             self._b = np.zeros((5, 5))
         self._quadratic = settings.damping == "quadratic"
         self._drag = StripDrag(case)
-        self._lift = CurrentLoads(case)
+        self.current_coefficients = current_coefficients
+        if current_coefficients is not None:  # the case's own Table 4 / 5 style coefficients
+            self._lift = CurrentLoads(case, current_coefficients.static, current_coefficients.derivatives)
+        elif case.body.hull == scheme_a_hull():
+            self._lift = CurrentLoads(case)  # Tables 4 and 5 (Scheme A's)
+        else:
+            self._lift = None  # none for this hull: a non-zero current with the current loads is refused
         self._current_loads = settings.current_loads
         self._orbital = settings.orbital_velocity and self._quadratic and self._omega_k.size > 0
         if self._orbital:
@@ -385,7 +408,7 @@ class Simulator:
             if self._current_loads:
                 f += self._lift.static(q, cur)
                 f += self._lift.dynamic(q, v, cur)
-            water, u_w = self._lift.water_crossflow(q, cur, self._drag.n)
+            water, u_w = CurrentLoads.water_crossflow(q, cur, self._drag.n)
             if self._quadratic:
                 f -= self._drag.force(_ZERO5, water, u_w)  # Table 4 holds the static drag
         if self._quadratic:
@@ -454,6 +477,13 @@ class Simulator:
         return cx, cy
 
     # -- stepping -------------------------------------------------------------------
+    def check_current(self, speed: float) -> None:
+        """Refuse a non-zero current ``speed`` (m/s) when the current loads are on and this hull has no
+        current-load coefficients (:data:`NO_COEFFICIENTS`); ParameterError in the one format."""
+        if speed != 0.0 and self._lift is None and self._current_loads:
+            raise ParameterError("current.coefficients", None, NO_COEFFICIENTS,
+                                 shown=f"None (current_speed {float(speed)!r} m/s on a hull other than Scheme A's)")
+
     def step(self, dt: float, *, current_speed: float = 0.0, current_direction: float = 0.0,
              external_force: Sequence[float] = _NO_FORCE, cable_force: Sequence[float] | None = None,
              cable_stiffness: float = 0.0) -> None:
@@ -486,6 +516,7 @@ class Simulator:
             raise ParameterError("current_speed", sp, "[0, 20]", "m/s")
         if not (-1.0e3 <= dr <= 1.0e3):
             raise ParameterError("current_direction", dr, "[-1000, 1000]", "rad")
+        self.check_current(sp)
         if external_force is _NO_FORCE:
             new = (sp, dr, 0.0, 0.0, 0.0, 0.0, 0.0)
         else:
@@ -749,7 +780,8 @@ class TimeSeries:
 def simulate(case: Case, waves: WaveField = DEFAULT_WAVES, settings: TimeDomainSettings = TimeDomainSettings(),
              *, duration: float, dt: float, record_every: int = 1,
              progress: Callable[[float], object] | None = None,
-             current_speed: float = 0.0, current_direction: float = 0.0) -> TimeSeries:
+             current_speed: float = 0.0, current_direction: float = 0.0,
+             current_coefficients: CurrentCoefficients | None = None) -> TimeSeries:
     """Run a simulation from rest and record the outputs.
 
     Parameters
@@ -763,6 +795,8 @@ def simulate(case: Case, waves: WaveField = DEFAULT_WAVES, settings: TimeDomainS
         Called with the fraction done (0..1) about a hundred times.
     current_speed : float, m/s
     current_direction : float, rad
+    current_coefficients : CurrentCoefficients, optional
+        As :class:`Simulator` (None: Tables 4 and 5 for the Scheme A hull; another hull is refused in a current).
 
     Returns
     -------
@@ -772,7 +806,9 @@ def simulate(case: Case, waves: WaveField = DEFAULT_WAVES, settings: TimeDomainS
     dt = check_range("dt", dt, 0.0, duration, "s", lo_open=True)
     if not isinstance(record_every, (int, np.integer)) or record_every < 1:
         raise ParameterError("record_every", record_every, "an integer >= 1")
-    sim = Simulator(case, waves, settings)
+    sim = Simulator(case, waves, settings, current_coefficients=current_coefficients)
+    if current_speed:  # refused before the run, not at its first step
+        sim.check_current(current_speed)
     n = int(math.ceil(duration / dt - 1e-9))
     n_rec = n // record_every + 1
     rec = np.empty((n_rec, len(OUTPUT_KEYS)))

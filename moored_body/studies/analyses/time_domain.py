@@ -11,6 +11,8 @@ from typing import Any
 
 import numpy as np
 
+from ...current.estimate import CurrentCoefficients, current_coefficients
+from ...model.casefile import load_case
 from ...model.errors import ParameterError
 from ...model.units import ANGLE, FORCE, FREQUENCY, LENGTH, SPEED, TIME
 from ...time_domain import TimeDomainSettings, WaveField, simulate
@@ -124,12 +126,26 @@ def statistics_start(spec: Spec, t) -> float:
     return ramp if len(t) > 2 and ramp < float(t[-2]) else 0.0
 
 
+def case_current_coefficients(study, case) -> CurrentCoefficients | None:
+    """The current-load coefficients of ``case`` from the study's case file (``[current]``: report, estimate or
+    given, :func:`~moored_body.current.estimate.current_coefficients`); None without a case file or ``[current]``
+    (then the simulator takes Tables 4 and 5 for the Scheme A hull and refuses another hull in a current)."""
+    if study.case_file is None:
+        return None
+    cf = load_case(study.case_file)
+    if cf.current is None:
+        return None
+    return current_coefficients(case, cf.current, static=cf.current_static, derivatives=cf.current_derivatives)
+
+
 def compute(study, spec: Spec, start: int, stop: int, progress=None) -> dict[str, np.ndarray]:
     """The run of case ``start`` (``progress(fraction)`` is called during the run, as by ``simulate``)."""
     waves, settings = spec.build()
-    ts = simulate(study.cases(start, stop)[0], waves, settings, duration=spec.duration, dt=spec.dt,
+    case = study.cases(start, stop)[0]
+    ts = simulate(case, waves, settings, duration=spec.duration, dt=spec.dt,
                   record_every=spec.record_every, current_speed=spec.current_speed,
-                  current_direction=spec.current_direction, progress=progress)
+                  current_direction=spec.current_direction, progress=progress,
+                  current_coefficients=case_current_coefficients(study, case))
     out = {"time": np.asarray(ts.t, float)[None]}
     for k in series_keys(ts):
         out[k] = np.asarray(getattr(ts, k) if hasattr(ts, k) else ts[k], float)[None]
