@@ -43,7 +43,11 @@ gyration_radius = 1.1
 [mooring]
 depth = 40.0
 cable_length = 8.0
+[current]
+coefficients = "estimate"
 """
+#: the same hull without current-load coefficients: its FMU refuses a non-zero current
+NO_CURRENT_TOML = CYLINDER_TOML.split("[current]")[0]
 
 
 @pytest.fixture(scope="module")
@@ -74,8 +78,10 @@ def test_start_values_ranges_and_resources_come_from_the_case_file(cylinder):
         assert float(var["case.zg"].max) == 0.3 and float(var["case.attachment_offset"].max) == 2.0
         names = zipfile.ZipFile(fmu).namelist()
         assert build.HULL_RESOURCE in names, names
-        assert zipfile.ZipFile(fmu).read(build.HULL_RESOURCE).decode() == build.hull_resource(case)
-        assert "cylinder with hemispherical ends" in md.description
+        text = zipfile.ZipFile(fmu).read(build.HULL_RESOURCE).decode()
+        assert text == build.hull_resource(case, build.case_file_coefficients(cf))
+        assert "current given # the current-load coefficients (estimate)" in text, text[:600]
+        assert "cylinder with hemispherical ends" in md.description and "(estimate, an estimate" in md.description
 
 
 def _drive(inst, sim, n: int, dt: float, names, keys):
@@ -115,7 +121,7 @@ def test_case_file_fmu_equals_the_library_through_fmpy(cylinder, version, sea):
         waves = WaveField(kind="irregular", n_components=50, hs=1.5)
         settings = TimeDomainSettings(damping="linear")
     inst = Instance(md, d, params=params)
-    sim = Simulator(cf.case, waves, settings)
+    sim = Simulator(cf.case, waves, settings, current_coefficients=build.case_file_coefficients(cf))
     names = ["motion.surge", "motion.sway", "motion.heave", "motion.pitch", "motion.yaw", "cable.tension",
              "cable.angle", "wave.elevation"]
     keys = ["surge", "sway", "heave", "pitch", "yaw", "tension", "cable_angle", "wave_elevation"]
@@ -170,6 +176,45 @@ def test_an_fmu_without_its_hull_or_with_a_bad_one_is_refused(cylinder, tmp_path
         assert not ok and log, (v, damage, log)
         msg = log[-1]
         assert REFUSAL_RE.match(msg) and "hull.txt: allowed " in msg, (v, damage, msg)
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_an_fmu_whose_hull_has_no_current_coefficients_refuses_a_current(tmp_path, version):
+    """The cylinder without [current]: its FMU says so in its documentation, runs without a current as the library,
+    and refuses a non-zero current.speed in doStep (Error, one line in the library's one format); the Python Simulator
+    refuses the same run the same way."""
+    from fmpy.fmi1 import FMICallException
+
+    from moored_body.model.errors import ParameterError
+
+    path = tmp_path / "cyl.toml"
+    path.write_text(NO_CURRENT_TOML)
+    cf = load_case(path)
+    assert cf.current is None
+    fmu = build.build_model_fmu("body", version, tmp_path, platforms=[cc.HOST], case_file=cf)
+    text = zipfile.ZipFile(fmu).read(build.HULL_RESOURCE).decode()
+    assert "\ncurrent none" in text and "static " not in text, text[:600]
+    doc = zipfile.ZipFile(fmu).read("documentation/index.html").decode()
+    assert "non-zero current.speed is refused" in doc
+    md = read_model_description(str(fmu))
+    d = extract(str(fmu), unzipdir=str(tmp_path / "x"))
+    inst = Instance(md, d, params={})
+    sim = Simulator(cf.case, WaveField(), TimeDomainSettings())
+    names, keys = ["motion.pitch", "cable.tension"], ["pitch", "tension"]
+    for _ in range(20):  # no current: runs, as the library
+        inst.step(0.1)
+        sim.step(0.1)
+    before = inst.outputs(names)
+    np.testing.assert_allclose(before, [sim.outputs()[k] for k in keys], rtol=1e-9, atol=1e-9)
+    inst.set({"current.speed": 0.4})
+    with pytest.raises(FMICallException):
+        inst.step(0.1)
+    msg = inst.log[-1][1]
+    assert REFUSAL_RE.match(msg) and "current.coefficients: allowed " in msg and "current.speed 0.4 m/s" in msg, msg
+    with pytest.raises(ParameterError, match="current.coefficients: allowed .*Got: None") as exc:
+        sim.step(0.1, current_speed=0.4)
+    assert REFUSAL_RE.match(str(exc.value)), str(exc.value)
+    inst.close()
 
 
 def test_scheme_a_case_file_gives_the_default_fmu_byte_for_byte(tmp_path):
