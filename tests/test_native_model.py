@@ -833,7 +833,7 @@ def test_model_paths_clean_under_ubsan_and_memcheck():
     exe = _build_check(["-fsanitize=undefined", "-fsanitize-trap=undefined"], "mb_sim_check_ubsan")
     r = subprocess.run([str(exe)], capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stdout + r.stderr
-    assert r.stdout.count(" ok") == 24 and "BAD" not in r.stdout, r.stdout
+    assert r.stdout.count(" ok") == 25 and "BAD" not in r.stdout, r.stdout
     if shutil.which("valgrind") is None:
         pytest.skip("valgrind not installed")
     exe = _build_check(["-target", "x86_64-linux-gnu"] if platform.machine() == "x86_64" else [], "mb_sim_check")

@@ -96,7 +96,7 @@ static unsigned long long bits(double v)
 static int hull_run(void)
 {
     enum { N = 48 };
-    size_t cap = 200 + (size_t)N * 60;
+    size_t cap = 600 + (size_t)N * 60;
     char *text = malloc(cap);
     MBHull *h = malloc(sizeof *h);
     if (!text || !h) {
@@ -104,18 +104,27 @@ static int hull_run(void)
         free(h);
         return 1;
     }
-    size_t k = (size_t)snprintf(text, cap, "moored-body hull 1\n# a cylinder of 4 m, R 0.3 m\nlength %016llx\n"
-                                "radius %016llx\ngyration_radius %016llx # 1.1\nnodes %d\n", bits(4.0), bits(0.3),
-                                bits(1.1), N);
+    size_t k = (size_t)snprintf(text, cap, "moored-body hull 2\n# a cylinder of 4 m, R 0.3 m\nlength %016llx\n"
+                                "radius %016llx\ngyration_radius %016llx # 1.1\ncurrent given\nstatic", bits(4.0),
+                                bits(0.3), bits(1.1));
+    const double t4[4] = {-0.01, -0.06, 0.008, -0.002}; /* Table 4 / 5 style coefficients of some hull */
+    const double t5[8] = {-0.01, -0.009, -0.003, -0.0007, 0.004, -0.0008, -0.002, -0.0008};
+    for (int i = 0; i < 4; i++)
+        k += (size_t)snprintf(text + k, cap - k, " %016llx", bits(t4[i]));
+    k += (size_t)snprintf(text + k, cap - k, "\nderivatives");
+    for (int i = 0; i < 8; i++)
+        k += (size_t)snprintf(text + k, cap - k, " %016llx", bits(t5[i]));
+    k += (size_t)snprintf(text + k, cap - k, "\nnodes %d\n", N);
     for (int i = 0; i < N; i++)
         k += (size_t)snprintf(text + k, cap - k, "%016llx %016llx %016llx\n", bits((i + 0.5) * 4.0 / N),
                               bits(4.0 / N), bits(0.3));
     snprintf(text + k, cap - k, "end\n");
     MBError err;
-    int bad = mb_hull_parse(text, "hull.txt", h, &err) != MB_OK || h->n_nodes != N || h->r[7] != 0.3;
+    int bad = mb_hull_parse(text, "hull.txt", h, &err) != MB_OK || h->n_nodes != N || h->r[7] != 0.3 ||
+              h->current != MB_CURRENT_GIVEN || h->current_static[1] != t4[1] || h->current_derivatives[6] != t5[6];
     text[k - 2] = 'x'; /* a damaged last node */
     bad |= mb_hull_parse(text, "hull.txt", h, &err) != MB_ERROR || !strstr(err.message, "hull.txt: allowed");
-    bad |= mb_hull_parse("moored-body hull 1\nlength 1\n", "hull.txt", h, &err) != MB_ERROR;
+    bad |= mb_hull_parse("moored-body hull 2\nlength 1\n", "hull.txt", h, &err) != MB_ERROR;
     bad |= mb_hull_parse("", "hull.txt", h, &err) != MB_ERROR;
     text[k - 2] = '0';
     bad |= mb_hull_parse(text, "hull.txt", h, &err) != MB_OK;
@@ -145,6 +154,19 @@ static int hull_run(void)
             bad |= mb_sim_step(s, 0.1, &u, &err) != MB_OK;
         mb_sim_outputs(s, NULL, &y);
         printf("hull: pitch %.6g tension %.6g %s\n", y.pitch, y.tension, bad ? "BAD" : "ok");
+        mb_sim_free(s);
+    }
+    h->current = MB_CURRENT_NONE; /* no coefficients: no current runs, a current is refused */
+    s = mb_sim_new(&p, &err);
+    if (!s) {
+        bad = 1;
+    } else {
+        MBInputs u;
+        memset(&u, 0, sizeof u);
+        bad |= mb_sim_step(s, 0.1, &u, &err) != MB_OK;
+        u.current_speed = 0.2;
+        bad |= mb_sim_step(s, 0.1, &u, &err) != MB_ERROR || !strstr(err.message, "current.coefficients: allowed");
+        printf("hull without current coefficients: %s\n", bad ? "BAD" : "refused a current, ok");
         mb_sim_free(s);
     }
     free(text);
