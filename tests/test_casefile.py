@@ -209,3 +209,37 @@ def test_us_hull_whose_nose_and_tail_make_its_length_is_accepted():
     cf = case_from_dict(d)
     assert [s.shape for s in cf.case.body.hull.segments] == ["ellipsoid", "ellipsoid"]
     assert math.isclose(cf.case.body.hull.length, 3.3 * 0.3048, rel_tol=1e-14)
+
+
+def _toml(d):
+    from moored_body.model.case_writer import toml_text
+    return toml_text(d)
+
+
+def test_study_current_analysis_uses_the_case_files_coefficients_or_refuses(tmp_path):
+    """A study's current analysis on another hull takes the case file's [current] (here the estimate), as the
+    stability command does, and is refused without it (never Scheme A's Tables 4 and 5)."""
+    import copy
+
+    from moored_body.current.estimate import current_coefficients
+    from moored_body.current.stability import vertical_stability
+    from moored_body.studies.definition import load
+    from moored_body.studies.runner import run
+    from moored_body.studies.spec import StudyError
+    d = copy.deepcopy(CYL)
+    d["mooring"] = {"depth": 60.0, "cable_length": 10.0}
+    d["current"] = {"coefficients": "estimate"}
+    (tmp_path / "cyl.toml").write_text(_toml(d))
+    text = 'name = "c"\ncase = "cyl.toml"\n[analyses.current]\nspeeds = [0.5]\n'
+    (tmp_path / "s.toml").write_text(text)
+    res = run(load(tmp_path / "s.toml"))
+    cf = load_case(tmp_path / "cyl.toml")
+    cc = current_coefficients(cf.case, "estimate")
+    want = vertical_stability(cf.case, math.inf, statics=cc.static, derivatives=cc.derivatives, source="case")
+    got = float(res.analyses["current"]["critical_speed_vertical"].data.ravel()[0])
+    assert got == (want.critical_speed or 0.0), (got, want.critical_speed)
+    d.pop("current")
+    (tmp_path / "cyl.toml").write_text(_toml(d))
+    with pytest.raises(StudyError) as ei:
+        run(load(tmp_path / "s.toml"))
+    assert "current.coefficients" in str(ei.value) and "estimate" in str(ei.value), str(ei.value)

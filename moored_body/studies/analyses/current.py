@@ -33,10 +33,14 @@ import numpy as np
 
 from ...current import stability as stab
 from ...current import statics as cur
+from ...current.estimate import CurrentCoefficients, current_coefficients
+from ...current.statics import TABLE_4, TABLE_5
 from ...model.body import Case
+from ...model.casefile import current_source, load_case
+from ...model.errors import ParameterError
 from ...model.units import DEG, FORCE, SPEED
 from ..archive import Dataset, Variable
-from ..spec import positive_tuple
+from ..spec import StudyError, positive_tuple
 from .base import Layout, one_per_case
 
 KIND = "current"
@@ -81,31 +85,49 @@ def _crit(v: float | None) -> float:
     return 0.0 if v is None else float(v)
 
 
+def case_coefficients(study, case: Case) -> CurrentCoefficients:
+    """The current-load coefficients of ``case``: Tables 4 and 5 for the Scheme A hull, else the study's case
+    file's ``[current]`` (estimate or given, :func:`~moored_body.current.estimate.current_coefficients`); a hull
+    with neither is refused (:class:`StudyError` naming what is missing), never given Scheme A's tables."""
+    cf = None if study.case_file is None else load_case(study.case_file)
+    try:
+        source = current_source(cf, case)
+    except ParameterError as exc:
+        raise StudyError(f"case {study.case_file}: {exc}") from None
+    return current_coefficients(case, source, static=None if cf is None else cf.current_static,
+                                derivatives=None if cf is None else cf.current_derivatives)
+
+
 def compute(study, spec: Spec, start: int, stop: int) -> dict[str, np.ndarray]:
     """Arrays of one case (leading axis of length 1)."""
-    return current_unit(study.cases(start, stop)[0], spec)
+    case = study.cases(start, stop)[0]
+    return current_unit(case, spec, case_coefficients(study, case))
 
 
-def current_unit(case: Case, a: Spec) -> dict[str, np.ndarray]:
-    """Arrays of one case (leading axis of length 1)."""
+def current_unit(case: Case, a: Spec, coefficients: CurrentCoefficients | None = None) -> dict[str, np.ndarray]:
+    """Arrays of one case (leading axis of length 1); ``coefficients`` default Tables 4 and 5 (Scheme A's),
+    with the report's mass properties; another hull's with its own (``source="case"``)."""
+    st, dv = (TABLE_4, TABLE_5) if coefficients is None else (coefficients.static, coefficients.derivatives)
+    mp = "table" if coefficients is None or coefficients.derivatives_source == "report" else "case"
     speeds = np.asarray(a.speeds, float)
     nb = np.asarray(a.net_buoyancy, float)
-    v = stab.vertical_stability(case, math.inf)
-    h = stab.horizontal_stability(case, math.inf)
+    v = stab.vertical_stability(case, math.inf, statics=st, derivatives=dv, source=mp)
+    h = stab.horizontal_stability(case, math.inf, statics=st, derivatives=dv, source=mp)
     pos_p = [e for e in v.equilibria if e.angle > 0]
     pos_h = [e for e in h.equilibria if e.angle > 0]
-    heading = cur.stable_heading(case)
-    peq = np.array([max([0.0] + [float(x) for x in cur.pitch_equilibria(case, float(u)) if x > 0]) for u in speeds])
+    heading = cur.stable_heading(case, st)
+    peq = np.array([max([0.0] + [float(x) for x in cur.pitch_equilibria(case, float(u), st) if x > 0])
+                    for u in speeds])
     cs = cur.cable_state(case, speeds[:, None], heading=heading if math.isfinite(heading) else 0.0,
-                         net_buoyancy=nb[None, :])
+                         net_buoyancy=nb[None, :], coefficients=st)
     with np.errstate(divide="ignore", invalid="ignore"):
-        pm = np.array([cur.pitch_moment_coefficient(case, ANGLES, float(u)) if u > 0 else np.full(ANGLES.shape, np.nan)
-                       for u in speeds])
+        pm = np.array([cur.pitch_moment_coefficient(case, ANGLES, float(u), st) if u > 0
+                       else np.full(ANGLES.shape, np.nan) for u in speeds])
     out = {
         "critical_speed_vertical": _crit(v.critical_speed),
         "critical_speed_vertical_simplified": _crit(v.critical_speed_simplified),
         "critical_speed_horizontal": _crit(h.critical_speed),
-        "bifurcation_speed": float(cur.bifurcation_speed(case)),
+        "bifurcation_speed": float(cur.bifurcation_speed(case, st)),
         "pitch_equilibrium_infinite_speed": pos_p[0].angle if pos_p else math.nan,
         "nonzero_pitch_stable": bool(pos_p and pos_p[0].stable),
         "stable_heading": float(heading),
@@ -114,8 +136,9 @@ def current_unit(case: Case, a: Spec) -> dict[str, np.ndarray]:
         "cable_deflection": np.asarray(cs.deflection, float),
         "cable_tension": np.asarray(cs.tension, float),
         "pitch_moment_coefficient": pm,
-        "pitch_moment_coefficient_infinite": np.asarray(cur.pitch_moment_coefficient(case, ANGLES, math.inf), float),
-        "yaw_moment_coefficient": np.asarray(cur.yaw_moment_coefficient(case, ANGLES), float),
+        "pitch_moment_coefficient_infinite": np.asarray(cur.pitch_moment_coefficient(case, ANGLES, math.inf, st),
+                                                        float),
+        "yaw_moment_coefficient": np.asarray(cur.yaw_moment_coefficient(case, ANGLES, st), float),
     }
     return {k: np.asarray(x)[None] for k, x in out.items()}
 
