@@ -216,6 +216,10 @@ class WavesCurrentView(VerticalScroll):
         k = int(np.nanargmax(np.where(d.converged, d.ratio["pitch"], np.nan))) if np.isfinite(
             d.ratio["pitch"]).any() else 0
         off, ten = d.current.mean_offset[k], d.current.mean_tension[k]
+        # round-off below 1e-12 of the body's own scales (hull length, 1 rad, static tension) is shown as 0
+        body = self.case.body
+        off = np.where(np.abs(off) <= 1e-12 * np.array([body.hull.length, body.hull.length, 1.0]), 0.0, off)
+        ten = 0.0 if abs(ten) <= 1e-12 * body.static_tension else ten
         bad = int(np.count_nonzero(~d.converged))
         note.update(
             f"w in rad/s; ratio = zero-current / in current (above 1: the report's RAO is too large). Mean drag "
