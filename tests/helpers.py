@@ -75,3 +75,15 @@ def assert_equal_elements(actual, desired, what: str, *, axes: Sequence[str] | N
     if a.shape != d.shape:
         raise AssertionError(f"{what}: shapes differ, actual {a.shape}, desired {d.shape}")
     assert_all(a == d, what, axes=axes, actual=a, desired=d)
+
+
+def cylinder_toml(*, name: str = "cylinder with hemispherical ends", heading: float | None = None,
+                  depth: float = 40.0, cable_length: float = 8.0, current: str | None = None) -> str:
+    """The tests' second hull as a case file (SI): a 3.4 m cylinder of radius 0.3 m with hemispherical ends,
+    500 N net buoyancy, its CG 2 cm aft of mid-length, k_G = 1.1 m; ``current`` the ``[current]`` source."""
+    head = f"heading = {heading!r}\n" if heading is not None else ""
+    cur = f'[current]\ncoefficients = "{current}"\n' if current is not None else ""
+    return (f'name = "{name}"\nunits = "si"\n{head}[hull]\nlength = 4.0\nradius = 0.3\n'
+            'nose = { shape = "ellipsoid", length = 0.3 }\ntail = { shape = "ellipsoid", length = 0.3 }\n'
+            "[body]\nstatic_tension = 500.0\nzg = -0.05\ncg_from_nose = 2.02\ngyration_radius = 1.1\n"
+            f"[mooring]\ndepth = {depth!r}\ncable_length = {cable_length!r}\n{cur}")

@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 from fmpy import extract, read_model_description  # noqa: E402
 from fmu_fixtures import Instance, needs_model
+from helpers import cylinder_toml  # noqa: E402
 from moored_body.fmu import build  # noqa: E402
 from moored_body.fmu import compile as cc  # noqa: E402
 
@@ -27,25 +28,7 @@ from moored_body.model.errors import REFUSAL_RE  # noqa: E402
 
 pytestmark = needs_model
 
-CYLINDER_TOML = """name = "cylinder with hemispherical ends"
-units = "si"
-heading = 2.6
-[hull]
-length = 4.0
-radius = 0.3
-nose = { shape = "ellipsoid", length = 0.3 }
-tail = { shape = "ellipsoid", length = 0.3 }
-[body]
-static_tension = 500.0
-zg = -0.05
-cg_from_nose = 2.02
-gyration_radius = 1.1
-[mooring]
-depth = 40.0
-cable_length = 8.0
-[current]
-coefficients = "estimate"
-"""
+CYLINDER_TOML = cylinder_toml(heading=2.6, current='estimate')
 #: the same hull without current-load coefficients: its FMU refuses a non-zero current
 NO_CURRENT_TOML = CYLINDER_TOML.split("[current]")[0]
 

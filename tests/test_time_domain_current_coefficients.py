@@ -9,6 +9,7 @@ import json
 
 import numpy as np
 import pytest
+from helpers import cylinder_toml  # noqa: E402
 
 from moored_body import scheme_a
 from moored_body.cli import main
@@ -21,23 +22,7 @@ from moored_body.studies.definition import Study
 from moored_body.time_domain import Simulator, TimeDomainSettings, WaveField, simulate
 from moored_body.time_domain.simulator import OUTPUT_KEYS
 
-CYLINDER = """name = "cylinder with hemispherical ends"
-units = "si"
-heading = 2.6
-[hull]
-length = 4.0
-radius = 0.3
-nose = { shape = "ellipsoid", length = 0.3 }
-tail = { shape = "ellipsoid", length = 0.3 }
-[body]
-static_tension = 500.0
-zg = -0.05
-cg_from_nose = 2.02
-gyration_radius = 1.1
-[mooring]
-depth = 40.0
-cable_length = 8.0
-"""
+CYLINDER = cylinder_toml(heading=2.6)
 WAVES = WaveField(kind="regular", omega=0.9, amplitude=0.3)
 
 

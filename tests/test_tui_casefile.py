@@ -13,6 +13,7 @@ import pytest
 
 pytest.importorskip("textual")
 
+from helpers import cylinder_toml  # noqa: E402
 from hypothesis import HealthCheck, assume, given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 from moored_body.tui.app import MooredBodyApp  # noqa: E402
@@ -37,24 +38,7 @@ CYL = {
     "mooring": {"depth": "inf", "cable_length": "inf", "submergence": 40.0},
     "current": {"coefficients": "estimate"},
 }
-CYL_TOML = """name = "test cylinder"
-units = "si"
-[hull]
-length = 4.0
-radius = 0.3
-nose = { shape = "ellipsoid", length = 0.3 }
-tail = { shape = "ellipsoid", length = 0.3 }
-[body]
-static_tension = 500.0
-zg = -0.05
-cg_from_nose = 2.02
-gyration_radius = 1.1
-[mooring]
-depth = 60.0
-cable_length = 20.0
-[current]
-coefficients = "estimate"
-"""
+CYL_TOML = cylinder_toml(name='test cylinder', depth=60.0, cable_length=20.0, current='estimate')
 #: hull tables of every kind the case-file reader builds (US units: the reader converts them)
 HULLS = {
     "scheme_a_fit": {"length": 20.104, "radius": 0.875, "nose": {"shape": "ellipsoid", "length": 0.875},

@@ -19,6 +19,7 @@ import pytest
 pytest.importorskip("textual")
 pytest.importorskip("pytest_textual_snapshot")
 
+from helpers import cylinder_toml  # noqa: E402
 from moored_body.tui.app import MooredBodyApp  # noqa: E402
 from textual.widgets import Input  # noqa: E402
 from tui_helpers import settle  # noqa: E402
@@ -85,22 +86,7 @@ def test_snapshot_help(snap_compare, size):
 
 
 # -- issue 11: case files, the sea, waves on a current ---------------------------------------------
-CYL_TOML = """name = "test cylinder"
-units = "si"
-[hull]
-length = 4.0
-radius = 0.3
-nose = { shape = "ellipsoid", length = 0.3 }
-tail = { shape = "ellipsoid", length = 0.3 }
-[body]
-static_tension = 500.0
-zg = -0.05
-cg_from_nose = 2.02
-gyration_radius = 1.1
-[mooring]
-depth = 60.0
-cable_length = 20.0
-"""
+CYL_TOML = cylinder_toml(name='test cylinder', depth=60.0, cable_length=20.0)
 
 
 @pytest.mark.parametrize("size", SIZES)
