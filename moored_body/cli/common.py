@@ -23,7 +23,7 @@ import numpy as np
 from ..current.estimate import CurrentCoefficients, current_coefficients
 from ..model.body import Case, scheme_a
 from ..model.casefile import CaseFile, current_source, load_case
-from ..model.errors import MooredBodyError, NonFiniteResultError, ParameterError, refusal
+from ..model.errors import MooredBodyError, NonFiniteResultError, ParameterError, refusal, stated_in
 from ..model.parameters import BY_OPTION, CASE_PARAMETERS
 from ..model.spectra import KINDS as SPECTRUM_KINDS
 from ..model.spectra import SPREADING_KINDS, Spreading, make_spectrum
@@ -230,13 +230,9 @@ def table(headers: list[str], rows: list[list]) -> str:
 def reraise_for_cli(exc: ParameterError, system: str) -> CliError:
     """Restate a core ParameterError with the option name and the user's units."""
     opt, q = _FIELD_TO_OPT.get(exc.name, (exc.name, None))
-    if q is not None and system == "us" and isinstance(exc.value, (int, float)):
-        allowed = q.interval_from_si(exc.allowed, system)
-        if allowed is not None:
-            return CliError(refusal(opt, q.from_si(exc.value, system), allowed, q.unit(system),
-                                    detail=f"= {exc.value:g} {exc.unit}"))
-        return CliError(refusal(opt, q.from_si(exc.value, system), f"{exc.allowed} {exc.unit} (SI)", q.unit(system),
-                                detail=f"= {exc.value:g} {exc.unit}"))
+    shown = stated_in(exc, q, system)
+    if shown is not None:
+        return CliError(refusal(opt, *shown, detail=f"= {exc.value:g} {exc.unit}"))
     return CliError(refusal(opt, exc.value, exc.allowed, exc.unit))
 
 

@@ -46,7 +46,7 @@ from typing import Any
 import tomllib
 
 from .body import Body, Case, Mooring
-from .errors import ParameterError
+from .errors import ParameterError, stated_in
 from .geometry import HullProfile, ProfileHull, Segment, points_hull, scheme_a_hull
 from .parameters import BY_NAME
 from .units import INERTIA, LENGTH, MASS, RHO_SEA, G, Quantity
@@ -322,12 +322,8 @@ def _restated(exc: ParameterError, table: str, system: str, q=None) -> CaseFileE
     """A library ParameterError (SI) restated with the file's key and in the file's units."""
     q = q or QUANTITIES.get(exc.name.rsplit(".", 1)[-1])
     name = exc.name if not table or exc.name.startswith(table) else f"{table}.{exc.name}"
-    if q is not None and system == "us" and isinstance(exc.value, (int, float)) and not isinstance(exc.value, bool):
-        allowed = q.interval_from_si(exc.allowed, system)
-        if allowed is None:
-            return CaseFileError(name, q.from_si(exc.value, system), f"{exc.allowed} {exc.unit} (SI)", q.unit(system))
-        return CaseFileError(name, q.from_si(exc.value, system), allowed, q.unit(system))
-    return CaseFileError(name, exc.value, exc.allowed, exc.unit)
+    shown = stated_in(exc, q, system)
+    return CaseFileError(name, *shown) if shown is not None else CaseFileError(name, exc.value, exc.allowed, exc.unit)
 
 
 def load_case(path) -> CaseFile:

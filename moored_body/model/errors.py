@@ -48,6 +48,19 @@ def refusal(name: str, value, allowed: str, unit: str = "", *, detail: str = "",
 REFUSAL_RE = re.compile(r"^(?P<name>\S.*?): allowed (?P<allowed>.+?)\. Got: (?P<value>.*)$", re.S)
 
 
+def stated_in(exc: ParameterError, quantity, system: str) -> tuple | None:
+    """``(value, allowed, unit)`` of a :class:`ParameterError` (raised in SI) in the user's ``system`` units of
+    ``quantity`` (a :class:`~moored_body.model.units.Quantity`), the range converted where it is a plain
+    interval (else stated as SI); None where there is nothing to convert (SI, no quantity, a value that is not
+    a number)."""
+    v = exc.value
+    if quantity is None or system == "si" or isinstance(v, bool) or not isinstance(v, (int, float)):
+        return None
+    allowed = quantity.interval_from_si(exc.allowed, system)
+    return (quantity.from_si(v, system), allowed if allowed is not None else f"{exc.allowed} {exc.unit} (SI)",
+            quantity.unit(system))
+
+
 class MooredBodyError(Exception):
     """Base class of every error raised on purpose by moored-body."""
 
