@@ -6,7 +6,6 @@ cases) and through the app (path field, the file dialog, Save after an edit)."""
 
 from __future__ import annotations
 
-import asyncio
 import math
 
 import pytest
@@ -16,12 +15,11 @@ pytest.importorskip("textual")
 from helpers import cylinder_toml  # noqa: E402
 from hypothesis import HealthCheck, assume, given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
-from moored_body.tui.app import MooredBodyApp  # noqa: E402
 from moored_body.tui.case_files import toml_text, write_case_file  # noqa: E402
 from moored_body.tui.case_panel import CasePanel  # noqa: E402
 from moored_body.tui.file_picker import FilePicker  # noqa: E402
 from textual.widgets import Input, Static  # noqa: E402
-from tui_helpers import settle  # noqa: E402
+from tui_helpers import drive, settle, wait_until  # noqa: E402
 
 from moored_body import scheme_a  # noqa: E402
 from moored_body.model.casefile import CaseFileError, case_from_dict, load_case, scheme_a_path  # noqa: E402
@@ -114,22 +112,8 @@ def test_writer_refusals_are_one_line(tmp_path):
 
 
 # -- through the app -------------------------------------------------------------------------------
-def drive(body, size=(120, 40), **kw):
-    async def main():
-        app = MooredBodyApp(**kw)
-        async with app.run_test(size=size) as pilot:
-            await settle(pilot)
-            await body(app, pilot)
-    asyncio.run(main())
 
 
-async def _wait(pilot, cond, what: str, timeout: float = 120.0) -> None:
-    loop = asyncio.get_running_loop()
-    t_end = loop.time() + timeout
-    while not cond():
-        assert loop.time() < t_end, f"not reached in {timeout} s: {what}"
-        await pilot.pause(0.02)
-    await settle(pilot)
 
 
 def _field(app, name: str) -> str:
@@ -148,7 +132,7 @@ def test_load_fills_the_form_and_its_hull_then_save_reads_back(tmp_path):
         inp.focus()
         inp.value = str(src)
         await pilot.press("enter")
-        await _wait(pilot, lambda: app.results is not None and app.results.members[0][1] == ref.case,
+        await wait_until(pilot, lambda: app.results is not None and app.results.members[0][1] == ref.case,
                     "the loaded case's results")
         assert panel.read_case() == ref.case, "the form does not hold the file's case"
         assert _field(app, "depth") == f"{60 / FT:.7g}" and _field(app, "static_tension") == f"{500 / LBF:.7g}"
@@ -166,7 +150,7 @@ def test_load_fills_the_form_and_its_hull_then_save_reads_back(tmp_path):
         assert edited.body.hull == ref.case.body.hull and edited.body.static_tension == pytest.approx(90 * LBF)
         inp.value = str(out)
         await pilot.click("#case-save")
-        await _wait(pilot, lambda: out.exists() and panel.saved_path, "the saved file")
+        await wait_until(pilot, lambda: out.exists() and panel.saved_path, "the saved file")
         back = load_case(out)
         assert back.case == edited and back.current == "estimate" and back.name == "test cylinder"
         assert "Saved" in str(app.query_one("#case-file-status", Static).render())
@@ -187,7 +171,7 @@ def test_bad_case_file_is_refused_in_the_ui_not_a_traceback(tmp_path, bad, words
     async def body(app, pilot):
         before = app.query_one(CasePanel).read_case()
         app.query_one(CasePanel).load(path)
-        await _wait(pilot, lambda: app.query_one("#case-error").has_class("-shown"), "the refusal")
+        await wait_until(pilot, lambda: app.query_one("#case-error").has_class("-shown"), "the refusal")
         text = str(app.query_one("#case-error", Static).render())
         assert REFUSAL_RE.match(text), text
         for w in words:
@@ -201,7 +185,7 @@ def test_save_refusals_are_shown(tmp_path):
     async def body(app, pilot):
         panel = app.query_one(CasePanel)
         panel.save(tmp_path / "case.txt")
-        await _wait(pilot, lambda: app.query_one("#case-error").has_class("-shown"), "the refusal")
+        await wait_until(pilot, lambda: app.query_one("#case-error").has_class("-shown"), "the refusal")
         text = str(app.query_one("#case-error", Static).render())
         assert REFUSAL_RE.match(text) and "a path ending in .toml" in text, text
         # an invalid form is refused before anything is written
@@ -226,7 +210,7 @@ def test_file_dialog_loads_a_case_file(tmp_path):
         app.screen.query_one("#picker-path", Input).value = str(src)
         app.screen.query_one("#picker-path", Input).focus()
         await pilot.press("enter")
-        await _wait(pilot, lambda: app.query_one(CasePanel).source.path == str(src), "the picked file")
+        await wait_until(pilot, lambda: app.query_one(CasePanel).source.path == str(src), "the picked file")
         assert not isinstance(app.screen, FilePicker)
         assert app.query_one(CasePanel).read_case() == load_case(src).case
     drive(body)
@@ -239,9 +223,9 @@ def test_presets_keep_the_loaded_hull(tmp_path):
     async def body(app, pilot):
         panel = app.query_one(CasePanel)
         panel.load(src)
-        await _wait(pilot, lambda: panel.source.path == str(src), "the loaded file")
+        await wait_until(pilot, lambda: panel.source.path == str(src), "the loaded file")
         app.query_one("#preset").value = "tension"
-        await _wait(pilot, lambda: app.results is not None and len(app.results.members) == 3, "the family")
+        await wait_until(pilot, lambda: app.results is not None and len(app.results.members) == 3, "the family")
         hull = load_case(src).case.body.hull
         assert all(c.body.hull == hull for _, c in app.results.members)
         assert "(on test cylinder)" in str(app.query_one("#preset-status", Static).render())
@@ -255,7 +239,7 @@ def test_a_case_given_at_start_keeps_its_hull(tmp_path):
     case = load_case(src).case
 
     async def body(app, pilot):
-        await _wait(pilot, lambda: app.results is not None, "the first results")
+        await wait_until(pilot, lambda: app.results is not None, "the first results")
         assert app.results.members[0][1] == case
         assert app.query_one(CasePanel).read_case() == case
         assert "case given at start" in str(app.query_one("#case-file-status", Static).render())

@@ -12,12 +12,14 @@ import pytest
 
 pytest.importorskip("textual")
 
+from functools import partial  # noqa: E402
+
 from moored_body.tui.app import MooredBodyApp  # noqa: E402
 from moored_body.tui.current_waves import WavesCurrentView  # noqa: E402
 from moored_body.tui.jobs import compute_current_raos  # noqa: E402
 from moored_body.tui.plots import RAO_QUANTITY  # noqa: E402
 from textual.widgets import DataTable, Input, Static  # noqa: E402
-from tui_helpers import settle  # noqa: E402
+from tui_helpers import settle, wait_until  # noqa: E402
 
 from moored_body import rao, scheme_a  # noqa: E402
 from moored_body.frequency.current_rao import rao_in_current  # noqa: E402
@@ -43,6 +45,10 @@ def test_comparison_is_the_librarys():
     assert np.all(np.diff(c.omega) > 0) and c.omega[0] == 0.25 and c.omega[-1] == 1.4
 
 
+#: the first RAOs in a current take a few seconds on a loaded machine: polled less often, waited longer
+_wait_rao = partial(wait_until, timeout=180.0, poll=0.05)
+
+
 def drive(body, size=(120, 40)):
     async def main():
         app = MooredBodyApp()
@@ -52,18 +58,11 @@ def drive(body, size=(120, 40)):
             await settle(pilot)
             app.query_one("#current-view").show_view("cur-waves")
             view = app.query_one(WavesCurrentView)
-            await _wait(pilot, lambda: view.data is not None or view.error, "the first RAOs in a current")
+            await _wait_rao(pilot, lambda: view.data is not None or view.error, "the first RAOs in a current")
             await body(app, pilot, view)
     asyncio.run(main())
 
 
-async def _wait(pilot, cond, what: str, timeout: float = 180.0) -> None:
-    loop = asyncio.get_running_loop()
-    t_end = loop.time() + timeout
-    while not cond():
-        assert loop.time() < t_end, f"not reached in {timeout} s: {what}"
-        await pilot.pause(0.05)
-    await settle(pilot)
 
 
 def _row(app, mode: str) -> list[str]:
@@ -92,7 +91,7 @@ def test_the_view_shows_the_librarys_ratio_and_u0_gives_todays_raos():
         u.focus()
         u.value = "0"
         await pilot.press("enter")
-        await _wait(pilot, lambda: view.data is not None and view.data.speed == 0.0, "the U = 0 RAOs")
+        await _wait_rao(pilot, lambda: view.data is not None and view.data.speed == 0.0, "the U = 0 RAOs")
         for m in MODES:
             np.testing.assert_array_equal(np.abs(getattr(view.data.current, m)), view.data.zero[m], err_msg=m)
         assert _row(app, "pitch")[4] == "1" and _row(app, "pitch")[5] == "1"

@@ -4,7 +4,6 @@ the help text, exports with coordinates (CSV, NetCDF) and compare at matching co
 
 from __future__ import annotations
 
-import asyncio
 import math
 
 import numpy as np
@@ -12,7 +11,7 @@ import pytest
 
 pytest.importorskip("textual")
 
-from moored_body.tui.app import ALT_DIGIT_KEYS, TABS, MooredBodyApp  # noqa: E402
+from moored_body.tui.app import ALT_DIGIT_KEYS, TABS  # noqa: E402
 from moored_body.tui.compare import compare_studies, overlay  # noqa: E402
 from moored_body.tui.export import export_study, read_csv  # noqa: E402
 from moored_body.tui.help_screen import HELP  # noqa: E402
@@ -20,20 +19,11 @@ from moored_body.tui.plots import Y_AXIS_COLUMNS, LinePlot, envelope, parse_rang
 from moored_body.tui.toggles import Check, Radio  # noqa: E402
 from textual import events  # noqa: E402
 from textual.widgets import DataTable, Input, Select, Static  # noqa: E402
-from tui_helpers import settle  # noqa: E402
+from tui_helpers import drive, settle  # noqa: E402
 
 from moored_body import executors  # noqa: E402
 from moored_body.model.units import FT, LBF  # noqa: E402
 from moored_body.studies.definition import NaturalFrequencyAnalysis, RAOAnalysis, Study, SweepAxis  # noqa: E402
-
-
-def drive(body, size=(120, 40), **kw):
-    async def main():
-        app = MooredBodyApp(**kw)
-        async with app.run_test(size=size) as pilot:
-            await settle(pilot)
-            await body(app, pilot)
-    asyncio.run(main())
 
 
 # -- plots -------------------------------------------------------------------------------------

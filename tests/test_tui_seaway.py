@@ -17,7 +17,7 @@ from moored_body.tui.model import FormError  # noqa: E402
 from moored_body.tui.sea_form import USED_BY, sea_from_texts  # noqa: E402
 from moored_body.tui.seaway_tab import SeawayView  # noqa: E402
 from textual.widgets import Input, Static  # noqa: E402
-from tui_helpers import settle  # noqa: E402
+from tui_helpers import settle, wait_until  # noqa: E402
 
 from moored_body import significant  # noqa: E402
 from moored_body.frequency.seaway import CDA_ENVELOPE  # noqa: E402
@@ -79,13 +79,6 @@ def drive(body, size=(120, 40)):
     asyncio.run(main())
 
 
-async def _wait(pilot, cond, what: str, timeout: float = 120.0) -> None:
-    loop = asyncio.get_running_loop()
-    t_end = loop.time() + timeout
-    while not cond():
-        assert loop.time() < t_end, f"not reached in {timeout} s: {what}"
-        await pilot.pause(0.02)
-    await settle(pilot)
 
 
 def _library(app, **kw):
@@ -123,7 +116,7 @@ def test_jonswap_short_crested_statistics_are_the_librarys():
         app.query_one("#sea-tp", Input).value = "9"
         app.query_one("#sea-gamma", Input).value = "2"
         app.query_one("#sea-spreading").value = "cos-2s"
-        await _wait(pilot, lambda: view.seaway() is not None and not view.sea.default, "the JONSWAP statistics")
+        await wait_until(pilot, lambda: view.seaway() is not None and not view.sea.default, "the JONSWAP statistics")
         assert not err.has_class("-shown")
         _same(view.seaway(), _library(app, spectrum=Jonswap(tp=9.0, gamma=2.0),
                                       spreading=Spreading(kind="cos-2s", exponent=2.0, n_directions=25)))
@@ -170,7 +163,7 @@ def test_tabulated_spectrum_file(tmp_path):
         assert REFUSAL_RE.match(text) and "line 3" in text, text
         f.value = str(path)
         await pilot.press("enter")
-        await _wait(pilot, lambda: (view.seaway() is not None and view.sea.kind == "tabulated") or view.sea_error,
+        await wait_until(pilot, lambda: (view.seaway() is not None and view.sea.kind == "tabulated") or view.sea_error,
                     "the statistics")
         assert not view.sea_error
         _same(view.seaway(), _library(app, spectrum=read_spectrum_csv(path)))
