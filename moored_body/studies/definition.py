@@ -52,7 +52,7 @@ import numpy as np
 
 from ..model import parameters
 from ..model.body import Case, scheme_a
-from ..model.casefile import load_case
+from ..model.casefile import CaseFile, load_case
 from ..model.errors import ParameterError, refusal
 from ..model.units import (
     Quantity,
@@ -154,11 +154,13 @@ class Study:
     case_file: str | None = None
 
     def __post_init__(self) -> None:
+        loaded = None
         if self.case_file is not None:
             try:
-                load_case(self.case_file)
+                loaded = load_case(self.case_file)
             except ParameterError as exc:
                 raise StudyError(f"case: {exc}") from None
+        object.__setattr__(self, "_loaded_case_file", loaded)  # read once: every case and analysis uses this
         if not (isinstance(self.name, str) and self.name and all(c.isalnum() or c in "_-." for c in self.name)
                 and not self.name.startswith(".")):
             raise StudyError(f"name: allowed letters, digits, '_', '-', '.'. Got: {self.name!r}")
@@ -274,6 +276,11 @@ class Study:
     def __setstate__(self, state: dict) -> None:
         self.__dict__.update(state)
 
+    @property
+    def loaded_case_file(self) -> CaseFile | None:
+        """The study's case file as read when the study was built (None without ``case_file``)."""
+        return self.__dict__["_loaded_case_file"]
+
     def cases(self, start: int = 0, stop: int | None = None) -> list[Case]:
         """The cases ``start:stop``, flat in C order of :attr:`shape` (all of them by default).
 
@@ -284,7 +291,7 @@ class Study:
         if cached is not None:
             return cached[start:stop]
         pars = self.case_parameters_of(start, stop)
-        start0 = None if self.case_file is None else load_case(self.case_file).case
+        start0 = None if self.loaded_case_file is None else self.loaded_case_file.case
         try:
             base = _build_case(self.base, scheme_a() if start0 is None else start0, start0 is not None)
         except ParameterError as exc:

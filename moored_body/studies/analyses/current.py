@@ -36,7 +36,7 @@ from ...current import statics as cur
 from ...current.estimate import CurrentCoefficients, current_coefficients
 from ...current.statics import TABLE_4, TABLE_5
 from ...model.body import Case
-from ...model.casefile import current_source, load_case
+from ...model.casefile import current_source
 from ...model.errors import ParameterError
 from ...model.units import DEG, FORCE, SPEED
 from ..archive import Dataset, Variable
@@ -89,7 +89,7 @@ def case_coefficients(study, case: Case) -> CurrentCoefficients:
     """The current-load coefficients of ``case``: Tables 4 and 5 for the Scheme A hull, else the study's case
     file's ``[current]`` (estimate or given, :func:`~moored_body.current.estimate.current_coefficients`); a hull
     with neither is refused (:class:`StudyError` naming what is missing), never given Scheme A's tables."""
-    cf = None if study.case_file is None else load_case(study.case_file)
+    cf = study.loaded_case_file
     try:
         source = current_source(cf, case)
     except ParameterError as exc:

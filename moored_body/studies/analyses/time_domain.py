@@ -12,7 +12,6 @@ from typing import Any
 import numpy as np
 
 from ...current.estimate import CurrentCoefficients, current_coefficients
-from ...model.casefile import load_case
 from ...model.errors import ParameterError
 from ...model.units import ANGLE, FORCE, FREQUENCY, LENGTH, SPEED, TIME
 from ...time_domain import TimeDomainSettings, WaveField, simulate
@@ -130,10 +129,8 @@ def case_current_coefficients(study, case) -> CurrentCoefficients | None:
     """The current-load coefficients of ``case`` from the study's case file (``[current]``: report, estimate or
     given, :func:`~moored_body.current.estimate.current_coefficients`); None without a case file or ``[current]``
     (then the simulator takes Tables 4 and 5 for the Scheme A hull and refuses another hull in a current)."""
-    if study.case_file is None:
-        return None
-    cf = load_case(study.case_file)
-    if cf.current is None:
+    cf = study.loaded_case_file
+    if cf is None or cf.current is None:
         return None
     return current_coefficients(case, cf.current, static=cf.current_static, derivatives=cf.current_derivatives)
 
